@@ -40,14 +40,27 @@ void closed_loop_step(benchmark::State& st) {
       controller.reset();
     }
   }
-  if (controller.fault() != Fault::none || !x.finite()) st.SkipWithError("the closed loop diverged");
+  if (controller.fault() != Fault::none || !x.finite())
+    st.SkipWithError("the closed loop diverged");
   st.SetItemsProcessed(st.iterations());
 }
 
-template <typename S> void BM_ClosedLoopStep_HierarchicalAdaptive(benchmark::State& st) { closed_loop_step<HierarchicalAdaptive<S>, S>(st); }
-template <typename S> void BM_ClosedLoopStep_HierarchicalRise(benchmark::State& st) { closed_loop_step<HierarchicalRise<S>, S>(st); }
-template <typename S> void BM_ClosedLoopStep_EulerAdaptive(benchmark::State& st) { closed_loop_step<EulerAdaptive<S>, S>(st); }
-template <typename S> void BM_ClosedLoopStep_EulerRise(benchmark::State& st) { closed_loop_step<EulerRise<S>, S>(st); }
+template <typename S>
+void BM_ClosedLoopStep_HierarchicalAdaptive(benchmark::State& st) {
+  closed_loop_step<HierarchicalAdaptive<S>, S>(st);
+}
+template <typename S>
+void BM_ClosedLoopStep_HierarchicalRise(benchmark::State& st) {
+  closed_loop_step<HierarchicalRise<S>, S>(st);
+}
+template <typename S>
+void BM_ClosedLoopStep_EulerAdaptive(benchmark::State& st) {
+  closed_loop_step<EulerAdaptive<S>, S>(st);
+}
+template <typename S>
+void BM_ClosedLoopStep_EulerRise(benchmark::State& st) {
+  closed_loop_step<EulerRise<S>, S>(st);
+}
 
 /// A recorder that keeps the 39 doubles of each sample in a preallocated buffer, as the Python
 /// binding does.
@@ -58,7 +71,8 @@ struct BufferRecorder {
     S* row = buffer->data() + 39 * i;
     row[0] = s.t;
     for (int j = 0; j < 3; ++j) row[1 + j] = s.state.p[j], row[4 + j] = s.reference.p[j];
-    for (int j = 0; j < 9; ++j) row[7 + j] = s.state.R(j / 3, j % 3), row[16 + j] = s.reference.R(j / 3, j % 3);
+    for (int j = 0; j < 9; ++j)
+      row[7 + j] = s.state.R(j / 3, j % 3), row[16 + j] = s.reference.R(j / 3, j % 3);
     for (int j = 0; j < 6; ++j) row[25 + j] = s.state.V[j], row[31 + j] = s.u[j];
     row[37] = s.position_error;
     row[38] = s.rotation_error;
@@ -83,15 +97,16 @@ void simulate_helix(benchmark::State& st) {
     if constexpr (record) {
       out = simulate(vehicle, controller, helix, initial, options, BufferRecorder<double>{&buffer});
     } else {
-      out = simulate(vehicle, controller, helix, initial, options, [](std::int64_t, const Sample<double>&) {});
+      out = simulate(vehicle, controller, helix, initial, options,
+                     [](std::int64_t, const Sample<double>&) {});
     }
     benchmark::DoNotOptimize(out);
     benchmark::ClobberMemory();
     if (out.diverged) st.SkipWithError("the run diverged");
   }
-  st.counters["step"] = benchmark::Counter(static_cast<double>(options.steps()),
-                                           benchmark::Counter::kIsIterationInvariantRate |
-                                               benchmark::Counter::kInvert);
+  st.counters["step"] = benchmark::Counter(
+      static_cast<double>(options.steps()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 BENCHMARK_TEMPLATE(BM_ClosedLoopStep_HierarchicalAdaptive, double)->Apply(statistics);
@@ -112,17 +127,29 @@ BENCHMARK_TEMPLATE(BM_ClosedLoopStep_HierarchicalRise, float)->Apply(statistics)
 BENCHMARK_TEMPLATE(BM_ClosedLoopStep_EulerAdaptive, float)->Apply(statistics);
 BENCHMARK_TEMPLATE(BM_ClosedLoopStep_EulerRise, float)->Apply(statistics);
 
-void BM_SimulateHelix_HierarchicalAdaptive(benchmark::State& st) { simulate_helix<HierarchicalAdaptive<double>, true>(st); }
-void BM_SimulateHelix_HierarchicalRise(benchmark::State& st) { simulate_helix<HierarchicalRise<double>, true>(st); }
-void BM_SimulateHelix_EulerAdaptive(benchmark::State& st) { simulate_helix<EulerAdaptive<double>, true>(st); }
-void BM_SimulateHelix_EulerRise(benchmark::State& st) { simulate_helix<EulerRise<double>, true>(st); }
-void BM_SimulateHelixUnrecorded_HierarchicalAdaptive(benchmark::State& st) { simulate_helix<HierarchicalAdaptive<double>, false>(st); }
+void BM_SimulateHelix_HierarchicalAdaptive(benchmark::State& st) {
+  simulate_helix<HierarchicalAdaptive<double>, true>(st);
+}
+void BM_SimulateHelix_HierarchicalRise(benchmark::State& st) {
+  simulate_helix<HierarchicalRise<double>, true>(st);
+}
+void BM_SimulateHelix_EulerAdaptive(benchmark::State& st) {
+  simulate_helix<EulerAdaptive<double>, true>(st);
+}
+void BM_SimulateHelix_EulerRise(benchmark::State& st) {
+  simulate_helix<EulerRise<double>, true>(st);
+}
+void BM_SimulateHelixUnrecorded_HierarchicalAdaptive(benchmark::State& st) {
+  simulate_helix<HierarchicalAdaptive<double>, false>(st);
+}
 
 BENCHMARK(BM_SimulateHelix_HierarchicalAdaptive)->Unit(benchmark::kMillisecond)->Apply(statistics);
 BENCHMARK(BM_SimulateHelix_HierarchicalRise)->Unit(benchmark::kMillisecond)->Apply(statistics);
 BENCHMARK(BM_SimulateHelix_EulerAdaptive)->Unit(benchmark::kMillisecond)->Apply(statistics);
 BENCHMARK(BM_SimulateHelix_EulerRise)->Unit(benchmark::kMillisecond)->Apply(statistics);
-BENCHMARK(BM_SimulateHelixUnrecorded_HierarchicalAdaptive)->Unit(benchmark::kMillisecond)->Apply(statistics);
+BENCHMARK(BM_SimulateHelixUnrecorded_HierarchicalAdaptive)
+    ->Unit(benchmark::kMillisecond)
+    ->Apply(statistics);
 
 }  // namespace
 }  // namespace auvtrack::bench

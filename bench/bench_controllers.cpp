@@ -1,5 +1,6 @@
 // One step of each controller alone (the kinematic level included for 1+ and 2+): Controller 1+
-// (hierarchical_adaptive.hpp), 2+ (hierarchical_rise.hpp), 1 (euler_adaptive.hpp), 2 (euler_rise.hpp).
+// (hierarchical_adaptive.hpp), 2+ (hierarchical_rise.hpp), 1 (euler_adaptive.hpp), 2
+// (euler_rise.hpp).
 #include "bench_util.hpp"
 
 namespace auvtrack::bench {
@@ -25,10 +26,22 @@ void run_controller(benchmark::State& st) {
   if (controller.fault() != Fault::none) st.SkipWithError(describe(controller.fault()));
 }
 
-template <typename S> void BM_HierarchicalAdaptive(benchmark::State& st) { run_controller<HierarchicalAdaptive<S>, S>(st); }
-template <typename S> void BM_HierarchicalRise(benchmark::State& st) { run_controller<HierarchicalRise<S>, S>(st); }
-template <typename S> void BM_EulerAdaptive(benchmark::State& st) { run_controller<EulerAdaptive<S>, S>(st); }
-template <typename S> void BM_EulerRise(benchmark::State& st) { run_controller<EulerRise<S>, S>(st); }
+template <typename S>
+void BM_HierarchicalAdaptive(benchmark::State& st) {
+  run_controller<HierarchicalAdaptive<S>, S>(st);
+}
+template <typename S>
+void BM_HierarchicalRise(benchmark::State& st) {
+  run_controller<HierarchicalRise<S>, S>(st);
+}
+template <typename S>
+void BM_EulerAdaptive(benchmark::State& st) {
+  run_controller<EulerAdaptive<S>, S>(st);
+}
+template <typename S>
+void BM_EulerRise(benchmark::State& st) {
+  run_controller<EulerRise<S>, S>(st);
+}
 
 BENCHMARK_TEMPLATE(BM_HierarchicalAdaptive, double)->Apply(statistics);
 BENCHMARK_TEMPLATE(BM_HierarchicalAdaptive, float)->Apply(statistics);

@@ -61,7 +61,8 @@ void BM_Rk4StepFullMatrices(benchmark::State& st) {
   const S m = S(189);
   p.M.template block<3, 3>(0, 3) = -m * so3::hat<S>(r_g);
   p.M.template block<3, 3>(3, 0) = m * so3::hat<S>(r_g);
-  p.M.template block<3, 3>(3, 3) += m * (r_g.squaredNorm() * Matrix3<S>::Identity() - r_g * r_g.transpose());
+  p.M.template block<3, 3>(3, 3) +=
+      m * (r_g.squaredNorm() * Matrix3<S>::Identity() - r_g * r_g.transpose());
   p.D_linear(0, 4) = p.D_linear(4, 0) = S(2);
   p.B = S(0.99) * p.W;
   p.r_g = r_g;

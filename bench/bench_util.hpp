@@ -14,8 +14,12 @@ namespace auvtrack::bench {
 /// Repetitions of every benchmark; each repetition is one measured run of many iterations.
 inline constexpr int kRepetitions = 10;
 
-inline double min_of(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
-inline double max_of(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
+inline double min_of(const std::vector<double>& v) {
+  return *std::min_element(v.begin(), v.end());
+}
+inline double max_of(const std::vector<double>& v) {
+  return *std::max_element(v.begin(), v.end());
+}
 
 /// kRepetitions repetitions, reporting only the aggregates: mean, median, stddev, cv (Google
 /// Benchmark's own) plus min and max (the worst case matters in a control loop).
@@ -37,7 +41,9 @@ template <typename S>
 struct Inputs {
   explicit Inputs(unsigned seed = 20261214u) : gen(seed) {}
   std::mt19937 gen;
-  S uniform(S a, S b) { return S(std::uniform_real_distribution<double>(double(a), double(b))(gen)); }
+  S uniform(S a, S b) {
+    return S(std::uniform_real_distribution<double>(double(a), double(b))(gen));
+  }
   Vector3<S> vector3(S scale = S(1)) {
     return Vector3<S>(uniform(-scale, scale), uniform(-scale, scale), uniform(-scale, scale));
   }

@@ -55,7 +55,9 @@ __attribute__((noinline)) double measured_simulate(std::int64_t steps) {
   options.duration = static_cast<double>(steps) * 1e-3;
   double sum = 0;
   simulate(vehicle, controller, helix, initial(), options,
-           [&sum](std::int64_t, const Sample<double>& s) { sum += s.position_error + s.rotation_error; });
+           [&sum](std::int64_t, const Sample<double>& s) {
+             sum += s.position_error + s.rotation_error;
+           });
   return sum;
 }
 
@@ -94,13 +96,20 @@ int main(int argc, char** argv) {
   const char* what = argv[1];
   const std::int64_t steps = std::atoll(argv[2]);
   double r = 0;
-  if (!std::strcmp(what, "1+")) r = measured_closed_loop<HierarchicalAdaptive<double>>(steps);
-  else if (!std::strcmp(what, "2+")) r = measured_closed_loop<HierarchicalRise<double>>(steps);
-  else if (!std::strcmp(what, "1")) r = measured_closed_loop<EulerAdaptive<double>>(steps);
-  else if (!std::strcmp(what, "2")) r = measured_closed_loop<EulerRise<double>>(steps);
-  else if (!std::strcmp(what, "vv")) r = measured_virtual_velocity(steps);
-  else if (!std::strcmp(what, "rk4")) r = measured_rk4(steps);
-  else if (!std::strcmp(what, "simulate")) r = measured_simulate<HierarchicalAdaptive<double>>(steps);
+  if (!std::strcmp(what, "1+"))
+    r = measured_closed_loop<HierarchicalAdaptive<double>>(steps);
+  else if (!std::strcmp(what, "2+"))
+    r = measured_closed_loop<HierarchicalRise<double>>(steps);
+  else if (!std::strcmp(what, "1"))
+    r = measured_closed_loop<EulerAdaptive<double>>(steps);
+  else if (!std::strcmp(what, "2"))
+    r = measured_closed_loop<EulerRise<double>>(steps);
+  else if (!std::strcmp(what, "vv"))
+    r = measured_virtual_velocity(steps);
+  else if (!std::strcmp(what, "rk4"))
+    r = measured_rk4(steps);
+  else if (!std::strcmp(what, "simulate"))
+    r = measured_simulate<HierarchicalAdaptive<double>>(steps);
   else {
     std::fprintf(stderr, "unknown: %s\n", what);
     return 2;

@@ -32,8 +32,8 @@ using namespace pybind11::literals;
 
 namespace {
 
-using AnyController = std::variant<HierarchicalAdaptive<double>, HierarchicalRise<double>, EulerAdaptive<double>,
-                                   EulerRise<double>>;
+using AnyController = std::variant<HierarchicalAdaptive<double>, HierarchicalRise<double>,
+                                   EulerAdaptive<double>, EulerRise<double>>;
 using AnyTrajectory = std::variant<Helix<double>, PitchLoop<double>>;
 
 /// One run of the batch: its own copies of everything it reads or changes. Cache-line aligned, so
@@ -45,21 +45,27 @@ struct alignas(64) Job {
   State<double> initial;
 };
 
-std::string item(const char* name, std::size_t i) { return std::string(name) + "[" + std::to_string(i) + "]"; }
+std::string item(const char* name, std::size_t i) {
+  return std::string(name) + "[" + std::to_string(i) + "]";
+}
 
 AnyController controller_arg(const py::handle& obj, std::size_t i) {
-  if (py::isinstance<HierarchicalAdaptive<double>>(obj)) return obj.cast<HierarchicalAdaptive<double>>();
+  if (py::isinstance<HierarchicalAdaptive<double>>(obj))
+    return obj.cast<HierarchicalAdaptive<double>>();
   if (py::isinstance<HierarchicalRise<double>>(obj)) return obj.cast<HierarchicalRise<double>>();
   if (py::isinstance<EulerAdaptive<double>>(obj)) return obj.cast<EulerAdaptive<double>>();
   if (py::isinstance<EulerRise<double>>(obj)) return obj.cast<EulerRise<double>>();
-  fail(item("controllers", i) + " must be one of auvtrack.controllers (HierarchicalAdaptive, HierarchicalRise, "
-       "EulerAdaptive, EulerRise), got " + std::string(py::str(py::type::of(obj).attr("__name__"))));
+  fail(item("controllers", i) +
+       " must be one of auvtrack.controllers (HierarchicalAdaptive, HierarchicalRise, "
+       "EulerAdaptive, EulerRise), got " +
+       std::string(py::str(py::type::of(obj).attr("__name__"))));
 }
 
 AnyTrajectory trajectory_arg(const py::handle& obj, std::size_t i) {
   if (py::isinstance<Helix<double>>(obj)) return obj.cast<Helix<double>>();
   if (py::isinstance<PitchLoop<double>>(obj)) return obj.cast<PitchLoop<double>>();
-  fail(item("trajectories", i) + " must be a built-in trajectory (Helix or PitchLoop): a trajectory defined in "
+  fail(item("trajectories", i) +
+       " must be a built-in trajectory (Helix or PitchLoop): a trajectory defined in "
        "Python cannot run without the GIL; use auvtrack.simulate for it, got " +
        std::string(py::str(py::type::of(obj).attr("__name__"))));
 }
@@ -72,9 +78,10 @@ T value_arg(const py::handle& obj, const char* name, const char* type, std::size
   return obj.cast<T>();
 }
 
-py::dict run_batch(const py::list& vehicles, const py::list& controllers, const py::list& trajectories,
-                   const py::list& initials, double duration, double dt, std::int64_t control_every,
-                   std::int64_t record_every, std::int64_t threads) {
+py::dict run_batch(const py::list& vehicles, const py::list& controllers,
+                   const py::list& trajectories, const py::list& initials, double duration,
+                   double dt, std::int64_t control_every, std::int64_t record_every,
+                   std::int64_t threads) {
   SimulationOptions<double> options;
   options.duration = positive_arg(duration, "duration", /*allow_zero=*/true);
   options.dt = positive_arg(dt, "dt");
@@ -99,7 +106,8 @@ py::dict run_batch(const py::list& vehicles, const py::list& controllers, const 
   Recording rec(static_cast<std::int64_t>(runs), samples);
   std::vector<SampleWriter> writers;
   writers.reserve(runs);
-  for (std::size_t i = 0; i < runs; ++i) writers.push_back(rec.writer(static_cast<std::int64_t>(i)));
+  for (std::size_t i = 0; i < runs; ++i)
+    writers.push_back(rec.writer(static_cast<std::int64_t>(i)));
   std::vector<SimulationOutcome<double>> outcomes(runs);
 
   std::atomic<std::size_t> next{0};
@@ -109,7 +117,8 @@ py::dict run_batch(const py::list& vehicles, const py::list& controllers, const 
       std::visit(
           [&](auto& controller, const auto& trajectory) {
             controller.reset();
-            outcomes[i] = simulate(job.vehicle, controller, trajectory, job.initial, options, writers[i]);
+            outcomes[i] =
+                simulate(job.vehicle, controller, trajectory, job.initial, options, writers[i]);
           },
           job.controller, job.trajectory);
       writers[i].fill_nan(outcomes[i].samples, samples);
@@ -137,7 +146,8 @@ py::dict run_batch(const py::list& vehicles, const py::list& controllers, const 
   for (std::size_t i = 0; i < runs; ++i) {
     n_samples.mutable_at(i) = outcomes[i].samples;
     diverged.mutable_at(i) = outcomes[i].diverged;
-    diverged_at.mutable_at(i) = outcomes[i].diverged ? outcomes[i].diverged_at : std::numeric_limits<double>::quiet_NaN();
+    diverged_at.mutable_at(i) =
+        outcomes[i].diverged ? outcomes[i].diverged_at : std::numeric_limits<double>::quiet_NaN();
     faults.append(describe(outcomes[i].fault));
   }
   d["samples"] = n_samples;
@@ -150,8 +160,8 @@ py::dict run_batch(const py::list& vehicles, const py::list& controllers, const 
 }  // namespace
 
 void bind_batch(py::module_& m) {
-  m.def("_simulate_batch", &run_batch, "vehicles"_a, "controllers"_a, "trajectories"_a, "initials"_a, "duration"_a,
-        "dt"_a, "control_every"_a, "record_every"_a, "threads"_a,
+  m.def("_simulate_batch", &run_batch, "vehicles"_a, "controllers"_a, "trajectories"_a,
+        "initials"_a, "duration"_a, "dt"_a, "control_every"_a, "record_every"_a, "threads"_a,
         "Low-level batch of independent closed-loop runs on C++ threads (GIL released); use\n"
         "auvtrack.simulate_batch, which validates, broadcasts and wraps the result.");
 }

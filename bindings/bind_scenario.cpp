@@ -24,20 +24,37 @@ using namespace pybind11::literals;
 
 namespace {
 
-Vector3<double> vec3(const py::object& x, const char* name) { return vector_arg<3>(Array::ensure(x), name); }
-Vector6<double> vec6(const py::object& x, const char* name) { return broadcast_arg<6>(x, name); }
+Vector3<double> vec3(const py::object& x, const char* name) {
+  return vector_arg<3>(Array::ensure(x), name);
+}
+Vector6<double> vec6(const py::object& x, const char* name) {
+  return broadcast_arg<6>(x, name);
+}
 
 /// Preallocated output arrays of a scenario run and the recorder that fills them.
 template <int N>
 struct ScenarioRecording {
   explicit ScenarioRecording(std::int64_t n)
-      : t({n}), p({n, std::int64_t(3)}), R({n, std::int64_t(3), std::int64_t(3)}), V({n, std::int64_t(6)}),
-        measured_p({n, std::int64_t(3)}), measured_V({n, std::int64_t(6)}), p_d({n, std::int64_t(3)}),
-        R_d({n, std::int64_t(3), std::int64_t(3)}), u_command({n, std::int64_t(6)}), u_applied({n, std::int64_t(6)}),
-        f_command({n, std::int64_t(N)}), f_applied({n, std::int64_t(N)}), limited({n}), current({n, std::int64_t(3)}),
-        disturbance({n, std::int64_t(6)}), position_error({n}), rotation_error({n}) {}
+      : t({n}),
+        p({n, std::int64_t(3)}),
+        R({n, std::int64_t(3), std::int64_t(3)}),
+        V({n, std::int64_t(6)}),
+        measured_p({n, std::int64_t(3)}),
+        measured_V({n, std::int64_t(6)}),
+        p_d({n, std::int64_t(3)}),
+        R_d({n, std::int64_t(3), std::int64_t(3)}),
+        u_command({n, std::int64_t(6)}),
+        u_applied({n, std::int64_t(6)}),
+        f_command({n, std::int64_t(N)}),
+        f_applied({n, std::int64_t(N)}),
+        limited({n}),
+        current({n, std::int64_t(3)}),
+        disturbance({n, std::int64_t(6)}),
+        position_error({n}),
+        rotation_error({n}) {}
 
-  py::array_t<double> t, p, R, V, measured_p, measured_V, p_d, R_d, u_command, u_applied, f_command, f_applied;
+  py::array_t<double> t, p, R, V, measured_p, measured_V, p_d, R_d, u_command, u_applied, f_command,
+      f_applied;
   py::array_t<bool> limited;
   py::array_t<double> current, disturbance, position_error, rotation_error;
 
@@ -48,10 +65,22 @@ struct ScenarioRecording {
     double *cur, *dist, *ep, *er;
   };
   Pointers pointers() {
-    return {t.mutable_data(), p.mutable_data(), R.mutable_data(), V.mutable_data(), measured_p.mutable_data(),
-            measured_V.mutable_data(), p_d.mutable_data(), R_d.mutable_data(), u_command.mutable_data(),
-            u_applied.mutable_data(), f_command.mutable_data(), f_applied.mutable_data(), limited.mutable_data(),
-            current.mutable_data(), disturbance.mutable_data(), position_error.mutable_data(),
+    return {t.mutable_data(),
+            p.mutable_data(),
+            R.mutable_data(),
+            V.mutable_data(),
+            measured_p.mutable_data(),
+            measured_V.mutable_data(),
+            p_d.mutable_data(),
+            R_d.mutable_data(),
+            u_command.mutable_data(),
+            u_applied.mutable_data(),
+            f_command.mutable_data(),
+            f_applied.mutable_data(),
+            limited.mutable_data(),
+            current.mutable_data(),
+            disturbance.mutable_data(),
+            position_error.mutable_data(),
             rotation_error.mutable_data()};
   }
 };
@@ -89,9 +118,10 @@ struct ScenarioRecorder {
 };
 
 template <class Controller, int N>
-py::dict run(const Vehicle<double>& vehicle, Controller& controller, const Trajectory<double>& trajectory,
-             const Thrusters<double, N>& thrusters, const State<double>& initial, double duration, double dt,
-             std::int64_t control_every, std::int64_t record_every, const CurrentParameters<double>& current,
+py::dict run(const Vehicle<double>& vehicle, Controller& controller,
+             const Trajectory<double>& trajectory, const Thrusters<double, N>& thrusters,
+             const State<double>& initial, double duration, double dt, std::int64_t control_every,
+             std::int64_t record_every, const CurrentParameters<double>& current,
              const WrenchDisturbanceParameters<double>& wrench, const SensorNoise<double>& noise,
              std::uint64_t seed) {
   SimulationOptions<double> options;
@@ -110,18 +140,23 @@ py::dict run(const Vehicle<double>& vehicle, Controller& controller, const Traje
   ScenarioOutcome<double> out;
   if (dynamic_cast<const PyTrajectory*>(&trajectory) == nullptr) {
     py::gil_scoped_release release;
-    out = run_scenario(vehicle, controller, trajectory, thrusters, conditions, initial, options, gen, recorder);
+    out = run_scenario(vehicle, controller, trajectory, thrusters, conditions, initial, options,
+                       gen, recorder);
   } else {  // a Python trajectory calls back into Python at every step
-    out = run_scenario(vehicle, controller, trajectory, thrusters, conditions, initial, options, gen, recorder);
+    out = run_scenario(vehicle, controller, trajectory, thrusters, conditions, initial, options,
+                       gen, recorder);
   }
-  py::dict d("t"_a = rec.t, "p"_a = rec.p, "R"_a = rec.R, "V"_a = rec.V, "measured_p"_a = rec.measured_p,
-             "measured_V"_a = rec.measured_V, "p_d"_a = rec.p_d, "R_d"_a = rec.R_d, "u_command"_a = rec.u_command,
-             "u_applied"_a = rec.u_applied, "f_command"_a = rec.f_command, "f_applied"_a = rec.f_applied,
-             "limited"_a = rec.limited, "current"_a = rec.current, "disturbance"_a = rec.disturbance,
-             "position_error"_a = rec.position_error, "rotation_error"_a = rec.rotation_error);
+  py::dict d("t"_a = rec.t, "p"_a = rec.p, "R"_a = rec.R, "V"_a = rec.V,
+             "measured_p"_a = rec.measured_p, "measured_V"_a = rec.measured_V, "p_d"_a = rec.p_d,
+             "R_d"_a = rec.R_d, "u_command"_a = rec.u_command, "u_applied"_a = rec.u_applied,
+             "f_command"_a = rec.f_command, "f_applied"_a = rec.f_applied,
+             "limited"_a = rec.limited, "current"_a = rec.current,
+             "disturbance"_a = rec.disturbance, "position_error"_a = rec.position_error,
+             "rotation_error"_a = rec.rotation_error);
   d["samples"] = out.samples;
   d["diverged"] = out.diverged;
-  d["diverged_at"] = out.diverged ? py::object(py::float_(out.diverged_at)) : py::object(py::none());
+  d["diverged_at"] =
+      out.diverged ? py::object(py::float_(out.diverged_at)) : py::object(py::none());
   d["fault"] = describe(out.fault);
   d["saturated_time"] = out.saturated_time;
   d["peak_thrust"] = out.peak_thrust;
@@ -131,9 +166,10 @@ py::dict run(const Vehicle<double>& vehicle, Controller& controller, const Traje
 
 template <class Controller, int N>
 void def_run(py::module_& m) {
-  m.def("_run_scenario", &run<Controller, N>, "vehicle"_a, "controller"_a, "trajectory"_a, "thrusters"_a,
-        "initial"_a, "duration"_a, "dt"_a, "control_every"_a, "record_every"_a, "current"_a, "wrench"_a, "noise"_a,
-        "seed"_a, "Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.");
+  m.def("_run_scenario", &run<Controller, N>, "vehicle"_a, "controller"_a, "trajectory"_a,
+        "thrusters"_a, "initial"_a, "duration"_a, "dt"_a, "control_every"_a, "record_every"_a,
+        "current"_a, "wrench"_a, "noise"_a, "seed"_a,
+        "Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.");
 }
 
 template <class Controller>
@@ -146,14 +182,16 @@ void def_runs(py::module_& m) {
 
 void bind_scenario(py::module_& m) {
   py::module_ sm = m.def_submodule(
-      "scenario", "Disturbance models (disturbances.hpp) and the scenario loop (scenario_loop.hpp).");
+      "scenario",
+      "Disturbance models (disturbances.hpp) and the scenario loop (scenario_loop.hpp).");
 
   using CP = CurrentParameters<double>;
-  py::class_<CP>(sm, "Current",
-                 "An ocean current in the world (NED) frame, m/s: constant (sigma = 0) or a first-order\n"
-                 "Gauss-Markov process about `mean` with stationary standard deviation sigma and\n"
-                 "correlation time time_constant. It enters the plant through the relative velocity\n"
-                 "nu_r = V - (R^T v_c, 0) (Fossen's model for an irrotational current).")
+  py::class_<CP>(
+      sm, "Current",
+      "An ocean current in the world (NED) frame, m/s: constant (sigma = 0) or a first-order\n"
+      "Gauss-Markov process about `mean` with stationary standard deviation sigma and\n"
+      "correlation time time_constant. It enters the plant through the relative velocity\n"
+      "nu_r = V - (R^T v_c, 0) (Fossen's model for an irrotational current).")
       .def(py::init([](const py::object& mean, const py::object& sigma, double time_constant) {
              CP c;
              c.mean = vec3(mean, "mean");
@@ -163,7 +201,8 @@ void bind_scenario(py::module_& m) {
              return c;
            }),
            "mean"_a = py::make_tuple(0.0, 0.0, 0.0), "sigma"_a = 0.0, "time_constant"_a = 0.0,
-           "Parameters\n----------\nmean : (3,)\n    World-frame current, m/s.\nsigma : float or (3,)\n"
+           "Parameters\n----------\nmean : (3,)\n    World-frame current, m/s.\nsigma : float or "
+           "(3,)\n"
            "    Stationary standard deviation per axis, m/s, >= 0.\ntime_constant : float\n"
            "    Correlation time, s, > 0 when sigma > 0.")
       .def_readonly("mean", &CP::mean)
@@ -171,12 +210,14 @@ void bind_scenario(py::module_& m) {
       .def_readonly("time_constant", &CP::time_constant);
 
   using WP = WrenchDisturbanceParameters<double>;
-  py::class_<WP>(sm, "WrenchDisturbance",
-                 "The disturbance wrench d of eq. (3) (M V' + C V + D V + G + d = u), body frame, per\n"
-                 "component: d_i(t) = constant_i + amplitude_i sin(frequency_i t + phase_i) + x_i(t), x a\n"
-                 "zero-mean Gauss-Markov process (sigma_i, time_constant).")
-      .def(py::init([](const py::object& constant, const py::object& amplitude, const py::object& frequency,
-                       const py::object& phase, const py::object& sigma, double time_constant) {
+  py::class_<WP>(
+      sm, "WrenchDisturbance",
+      "The disturbance wrench d of eq. (3) (M V' + C V + D V + G + d = u), body frame, per\n"
+      "component: d_i(t) = constant_i + amplitude_i sin(frequency_i t + phase_i) + x_i(t), x a\n"
+      "zero-mean Gauss-Markov process (sigma_i, time_constant).")
+      .def(py::init([](const py::object& constant, const py::object& amplitude,
+                       const py::object& frequency, const py::object& phase,
+                       const py::object& sigma, double time_constant) {
              WP w;
              w.constant = vec6(constant, "constant");
              w.amplitude = vec6(amplitude, "amplitude");
@@ -187,11 +228,12 @@ void bind_scenario(py::module_& m) {
              check_or_raise(w.check());
              return w;
            }),
-           "constant"_a = 0.0, "amplitude"_a = 0.0, "frequency"_a = 0.0, "phase"_a = 0.0, "sigma"_a = 0.0,
-           "time_constant"_a = 0.0,
+           "constant"_a = 0.0, "amplitude"_a = 0.0, "frequency"_a = 0.0, "phase"_a = 0.0,
+           "sigma"_a = 0.0, "time_constant"_a = 0.0,
            "Parameters (each a float or (6,); N for forces, N m for torques)\n----------\n"
            "constant, amplitude : d's constant part and sinusoid amplitudes.\n"
-           "frequency, phase : rad/s and rad.\nsigma : stationary standard deviation of the random part, >= 0.\n"
+           "frequency, phase : rad/s and rad.\nsigma : stationary standard deviation of the random "
+           "part, >= 0.\n"
            "time_constant : float\n    s, > 0 when sigma > 0.")
       .def_readonly("constant", &WP::constant)
       .def_readonly("amplitude", &WP::amplitude)
@@ -199,28 +241,33 @@ void bind_scenario(py::module_& m) {
       .def_readonly("phase", &WP::phase)
       .def_readonly("sigma", &WP::sigma)
       .def_readonly("time_constant", &WP::time_constant)
-      .def("deterministic", &WP::deterministic, "t"_a, "constant + amplitude sin(frequency t + phase) (6,).");
+      .def("deterministic", &WP::deterministic, "t"_a,
+           "constant + amplitude sin(frequency t + phase) (6,).");
 
   using SN = SensorNoise<double>;
-  py::class_<SN>(sm, "SensorNoise",
-                 "White Gaussian noise on what the controller measures: p + n_p, R exp(n_R), v + n_v,\n"
-                 "w + n_w (standard deviations in m, rad, m/s, rad/s).")
-      .def(py::init([](double position, double attitude, double linear_velocity, double angular_velocity) {
+  py::class_<SN>(
+      sm, "SensorNoise",
+      "White Gaussian noise on what the controller measures: p + n_p, R exp(n_R), v + n_v,\n"
+      "w + n_w (standard deviations in m, rad, m/s, rad/s).")
+      .def(py::init([](double position, double attitude, double linear_velocity,
+                       double angular_velocity) {
              SN n{position, attitude, linear_velocity, angular_velocity};
              check_or_raise(n.check());
              return n;
            }),
-           "position"_a = 0.0, "attitude"_a = 0.0, "linear_velocity"_a = 0.0, "angular_velocity"_a = 0.0)
+           "position"_a = 0.0, "attitude"_a = 0.0, "linear_velocity"_a = 0.0,
+           "angular_velocity"_a = 0.0)
       .def_readonly("position", &SN::position)
       .def_readonly("attitude", &SN::attitude)
       .def_readonly("linear_velocity", &SN::linear_velocity)
       .def_readonly("angular_velocity", &SN::angular_velocity);
 
   using PS = ParameterScaling<double>;
-  py::class_<PS>(sm, "ParameterScaling",
-                 "Model mismatch: M' = S_M M S_M, D_l' = S_D D_l S_D with S = diag(sqrt(factor)), so\n"
-                 "diagonal entries are multiplied by the factors; D_q' = factor .* D_q; W' = weight W,\n"
-                 "B' = buoyancy B. All factors > 0.")
+  py::class_<PS>(
+      sm, "ParameterScaling",
+      "Model mismatch: M' = S_M M S_M, D_l' = S_D D_l S_D with S = diag(sqrt(factor)), so\n"
+      "diagonal entries are multiplied by the factors; D_q' = factor .* D_q; W' = weight W,\n"
+      "B' = buoyancy B. All factors > 0.")
       .def(py::init([](const py::object& inertia, const py::object& damping_linear,
                        const py::object& damping_quadratic, double weight, double buoyancy) {
              PS s;
@@ -232,20 +279,21 @@ void bind_scenario(py::module_& m) {
              check_or_raise(s.check());
              return s;
            }),
-           "inertia"_a = 1.0, "damping_linear"_a = 1.0, "damping_quadratic"_a = 1.0, "weight"_a = 1.0,
-           "buoyancy"_a = 1.0)
+           "inertia"_a = 1.0, "damping_linear"_a = 1.0, "damping_quadratic"_a = 1.0,
+           "weight"_a = 1.0, "buoyancy"_a = 1.0)
       .def_readonly("inertia", &PS::inertia)
       .def_readonly("damping_linear", &PS::damping_linear)
       .def_readonly("damping_quadratic", &PS::damping_quadratic)
       .def_readonly("weight", &PS::weight)
       .def_readonly("buoyancy", &PS::buoyancy)
-      .def("apply",
-           [](const PS& s, const Vehicle<double>& v) {
-             const VehicleParameters<double> p = s.apply(v.parameters());
-             check_or_raise(p.check());
-             return Vehicle<double>(p);
-           },
-           "vehicle"_a, "The plant: a new Vehicle with the scaled parameters.");
+      .def(
+          "apply",
+          [](const PS& s, const Vehicle<double>& v) {
+            const VehicleParameters<double> p = s.apply(v.parameters());
+            check_or_raise(p.check());
+            return Vehicle<double>(p);
+          },
+          "vehicle"_a, "The plant: a new Vehicle with the scaled parameters.");
 
   def_runs<HierarchicalAdaptive<double>>(sm);
   def_runs<HierarchicalRise<double>>(sm);

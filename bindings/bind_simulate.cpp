@@ -23,9 +23,9 @@ using namespace pybind11::literals;
 namespace {
 
 template <class Controller>
-py::dict run(const Vehicle<double>& vehicle, Controller& controller, const Trajectory<double>& trajectory,
-             const State<double>& initial, double duration, double dt, std::int64_t control_every,
-             std::int64_t record_every) {
+py::dict run(const Vehicle<double>& vehicle, Controller& controller,
+             const Trajectory<double>& trajectory, const State<double>& initial, double duration,
+             double dt, std::int64_t control_every, std::int64_t record_every) {
   SimulationOptions<double> options;
   options.duration = positive_arg(duration, "duration", /*allow_zero=*/true);
   options.dt = positive_arg(dt, "dt");
@@ -49,15 +49,16 @@ py::dict run(const Vehicle<double>& vehicle, Controller& controller, const Traje
   py::dict d = rec.arrays();
   d["samples"] = out.samples;
   d["diverged"] = out.diverged;
-  d["diverged_at"] = out.diverged ? py::object(py::float_(out.diverged_at)) : py::object(py::none());
+  d["diverged_at"] =
+      out.diverged ? py::object(py::float_(out.diverged_at)) : py::object(py::none());
   d["fault"] = describe(out.fault);
   return d;
 }
 
 template <class Controller>
 void def_simulate(py::module_& m) {
-  m.def("_simulate", &run<Controller>, "vehicle"_a, "controller"_a, "trajectory"_a, "initial"_a, "duration"_a,
-        "dt"_a, "control_every"_a, "record_every"_a,
+  m.def("_simulate", &run<Controller>, "vehicle"_a, "controller"_a, "trajectory"_a, "initial"_a,
+        "duration"_a, "dt"_a, "control_every"_a, "record_every"_a,
         "Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.");
 }
 

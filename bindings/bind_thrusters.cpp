@@ -19,15 +19,20 @@ Saturation saturation_arg(const std::string& name) {
   if (name == "scale") return Saturation::scale;
   if (name == "clip") return Saturation::clip;
   if (name == "none") return Saturation::none;
-  fail("saturation must be 'scale' (keeps the wrench direction), 'clip' (per thruster) or 'none', got '" +
-       name + "'");
+  fail(
+      "saturation must be 'scale' (keeps the wrench direction), 'clip' (per thruster) or 'none', "
+      "got '" +
+      name + "'");
 }
 
 std::string saturation_name(Saturation s) {
   switch (s) {
-    case Saturation::scale: return "scale";
-    case Saturation::clip: return "clip";
-    case Saturation::none: return "none";
+    case Saturation::scale:
+      return "scale";
+    case Saturation::clip:
+      return "clip";
+    case Saturation::none:
+      return "none";
   }
   return "unknown";
 }
@@ -40,12 +45,15 @@ Eigen::Matrix<double, N, 1> limit_arg(const py::object& obj, const char* name) {
     v.setConstant(obj.cast<double>());
   } else {
     Array a = Array::ensure(obj);
-    if (!a) fail(std::string(name) + " must be a number or an array of shape (" + std::to_string(N) + ",)");
+    if (!a)
+      fail(std::string(name) + " must be a number or an array of shape (" + std::to_string(N) +
+           ",)");
     if (a.ndim() == 0) {
       v.setConstant(*a.data());
     } else {
       if (a.ndim() != 1 || a.shape(0) != N)
-        fail(std::string(name) + " must have shape (" + std::to_string(N) + ",), got " + shape_string(a));
+        fail(std::string(name) + " must have shape (" + std::to_string(N) + ",), got " +
+             shape_string(a));
       v = Eigen::Map<const Eigen::Matrix<double, N, 1>>(a.data());
     }
   }
@@ -59,11 +67,13 @@ void def_thrusters(py::module_& m, const char* name) {
   using T = Thrusters<double, N>;
   using VectorN = Eigen::Matrix<double, N, 1>;
   const std::string n = std::to_string(N);
-  py::class_<T>(m, name,
-                ("N = " + n + " thrusters (thrusters.hpp): u = B f, minimum-norm allocation f = B^+ u with\n"
-                 "B^+ = B^T (B B^T)^-1 computed once, per-thruster limits enforced by clipping or by one\n"
-                 "scale factor (which keeps the wrench direction), optional first-order lag T f' = f_s - f.")
-                    .c_str())
+  py::class_<T>(
+      m, name,
+      ("N = " + n +
+       " thrusters (thrusters.hpp): u = B f, minimum-norm allocation f = B^+ u with\n"
+       "B^+ = B^T (B B^T)^-1 computed once, per-thruster limits enforced by clipping or by one\n"
+       "scale factor (which keeps the wrench direction), optional first-order lag T f' = f_s - f.")
+          .c_str())
       .def(py::init([](const Array& allocation, const py::object& f_min, const py::object& f_max,
                        const std::string& saturation, double time_constant) {
              ThrusterParameters<double, N> p;
@@ -78,50 +88,67 @@ void def_thrusters(py::module_& m, const char* name) {
            "allocation"_a, "f_min"_a = -INFINITY, "f_max"_a = INFINITY, "saturation"_a = "scale",
            "time_constant"_a = 0.0,
            ("Parameters\n----------\nallocation : array_like (6, " + n +
-            ")\n    B: column i is (d_i, r_i x d_i), the wrench of a unit force of thruster i; rank 6.\n"
-            "f_min, f_max : float or (" + n + ",)\n    Thrust limits, N, f_min <= 0 <= f_max (+-inf: no limit).\n"
-            "saturation : {'scale', 'clip', 'none'}\ntime_constant : float\n    s, >= 0 (0: no thruster dynamics).\n\n"
-            "Raises\n------\nValueError\n    For a wrong shape, NaN, rank < 6, or inconsistent limits.")
+            ")\n    B: column i is (d_i, r_i x d_i), the wrench of a unit force of thruster i; "
+            "rank 6.\n"
+            "f_min, f_max : float or (" +
+            n +
+            ",)\n    Thrust limits, N, f_min <= 0 <= f_max (+-inf: no limit).\n"
+            "saturation : {'scale', 'clip', 'none'}\ntime_constant : float\n    s, >= 0 (0: no "
+            "thruster dynamics).\n\n"
+            "Raises\n------\nValueError\n    For a wrong shape, NaN, rank < 6, or inconsistent "
+            "limits.")
                .c_str())
-      .def_property_readonly("count", [](const T&) { return N; }, "Number of thrusters N.")
-      .def_property_readonly("allocation", [](const T& t) { return t.allocation(); }, "B (6, N).")
-      .def_property_readonly("pseudo_inverse", [](const T& t) { return t.pseudo_inverse(); }, "B^+ (N, 6).")
-      .def_property_readonly("f_min", [](const T& t) { return t.parameters().f_min; }, "Lower limits, N.")
-      .def_property_readonly("f_max", [](const T& t) { return t.parameters().f_max; }, "Upper limits, N.")
-      .def_property_readonly("saturation", [](const T& t) { return saturation_name(t.parameters().saturation); })
-      .def_property_readonly("time_constant", [](const T& t) { return t.parameters().time_constant; }, "s.")
-      .def("allocate", [](const T& t, const Array& u) { return t.allocate(vector_arg<6>(u, "u")); }, "u"_a,
-           "The minimum-norm forces f = B^+ u (N,) with B f = u.")
-      .def("wrench", [](const T& t, const Array& f) { return t.wrench(vector_arg<N>(f, "f")); }, "f"_a,
-           "The body-frame wrench B f (6,).")
-      .def("saturate",
-           [](const T& t, const Array& f) {
-             bool limited = false;
-             const VectorN out = t.saturate(vector_arg<N>(f, "f"), &limited);
-             return py::make_tuple(out, limited);
-           },
-           "f"_a, "(f_s, limited): the forces within the limits, and whether any limit acted.")
-      .def(py::pickle([](const T& t) {
-                        return py::make_tuple(t.allocation(), t.parameters().f_min, t.parameters().f_max,
-                                              saturation_name(t.parameters().saturation),
-                                              t.parameters().time_constant);
-                      },
-                      [](const py::tuple& s) {
-                        ThrusterParameters<double, N> p;
-                        p.B = s[0].cast<Eigen::Matrix<double, 6, N>>();
-                        p.f_min = s[1].cast<VectorN>();
-                        p.f_max = s[2].cast<VectorN>();
-                        p.saturation = saturation_arg(s[3].cast<std::string>());
-                        p.time_constant = s[4].cast<double>();
-                        check_or_raise(p.check());
-                        return T(p);
-                      }));
+      .def_property_readonly(
+          "count", [](const T&) { return N; }, "Number of thrusters N.")
+      .def_property_readonly(
+          "allocation", [](const T& t) { return t.allocation(); }, "B (6, N).")
+      .def_property_readonly(
+          "pseudo_inverse", [](const T& t) { return t.pseudo_inverse(); }, "B^+ (N, 6).")
+      .def_property_readonly(
+          "f_min", [](const T& t) { return t.parameters().f_min; }, "Lower limits, N.")
+      .def_property_readonly(
+          "f_max", [](const T& t) { return t.parameters().f_max; }, "Upper limits, N.")
+      .def_property_readonly("saturation",
+                             [](const T& t) { return saturation_name(t.parameters().saturation); })
+      .def_property_readonly(
+          "time_constant", [](const T& t) { return t.parameters().time_constant; }, "s.")
+      .def(
+          "allocate", [](const T& t, const Array& u) { return t.allocate(vector_arg<6>(u, "u")); },
+          "u"_a, "The minimum-norm forces f = B^+ u (N,) with B f = u.")
+      .def(
+          "wrench", [](const T& t, const Array& f) { return t.wrench(vector_arg<N>(f, "f")); },
+          "f"_a, "The body-frame wrench B f (6,).")
+      .def(
+          "saturate",
+          [](const T& t, const Array& f) {
+            bool limited = false;
+            const VectorN out = t.saturate(vector_arg<N>(f, "f"), &limited);
+            return py::make_tuple(out, limited);
+          },
+          "f"_a, "(f_s, limited): the forces within the limits, and whether any limit acted.")
+      .def(py::pickle(
+          [](const T& t) {
+            return py::make_tuple(t.allocation(), t.parameters().f_min, t.parameters().f_max,
+                                  saturation_name(t.parameters().saturation),
+                                  t.parameters().time_constant);
+          },
+          [](const py::tuple& s) {
+            ThrusterParameters<double, N> p;
+            p.B = s[0].cast<Eigen::Matrix<double, 6, N>>();
+            p.f_min = s[1].cast<VectorN>();
+            p.f_max = s[2].cast<VectorN>();
+            p.saturation = saturation_arg(s[3].cast<std::string>());
+            p.time_constant = s[4].cast<double>();
+            check_or_raise(p.check());
+            return T(p);
+          }));
 }
 
 }  // namespace
 
 void bind_thrusters(py::module_& m) {
-  py::module_ tm = m.def_submodule("thrusters", "Thruster allocation, saturation and dynamics (thrusters.hpp).");
+  py::module_ tm =
+      m.def_submodule("thrusters", "Thruster allocation, saturation and dynamics (thrusters.hpp).");
   def_thrusters<6>(tm, "Thrusters6");
   def_thrusters<8>(tm, "Thrusters8");
 }

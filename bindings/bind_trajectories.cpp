@@ -21,7 +21,8 @@ Reference<double> checked_at(const Traj& trajectory, const Real& t_arg) {
   const double t = real_arg(t_arg, "t");
   const Reference<double> ref = trajectory.at(t);
   if (!ref.finite())
-    fail("t = " + number_string(t) + " gives a non-finite reference (rate * t or climb * t overflows); "
+    fail("t = " + number_string(t) +
+         " gives a non-finite reference (rate * t or climb * t overflows); "
          "t must be small enough for the trajectory's values to stay finite");
   return ref;
 }
@@ -29,14 +30,17 @@ Reference<double> checked_at(const Traj& trajectory, const Real& t_arg) {
 }  // namespace
 
 void bind_trajectories(py::module_& m) {
-  py::module_ tm = m.def_submodule("trajectories", "Desired trajectories g_d(t) (paper eqs. 48, 49).");
+  py::module_ tm =
+      m.def_submodule("trajectories", "Desired trajectories g_d(t) (paper eqs. 48, 49).");
 
-  py::class_<Reference<double>>(tm, "Reference",
-                                "The desired pose and body-frame velocities at one instant.\n\n"
-                                "R, p: desired pose; v = R^T p', w with R' = R hat(w) (desired body frame);\n"
-                                "v_dot, w_dot: their time derivatives.")
-      .def(py::init([](const ArrayLike& R, const ArrayLike& p, const OptionalArrayLike& v, const OptionalArrayLike& w,
-                       const OptionalArrayLike& v_dot, const OptionalArrayLike& w_dot) {
+  py::class_<Reference<double>>(
+      tm, "Reference",
+      "The desired pose and body-frame velocities at one instant.\n\n"
+      "R, p: desired pose; v = R^T p', w with R' = R hat(w) (desired body frame);\n"
+      "v_dot, w_dot: their time derivatives.")
+      .def(py::init([](const ArrayLike& R, const ArrayLike& p, const OptionalArrayLike& v,
+                       const OptionalArrayLike& w, const OptionalArrayLike& v_dot,
+                       const OptionalArrayLike& w_dot) {
              Reference<double> r;
              r.R = rotation_arg(R, "R");
              r.p = vector_arg<3>(p, "p");
@@ -46,11 +50,14 @@ void bind_trajectories(py::module_& m) {
              r.w_dot = optional_vector_arg<3>(w_dot, "w_dot");
              return r;
            }),
-           "R"_a, "p"_a, "v"_a = py::none(), "w"_a = py::none(), "v_dot"_a = py::none(), "w_dot"_a = py::none(),
+           "R"_a, "p"_a, "v"_a = py::none(), "w"_a = py::none(), "v_dot"_a = py::none(),
+           "w_dot"_a = py::none(),
            "Parameters\n----------\nR : (3, 3) desired rotation\np : (3,) desired position, m\n"
-           "v, w : (3,), optional\n    Desired body-frame linear (m/s) and angular (rad/s) velocity (zero if omitted).\n"
+           "v, w : (3,), optional\n    Desired body-frame linear (m/s) and angular (rad/s) "
+           "velocity (zero if omitted).\n"
            "v_dot, w_dot : (3,), optional\n    Their time derivatives (zero if omitted).\n\n"
-           "Raises\n------\nValueError\n    When a value is not finite, has the wrong shape or dtype, or R is not a rotation\n"
+           "Raises\n------\nValueError\n    When a value is not finite, has the wrong shape or "
+           "dtype, or R is not a rotation\n"
            "    (within auvtrack.so3.ROTATION_TOLERANCE, R is projected onto SO(3)).")
       .def_readonly("R", &Reference<double>::R, "Desired rotation R_d (3, 3).")
       .def_readonly("p", &Reference<double>::p, "Desired position p_d, m (3,).")
@@ -66,20 +73,23 @@ void bind_trajectories(py::module_& m) {
       "into Python at every step (slower than the built-in C++ trajectories).")
       .def(py::init<>())
       .def("at", &checked_at<Trajectory<double>>, "t"_a,
-           "The reference at time t (s), finite. Raises ValueError for a non-finite t or reference.");
+           "The reference at time t (s), finite. Raises ValueError for a non-finite t or "
+           "reference.");
 
   py::class_<Helix<double>, Trajectory<double>>(
       tm, "Helix",
       "The paper's first trajectory (eq. 48): R_d = R_z(-rate t),\n"
       "p_d = (radius sin(rate t), radius cos(rate t), climb t).")
       .def(py::init([](const Real& radius, const Real& rate, const Real& climb) {
-             return Helix<double>(positive_arg(radius, "radius"), real_arg(rate, "rate"), real_arg(climb, "climb"));
+             return Helix<double>(positive_arg(radius, "radius"), real_arg(rate, "rate"),
+                                  real_arg(climb, "climb"));
            }),
            "radius"_a = 2.0, "rate"_a = 0.1, "climb"_a = 0.05,
            "Parameters\n----------\nradius : float\n    m, > 0.\nrate : float\n    rad/s.\n"
            "climb : float\n    m/s (positive is down, NED).")
       .def("at", &checked_at<Helix<double>>, "t"_a,
-           "The reference at time t (s). Raises ValueError for a non-finite t, or a t so large that\n"
+           "The reference at time t (s). Raises ValueError for a non-finite t, or a t so large "
+           "that\n"
            "the reference overflows.")
       .def_property_readonly("radius", &Helix<double>::radius)
       .def_property_readonly("rate", &Helix<double>::rate)
@@ -93,9 +103,11 @@ void bind_trajectories(py::module_& m) {
              return PitchLoop<double>(real_arg(rate, "rate"), real_arg(climb, "climb"));
            }),
            "rate"_a = 0.1, "climb"_a = 0.05,
-           "Parameters\n----------\nrate : float\n    rad/s.\nclimb : float\n    m/s (positive is down, NED).")
+           "Parameters\n----------\nrate : float\n    rad/s.\nclimb : float\n    m/s (positive is "
+           "down, NED).")
       .def("at", &checked_at<PitchLoop<double>>, "t"_a,
-           "The reference at time t (s). Raises ValueError for a non-finite t, or a t so large that\n"
+           "The reference at time t (s). Raises ValueError for a non-finite t, or a t so large "
+           "that\n"
            "the reference overflows.")
       .def_property_readonly("rate", &PitchLoop<double>::rate)
       .def_property_readonly("climb", &PitchLoop<double>::climb);

@@ -62,8 +62,9 @@ struct type_caster<auvtrack::bindings::ArrayLike> {
 
 template <>
 struct type_caster<auvtrack::bindings::OptionalArrayLike> {
-  PYBIND11_TYPE_CASTER(auvtrack::bindings::OptionalArrayLike,
-                       const_name("typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None"));
+  PYBIND11_TYPE_CASTER(
+      auvtrack::bindings::OptionalArrayLike,
+      const_name("typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None"));
   bool load(handle src, bool) {
     value.obj = reinterpret_borrow<object>(src);
     return true;
@@ -75,7 +76,8 @@ struct type_caster<auvtrack::bindings::OptionalArrayLike> {
 
 template <>
 struct type_caster<auvtrack::bindings::Real> {
-  PYBIND11_TYPE_CASTER(auvtrack::bindings::Real, const_name("typing.SupportsFloat | typing.SupportsIndex"));
+  PYBIND11_TYPE_CASTER(auvtrack::bindings::Real,
+                       const_name("typing.SupportsFloat | typing.SupportsIndex"));
   bool load(handle src, bool) {
     value.obj = reinterpret_borrow<object>(src);
     return true;
@@ -96,8 +98,10 @@ inline std::string shape_string(const py::array& a) {
   std::string out = "(";
   for (py::ssize_t i = 0; i < a.ndim(); ++i) {
     out += std::to_string(a.shape(i));
-    if (a.ndim() == 1) out += ",";
-    else if (i + 1 < a.ndim()) out += ", ";
+    if (a.ndim() == 1)
+      out += ",";
+    else if (i + 1 < a.ndim())
+      out += ", ";
   }
   return out + ")";
 }
@@ -113,23 +117,30 @@ inline std::string number_string(double x) {
   return s.str();
 }
 
-[[noreturn]] inline void fail(const std::string& message) { throw py::value_error(message); }
+[[noreturn]] inline void fail(const std::string& message) {
+  throw py::value_error(message);
+}
 
 /// Converts an argument to a float64, C-contiguous array, accepting only real numeric input
 /// (Python numbers, sequences of them, or numpy arrays of integer or floating dtype): booleans,
 /// complex numbers, strings, None and other objects raise ValueError. Shape and finiteness are
 /// checked by the callers. `expected` describes the allowed shape(s) for the messages.
 inline Array numeric_array(const py::object& obj, const char* name, const std::string& expected) {
-  if (obj.is_none()) fail(std::string(name) + " must be an array of shape " + expected + ", got None");
+  if (obj.is_none())
+    fail(std::string(name) + " must be an array of shape " + expected + ", got None");
   const py::array raw = py::array::ensure(obj);
-  if (!raw) fail(std::string(name) + " must be an array of real numbers with shape " + expected +
-                 ", got a " + type_name(obj) + " that numpy cannot convert to one");
+  if (!raw)
+    fail(std::string(name) + " must be an array of real numbers with shape " + expected +
+         ", got a " + type_name(obj) + " that numpy cannot convert to one");
   const char kind = raw.dtype().kind();
   if (kind != 'f' && kind != 'i' && kind != 'u') {
     std::string what = py::str(raw.dtype());
-    if (kind == 'b') what = "bool";
-    else if (kind == 'c') what += " (complex)";
-    fail(std::string(name) + " must hold real numbers (an integer or floating dtype), got dtype " + what);
+    if (kind == 'b')
+      what = "bool";
+    else if (kind == 'c')
+      what += " (complex)";
+    fail(std::string(name) + " must hold real numbers (an integer or floating dtype), got dtype " +
+         what);
   }
   return Array::ensure(raw);
 }
@@ -139,7 +150,8 @@ inline void require_finite(const Array& a, const char* name) {
   for (py::ssize_t i = 0; i < a.size(); ++i) {
     if (!std::isfinite(d[i])) {
       std::ostringstream s;
-      s << name << " must be finite (no NaN or Inf), but entry " << i << " (flat index) is " << d[i];
+      s << name << " must be finite (no NaN or Inf), but entry " << i << " (flat index) is "
+        << d[i];
       fail(s.str());
     }
   }
@@ -176,13 +188,15 @@ inline double real(const Real& r, const char* name) {
 /// A finite real scalar.
 inline double real_arg(const Real& r, const char* name) {
   const double x = real(r, name);
-  if (!std::isfinite(x)) fail(std::string(name) + " must be a finite number, got " + number_string(x));
+  if (!std::isfinite(x))
+    fail(std::string(name) + " must be a finite number, got " + number_string(x));
   return x;
 }
 
 /// A finite real scalar.
 inline double scalar_arg(double x, const char* name) {
-  if (!std::isfinite(x)) fail(std::string(name) + " must be a finite number, got " + number_string(x));
+  if (!std::isfinite(x))
+    fail(std::string(name) + " must be a finite number, got " + number_string(x));
   return x;
 }
 
@@ -233,10 +247,14 @@ inline Matrix3<double> rotation_arg(const ArrayLike& x, const char* name) {
   const double err = (m.transpose() * m - Matrix3<double>::Identity()).norm();
   if (!(det > 0.0) || !(err <= kRotationTolerance)) {
     std::ostringstream s;
-    s << name << " must be a rotation matrix (det > 0 and |R^T R - I|_F <= auvtrack.so3.ROTATION_TOLERANCE = "
+    s << name
+      << " must be a rotation matrix (det > 0 and |R^T R - I|_F <= auvtrack.so3.ROTATION_TOLERANCE "
+         "= "
       << kRotationTolerance << "; closer matrices are projected onto SO(3)), but ";
-    if (!(det > 0.0)) s << "det(" << name << ") = " << det << " (a reflection or a singular matrix)";
-    else s << "|R^T R - I|_F = " << err;
+    if (!(det > 0.0))
+      s << "det(" << name << ") = " << det << " (a reflection or a singular matrix)";
+    else
+      s << "|R^T R - I|_F = " << err;
     fail(s.str());
   }
   return so3::project<double>(m);
@@ -250,26 +268,32 @@ inline Matrix3<double> optional_rotation_arg(const OptionalArrayLike& x, const c
 /// A finite vector of shape (N,), or zero for None.
 template <int N>
 Eigen::Matrix<double, N, 1> optional_vector_arg(const OptionalArrayLike& x, const char* name) {
-  return x.obj.is_none() ? Eigen::Matrix<double, N, 1>::Zero() : vector_arg<N>(ArrayLike{x.obj}, name);
+  return x.obj.is_none() ? Eigen::Matrix<double, N, 1>::Zero()
+                         : vector_arg<N>(ArrayLike{x.obj}, name);
 }
 
 /// A length-N gain vector given as a real number (broadcast) or an array of shape (N,). Entries
 /// must be finite, or finite or +inf when allow_inf (NaN and -inf are always rejected).
 template <int N>
-Eigen::Matrix<double, N, 1> broadcast_arg(const ArrayLike& x, const char* name, bool allow_inf = false) {
+Eigen::Matrix<double, N, 1> broadcast_arg(const ArrayLike& x, const char* name,
+                                          bool allow_inf = false) {
   const std::string expected = "(" + std::to_string(N) + ",)";
-  const Array a = numeric_array(x.obj, name, "() or " + expected + " (a number or one value per term)");
+  const Array a =
+      numeric_array(x.obj, name, "() or " + expected + " (a number or one value per term)");
   if (!(a.ndim() == 0 || (a.ndim() == 1 && a.shape(0) == N)))
-    fail(std::string(name) + " must have shape " + expected + " (or be a single number, used for every term), got " +
-         shape_string(a));
+    fail(std::string(name) + " must have shape " + expected +
+         " (or be a single number, used for every term), got " + shape_string(a));
   Eigen::Matrix<double, N, 1> v;
-  if (a.ndim() == 0) v.setConstant(*a.data());
-  else v = Eigen::Map<const Eigen::Matrix<double, N, 1>>(a.data());
+  if (a.ndim() == 0)
+    v.setConstant(*a.data());
+  else
+    v = Eigen::Map<const Eigen::Matrix<double, N, 1>>(a.data());
   for (int i = 0; i < N; ++i) {
-    const bool ok = std::isfinite(v[i]) || (allow_inf && v[i] == std::numeric_limits<double>::infinity());
+    const bool ok =
+        std::isfinite(v[i]) || (allow_inf && v[i] == std::numeric_limits<double>::infinity());
     if (!ok)
-      fail(std::string(name) + " must be " + (allow_inf ? "finite or +inf" : "finite") + ", but entry " +
-           std::to_string(i) + " is " + number_string(v[i]));
+      fail(std::string(name) + " must be " + (allow_inf ? "finite or +inf" : "finite") +
+           ", but entry " + std::to_string(i) + " is " + number_string(v[i]));
   }
   return v;
 }
@@ -287,10 +311,13 @@ Eigen::Matrix<double, R, C> matrix_arg(const Array& a, const char* name) {
   return matrix_arg<R, C>(ArrayLike{a}, name);
 }
 
-inline Matrix3<double> rotation_arg(const Array& a, const char* name) { return rotation_arg(ArrayLike{a}, name); }
+inline Matrix3<double> rotation_arg(const Array& a, const char* name) {
+  return rotation_arg(ArrayLike{a}, name);
+}
 
 template <int N>
-Eigen::Matrix<double, N, 1> broadcast_arg(const py::object& obj, const char* name, bool allow_inf = false) {
+Eigen::Matrix<double, N, 1> broadcast_arg(const py::object& obj, const char* name,
+                                          bool allow_inf = false) {
   return broadcast_arg<N>(ArrayLike{obj}, name, allow_inf);
 }
 
@@ -302,7 +329,8 @@ inline void check_or_raise(const char* error) {
 /// Raises ValueError when a computed result is not finite although every input was: the inputs
 /// were too large for the computation (overflow). `what` names the result, `inputs` the inputs.
 template <typename Derived>
-void require_finite_result(const Eigen::MatrixBase<Derived>& x, const char* what, const char* inputs) {
+void require_finite_result(const Eigen::MatrixBase<Derived>& x, const char* what,
+                           const char* inputs) {
   if (!x.allFinite())
     fail(std::string(what) + " is not finite: " + inputs +
          " are finite but too large for it (floating-point overflow); scale them down");

@@ -66,7 +66,9 @@ struct SampleWriter {
 class Recording {
  public:
   Recording(std::int64_t runs, std::int64_t samples)
-      : samples_(samples), rows_((runs > 0 ? runs : 1) * samples), block_(static_cast<py::ssize_t>(39 * rows_)) {
+      : samples_(samples),
+        rows_((runs > 0 ? runs : 1) * samples),
+        block_(static_cast<py::ssize_t>(39 * rows_)) {
     double* next = block_.mutable_data();
     const auto take = [&](std::vector<py::ssize_t> tail, std::int64_t width) {
       py::array_t<double> a(shape(runs, samples, std::move(tail)), next, block_);
@@ -87,21 +89,28 @@ class Recording {
   /// The writer of run `run` (0 for a single run); safe to use without the GIL.
   [[nodiscard]] SampleWriter writer(std::int64_t run = 0) {
     const std::int64_t row = run * samples_;
-    return SampleWriter{t.mutable_data() + row,     p.mutable_data() + 3 * row,   R.mutable_data() + 9 * row,
-                        V.mutable_data() + 6 * row, u.mutable_data() + 6 * row,   p_d.mutable_data() + 3 * row,
-                        R_d.mutable_data() + 9 * row, position_error.mutable_data() + row,
+    return SampleWriter{t.mutable_data() + row,
+                        p.mutable_data() + 3 * row,
+                        R.mutable_data() + 9 * row,
+                        V.mutable_data() + 6 * row,
+                        u.mutable_data() + 6 * row,
+                        p_d.mutable_data() + 3 * row,
+                        R_d.mutable_data() + 9 * row,
+                        position_error.mutable_data() + row,
                         rotation_error.mutable_data() + row};
   }
 
   /// The arrays as a dict with the names of SimulationResult's fields.
   [[nodiscard]] py::dict arrays() const {
     using namespace pybind11::literals;
-    return py::dict("t"_a = t, "p"_a = p, "R"_a = R, "V"_a = V, "u"_a = u, "p_d"_a = p_d, "R_d"_a = R_d,
-                    "position_error"_a = position_error, "rotation_error"_a = rotation_error);
+    return py::dict("t"_a = t, "p"_a = p, "R"_a = R, "V"_a = V, "u"_a = u, "p_d"_a = p_d,
+                    "R_d"_a = R_d, "position_error"_a = position_error,
+                    "rotation_error"_a = rotation_error);
   }
 
  private:
-  static std::vector<py::ssize_t> shape(std::int64_t runs, std::int64_t samples, std::vector<py::ssize_t> tail) {
+  static std::vector<py::ssize_t> shape(std::int64_t runs, std::int64_t samples,
+                                        std::vector<py::ssize_t> tail) {
     std::vector<py::ssize_t> s;
     if (runs > 0) s.push_back(static_cast<py::ssize_t>(runs));
     s.push_back(static_cast<py::ssize_t>(samples));

@@ -43,7 +43,10 @@ def count_regs(text: str, size: int) -> int:
 
 def parse(elf: str):
     out = subprocess.run(
-        ["arm-none-eabi-objdump", "-d", "--no-show-raw-insn", elf], check=True, capture_output=True, text=True
+        ["arm-none-eabi-objdump", "-d", "--no-show-raw-insn", elf],
+        check=True,
+        capture_output=True,
+        text=True,
     ).stdout
     frames: dict[str, int] = {}
     calls: dict[str, set[str]] = {}
@@ -59,15 +62,13 @@ def parse(elf: str):
         if current is None or ":\t" not in line:
             continue
         insn = line.split(":\t", 1)[1]
-        if (m := PUSH.search(insn)):
+        if m := PUSH.search(insn):
             frames[current] += count_regs(m.group(1), 4)
-        elif (m := VPUSH.search(insn)):
+        elif m := VPUSH.search(insn):
             frames[current] += count_regs(m.group(1), 8)
-        elif (m := SUBSP.search(insn)):
+        elif m := SUBSP.search(insn):
             frames[current] += int(m.group(1))
-        if (m := CALL.search(insn)):
-            calls[current].add(m.group(1))
-        elif (m := TAIL.search(insn)) and m.group(1) != current:
+        if (m := CALL.search(insn)) or (m := TAIL.search(insn)) and m.group(1) != current:
             calls[current].add(m.group(1))
         if INDIRECT.search(insn):
             indirect.add(current)
@@ -104,7 +105,11 @@ def main() -> int:
         zip(
             names,
             subprocess.run(
-                ["arm-none-eabi-c++filt"], input="\n".join(names), check=True, capture_output=True, text=True
+                ["arm-none-eabi-c++filt"],
+                input="\n".join(names),
+                check=True,
+                capture_output=True,
+                text=True,
             ).stdout.splitlines(),
         )
     )

@@ -22,18 +22,34 @@ TARGET = ROOT / "python" / "auvtrack" / "_core"
 def generate(out_dir: Path) -> Path:
     """Runs pybind11-stubgen on auvtrack._core into out_dir; returns the generated package dir."""
     subprocess.run(
-        [sys.executable, "-m", "pybind11_stubgen", "auvtrack._core", "--output-dir", str(out_dir),
-         "--numpy-array-wrap-with-annotated"],
-        check=True, capture_output=True, text=True,
+        [
+            sys.executable,
+            "-m",
+            "pybind11_stubgen",
+            "auvtrack._core",
+            "--output-dir",
+            str(out_dir),
+            "--numpy-array-wrap-with-annotated",
+        ],
+        check=True,
+        capture_output=True,
+        text=True,
     )
     return out_dir / "auvtrack" / "_core"
 
 
 def differences(a: Path, b: Path) -> list[str]:
     """Relative paths of .pyi files that differ between directories a and b."""
-    names = {p.relative_to(a) for p in a.rglob("*.pyi")} | {p.relative_to(b) for p in b.rglob("*.pyi")}
-    return sorted(str(n) for n in names
-                  if not (a / n).exists() or not (b / n).exists() or not filecmp.cmp(a / n, b / n, shallow=False))
+    names = {p.relative_to(a) for p in a.rglob("*.pyi")} | {
+        p.relative_to(b) for p in b.rglob("*.pyi")
+    }
+    return sorted(
+        str(n)
+        for n in names
+        if not (a / n).exists()
+        or not (b / n).exists()
+        or not filecmp.cmp(a / n, b / n, shallow=False)
+    )
 
 
 def main() -> int:

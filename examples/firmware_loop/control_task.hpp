@@ -19,18 +19,18 @@ namespace firmware_loop {
 /// can live in a DMA buffer, a mailbox or a shared-memory block.
 template <typename S>
 struct NavigationSample {
-  S t;      ///< time of the sample, s (the caller's clock: tick * period)
-  S R[9];   ///< attitude, body -> world (NED), row-major
-  S p[3];   ///< position in the world frame, m
-  S V[6];   ///< body velocity (v, w), m/s and rad/s (Fossen's nu)
+  S t;     ///< time of the sample, s (the caller's clock: tick * period)
+  S R[9];  ///< attitude, body -> world (NED), row-major
+  S p[3];  ///< position in the world frame, m
+  S V[6];  ///< body velocity (v, w), m/s and rad/s (Fossen's nu)
 };
 
 /// What the task hands to the thrust allocator, plus the status word for telemetry.
 template <typename S>
 struct WrenchCommand {
-  S u[6];                     ///< body-frame force (N) and torque (N m), Fossen's tau
-  std::uint8_t fault;         ///< auvtrack::Fault of this period (0: none; then u = 0)
-  std::uint8_t saturated;     ///< bit i: u[i] was clipped to its limit
+  S u[6];                  ///< body-frame force (N) and torque (N m), Fossen's tau
+  std::uint8_t fault;      ///< auvtrack::Fault of this period (0: none; then u = 0)
+  std::uint8_t saturated;  ///< bit i: u[i] was clipped to its limit
 };
 
 /// The control task's type: Controller 1+ or 2+ tracking a trajectory at a fixed rate.

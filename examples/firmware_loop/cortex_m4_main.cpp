@@ -28,18 +28,24 @@ using Controller = auvtrack::HierarchicalRise<S>;
 using Trajectory = auvtrack::PitchLoop<S>;
 using Task = firmware_loop::Task<S, Controller, Trajectory>;
 
-constexpr S kPeriod = S(1e-3);                  // s: 1 kHz control rate
+constexpr S kPeriod = S(1e-3);                      // s: 1 kHz control rate
 constexpr std::uint32_t kCoreClockHz = 168000000u;  // e.g. an STM32F4 at full speed
 
 // SysTick (ARMv7-M Architecture Reference Manual, B3.3): control/status, reload, current value.
-volatile std::uint32_t& syst_csr() { return *reinterpret_cast<volatile std::uint32_t*>(0xE000E010u); }
-volatile std::uint32_t& syst_rvr() { return *reinterpret_cast<volatile std::uint32_t*>(0xE000E014u); }
-volatile std::uint32_t& syst_cvr() { return *reinterpret_cast<volatile std::uint32_t*>(0xE000E018u); }
+volatile std::uint32_t& syst_csr() {
+  return *reinterpret_cast<volatile std::uint32_t*>(0xE000E010u);
+}
+volatile std::uint32_t& syst_rvr() {
+  return *reinterpret_cast<volatile std::uint32_t*>(0xE000E014u);
+}
+volatile std::uint32_t& syst_cvr() {
+  return *reinterpret_cast<volatile std::uint32_t*>(0xE000E018u);
+}
 
 volatile bool g_tick_pending = false;
 
-// The task lives in static storage and is never destroyed (firmware_main never returns), so it is built
-// with placement new: no atexit registration, no destructor call, no heap.
+// The task lives in static storage and is never destroyed (firmware_main never returns), so it is
+// built with placement new: no atexit registration, no destructor call, no heap.
 alignas(Task) unsigned char g_task_storage[sizeof(Task)];
 
 }  // namespace
@@ -50,7 +56,9 @@ volatile firmware_loop::NavigationSample<S> auvtrack_navigation;
 /// Read by the thrust allocator after each tick.
 volatile firmware_loop::WrenchCommand<S> auvtrack_command;
 
-void SysTick_Handler() { g_tick_pending = true; }
+void SysTick_Handler() {
+  g_tick_pending = true;
+}
 }
 
 /// One control period. Kept out of line so that -fstack-usage reports its frame.

@@ -40,10 +40,11 @@ struct Options {
 };
 
 [[noreturn]] void usage(const char* message) {
-  std::fprintf(stderr,
-               "error: %s\nusage: firmware_loop [--controller 1+|2+] [--trajectory helix|pitch_loop] "
-               "[--scalar double|float] [--duration s] [--period s] [--dt s] [--every n] [--limit N]\n",
-               message);
+  std::fprintf(
+      stderr,
+      "error: %s\nusage: firmware_loop [--controller 1+|2+] [--trajectory helix|pitch_loop] "
+      "[--scalar double|float] [--duration s] [--period s] [--dt s] [--every n] [--limit N]\n",
+      message);
   std::exit(2);
 }
 
@@ -110,16 +111,17 @@ int run(const Options& o) {
   firmware_loop::Task<S, Controller, Trajectory> task{Trajectory(), Controller(), config};
   if (const char* error = config.check()) usage(error);
 
-  const std::int64_t steps = std::llround(o.duration / o.dt);            // plant steps
-  const std::int64_t substeps = std::llround(o.period / o.dt);           // per control period
-  const std::int64_t periods = steps / substeps;                         // last control period
+  const std::int64_t steps = std::llround(o.duration / o.dt);   // plant steps
+  const std::int64_t substeps = std::llround(o.period / o.dt);  // per control period
+  const std::int64_t periods = steps / substeps;                // last control period
   State<S> x;
   x.p << S(5), S(0), S(0);  // eq. (47)
 
-  std::printf("# auvtrack firmware_loop %s: controller=%s trajectory=%s scalar=%s vehicle=odin_surrogate "
-              "duration=%.17g period=%.17g dt=%.17g every=%ld limit=%.17g\n",
-              AUVTRACK_VERSION_STRING, o.controller, o.trajectory, o.scalar, o.duration, o.period,
-              o.dt, o.every, o.limit);
+  std::printf(
+      "# auvtrack firmware_loop %s: controller=%s trajectory=%s scalar=%s vehicle=odin_surrogate "
+      "duration=%.17g period=%.17g dt=%.17g every=%ld limit=%.17g\n",
+      AUVTRACK_VERSION_STRING, o.controller, o.trajectory, o.scalar, o.duration, o.period, o.dt,
+      o.every, o.limit);
   std::printf("t,p_x,p_y,p_z,u_1,u_2,u_3,u_4,u_5,u_6,fault,saturated\n");
   firmware_loop::NavigationSample<S> nav{};
   firmware_loop::WrenchCommand<S> cmd{};
@@ -152,8 +154,8 @@ int run(const Options& o) {
   const int digits = sizeof(S) == sizeof(double) ? 17 : 9;
   std::printf("# summary: updates=%" PRIu32 " faults=%" PRIu32 " saturated_updates=%" PRIu32
               " final_position_error=%.*g final_rotation_error=%.*g max_abs_u=%.*g\n",
-              status.updates, status.faults, saturated_periods, digits, double(position_error), digits,
-              double(rotation_error), digits, double(max_abs_u));
+              status.updates, status.faults, saturated_periods, digits, double(position_error),
+              digits, double(rotation_error), digits, double(max_abs_u));
   return status.faults == 0 ? 0 : 1;
 }
 
@@ -161,12 +163,15 @@ template <typename S>
 int dispatch(const Options& o) {
   using namespace auvtrack;
   const bool helix = !std::strcmp(o.trajectory, "helix");
-  if (!helix && std::strcmp(o.trajectory, "pitch_loop")) usage("--trajectory must be helix or pitch_loop");
+  if (!helix && std::strcmp(o.trajectory, "pitch_loop"))
+    usage("--trajectory must be helix or pitch_loop");
   if (!std::strcmp(o.controller, "1+")) {
-    return helix ? run<S, HierarchicalAdaptive<S>, Helix<S>>(o) : run<S, HierarchicalAdaptive<S>, PitchLoop<S>>(o);
+    return helix ? run<S, HierarchicalAdaptive<S>, Helix<S>>(o)
+                 : run<S, HierarchicalAdaptive<S>, PitchLoop<S>>(o);
   }
   if (!std::strcmp(o.controller, "2+")) {
-    return helix ? run<S, HierarchicalRise<S>, Helix<S>>(o) : run<S, HierarchicalRise<S>, PitchLoop<S>>(o);
+    return helix ? run<S, HierarchicalRise<S>, Helix<S>>(o)
+                 : run<S, HierarchicalRise<S>, PitchLoop<S>>(o);
   }
   usage("--controller must be 1+ or 2+");
 }

@@ -28,13 +28,19 @@ void SysTick_Handler();
 }
 
 // A pure virtual call would be a bug; the library's version pulls in std::terminate.
-[[noreturn]] void __cxa_pure_virtual() { Default_Handler(); }
+[[noreturn]] void __cxa_pure_virtual() {
+  Default_Handler();
+}
 }
 
 // The vtables of the trajectories (their base has a virtual destructor) reference the sized
 // operator delete; nothing is ever deleted here, so it traps instead of pulling in free().
-void operator delete(void*) noexcept { Default_Handler(); }
-void operator delete(void*, std::size_t) noexcept { Default_Handler(); }
+void operator delete(void*) noexcept {
+  Default_Handler();
+}
+void operator delete(void*, std::size_t) noexcept {
+  Default_Handler();
+}
 
 using Handler = void (*)();
 
@@ -47,7 +53,10 @@ extern "C" [[gnu::section(".isr_vector"), gnu::used]] const Handler g_vector_tab
     Default_Handler,  // MemManage
     Default_Handler,  // BusFault
     Default_Handler,  // UsageFault
-    nullptr, nullptr, nullptr, nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
     Default_Handler,  // SVCall
     Default_Handler,  // DebugMonitor
     nullptr,

@@ -99,12 +99,16 @@ def _is_many(x: Any) -> bool:
 
 def _check_trajectory(traj: Any, name: str) -> None:
     if not isinstance(traj, Trajectory):
-        raise ValueError(f"{name} must be an auvtrack.trajectories.Trajectory, got {type(traj).__name__}")
+        raise ValueError(
+            f"{name} must be an auvtrack.trajectories.Trajectory, got {type(traj).__name__}"
+        )
     builtin = isinstance(traj, (Helix, PitchLoop))
     if not builtin or type(traj).at not in (Helix.at, PitchLoop.at):
         raise ValueError(
-            f"{name} is a trajectory defined in Python ({type(traj).__name__}); simulate_batch runs "
-            "without the GIL and accepts only the built-in Helix and PitchLoop: use auvtrack.simulate "
+            f"{name} is a trajectory defined in Python ({type(traj).__name__}); "
+            "simulate_batch runs "
+            "without the GIL and accepts only the built-in Helix and PitchLoop: use "
+            "auvtrack.simulate "
             "for Python-defined trajectories"
         )
 
@@ -177,9 +181,14 @@ def simulate_batch(
         control_every = int(round(ratio))
         if control_every < 1 or abs(ratio - control_every) > 1e-9 * max(1.0, ratio):
             raise ValueError(
-                f"control_period must be a positive integer multiple of dt={dt}, got {control_period}"
+                f"control_period must be a positive integer multiple of dt={dt}, got "
+                f"{control_period}"
             )
-    if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)) or record_every < 1:
+    if (
+        isinstance(record_every, bool)
+        or not isinstance(record_every, (int, np.integer))
+        or record_every < 1
+    ):
         raise ValueError(f"record_every must be an integer >= 1, got {record_every!r}")
     if threads is not None and (
         isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1
@@ -204,12 +213,22 @@ def simulate_batch(
 
     if initial is None:
         initial = paper_initial_state()
-    args = {"vehicle": vehicle, "controller": controller, "trajectory": trajectory, "initial": initial}
+    args = {
+        "vehicle": vehicle,
+        "controller": controller,
+        "trajectory": trajectory,
+        "initial": initial,
+    }
     lengths = {name: len(x) for name, x in args.items() if _is_many(x)}
     if any(n == 0 for n in lengths.values()):
-        raise ValueError(f"empty list for {', '.join(k for k, n in lengths.items() if n == 0)}: a batch needs runs")
+        raise ValueError(
+            f"empty list for {', '.join(k for k, n in lengths.items() if n == 0)}: a batch "
+            "needs runs"
+        )
     if len(set(lengths.values())) > 1:
-        raise ValueError(f"the lists must have the same length (one entry per run), got lengths {lengths}")
+        raise ValueError(
+            f"the lists must have the same length (one entry per run), got lengths {lengths}"
+        )
     runs = next(iter(lengths.values()), 1)
     per_run = {name: (list(x) if _is_many(x) else [x] * runs) for name, x in args.items()}
 
@@ -220,19 +239,29 @@ def simulate_batch(
                 raise ValueError(f"{where} must be an auvtrack.Vehicle, got {type(x).__name__}")
             if name == "controller" and not isinstance(x, _CONTROLLERS):
                 raise ValueError(
-                    f"{where} must be one of auvtrack.controllers (HierarchicalAdaptive, HierarchicalRise, "
+                    f"{where} must be one of auvtrack.controllers (HierarchicalAdaptive, "
+                    "HierarchicalRise, "
                     f"EulerAdaptive, EulerRise), got {type(x).__name__}"
                 )
             if name == "trajectory":
                 _check_trajectory(x, where)
             if name == "initial" and not isinstance(x, _core.State):
-                raise ValueError(f"{where} must be an auvtrack.State or None, got {type(x).__name__}")
+                raise ValueError(
+                    f"{where} must be an auvtrack.State or None, got {type(x).__name__}"
+                )
 
     if threads is None:
         threads = min(runs, os.cpu_count() or 1)
     raw = _core._simulate_batch(
-        per_run["vehicle"], per_run["controller"], per_run["trajectory"], per_run["initial"],
-        duration, dt, control_every, int(record_every), int(threads),
+        per_run["vehicle"],
+        per_run["controller"],
+        per_run["trajectory"],
+        per_run["initial"],
+        duration,
+        dt,
+        control_every,
+        int(record_every),
+        int(threads),
     )
     return BatchResult(
         **{k: raw[k] for k in _ARRAYS},

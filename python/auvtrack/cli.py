@@ -17,7 +17,8 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from typing import Optional, Sequence
+from collections.abc import Sequence
+from typing import Optional
 
 __all__ = ["main", "build_parser"]
 
@@ -61,7 +62,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="auvtrack",
         description="Trajectory tracking of underwater vehicles: simulation and reproduction "
-                    "of the hierarchical-control paper's results.",
+        "of the hierarchical-control paper's results.",
     )
     parser.add_argument("--version", action="version", version=f"auvtrack {_version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
@@ -69,48 +70,88 @@ def build_parser() -> argparse.ArgumentParser:
         "reproduce",
         help="run the paper's eight simulations and write report.md, tables.csv and figures",
         description="Run Controllers 1, 1+, 2, 2+ on the helix and the pitch loop with the "
-                    "paper's gains, and write report.md, tables.csv and PNG figures.",
+        "paper's gains, and write report.md, tables.csv and PNG figures.",
     )
-    rep.add_argument("--out", default="results", metavar="DIR",
-                     help="output directory, created if needed (default: results)")
-    rep.add_argument("--dt", type=_step, default=1e-3, metavar="DT",
-                     help="integration step in seconds, 0 < DT <= 0.1 (default: 0.001)")
-    rep.add_argument("--control-period", type=_step, default=None, metavar="T",
-                     help="controller sampling period in seconds, >= DT (default: DT)")
+    rep.add_argument(
+        "--out",
+        default="results",
+        metavar="DIR",
+        help="output directory, created if needed (default: results)",
+    )
+    rep.add_argument(
+        "--dt",
+        type=_step,
+        default=1e-3,
+        metavar="DT",
+        help="integration step in seconds, 0 < DT <= 0.1 (default: 0.001)",
+    )
+    rep.add_argument(
+        "--control-period",
+        type=_step,
+        default=None,
+        metavar="T",
+        help="controller sampling period in seconds, >= DT (default: DT)",
+    )
     rep.add_argument("--quiet", action="store_true", help="do not print progress")
 
     sim = sub.add_parser(
         "simulate",
         help="run one scenario file and write its arrays (.npz), metrics and plots",
         description="Run the closed loop described by a scenario file (docs/scenarios.md) and "
-                    "write result.npz, metrics.json, metrics.csv and PNG plots into DIR.",
+        "write result.npz, metrics.json, metrics.csv and PNG plots into DIR.",
     )
     sim.add_argument("scenario", metavar="SCENARIO.toml", help="the scenario file")
     sim.add_argument("--out", default="out", metavar="DIR", help="output directory (default: out)")
-    sim.add_argument("--seed", type=_count(0), default=None, metavar="N",
-                     help="seed of the run's random generator (default: [simulation] seed)")
+    sim.add_argument(
+        "--seed",
+        type=_count(0),
+        default=None,
+        metavar="N",
+        help="seed of the run's random generator (default: [simulation] seed)",
+    )
     sim.add_argument("--no-plots", action="store_true", help="do not draw the figures")
     sim.add_argument("--quiet", action="store_true", help="print nothing on success")
 
     mc = sub.add_parser(
         "montecarlo",
-        help="run a Monte-Carlo study of a scenario file and write per-run metrics, a summary and plots",
+        help="run a Monte-Carlo study of a scenario file and write per-run metrics, a "
+        "summary and plots",
         description="Sample the [montecarlo] distributions of a scenario file, run the runs in "
-                    "parallel and write runs.csv, summary.json, summary.md, traces.npz and PNG plots.",
+        "parallel and write runs.csv, summary.json, summary.md, traces.npz and PNG plots.",
     )
     mc.add_argument("scenario", metavar="SCENARIO.toml", help="the scenario file")
-    mc.add_argument("--runs", type=_count(1), default=None, metavar="N",
-                    help="number of runs (default: [montecarlo] runs)")
-    mc.add_argument("--seed", type=_count(0), default=None, metavar="N",
-                    help="seed of the study (default: [montecarlo] seed)")
+    mc.add_argument(
+        "--runs",
+        type=_count(1),
+        default=None,
+        metavar="N",
+        help="number of runs (default: [montecarlo] runs)",
+    )
+    mc.add_argument(
+        "--seed",
+        type=_count(0),
+        default=None,
+        metavar="N",
+        help="seed of the study (default: [montecarlo] seed)",
+    )
     mc.add_argument("--out", default="out", metavar="DIR", help="output directory (default: out)")
-    mc.add_argument("--workers", type=_count(1), default=None, metavar="N",
-                    help="parallel workers (default: the number of CPUs)")
-    mc.add_argument("--processes", action="store_true",
-                    help="use a process pool instead of threads (the C++ loop releases the GIL, so "
-                         "threads are usually enough)")
+    mc.add_argument(
+        "--workers",
+        type=_count(1),
+        default=None,
+        metavar="N",
+        help="parallel workers (default: the number of CPUs)",
+    )
+    mc.add_argument(
+        "--processes",
+        action="store_true",
+        help="use a process pool instead of threads (the C++ loop releases the GIL, so "
+        "threads are usually enough)",
+    )
     mc.add_argument("--no-plots", action="store_true", help="do not draw the figures")
-    mc.add_argument("--quiet", action="store_true", help="no progress bar, print nothing on success")
+    mc.add_argument(
+        "--quiet", action="store_true", help="no progress bar, print nothing on success"
+    )
     return parser
 
 
@@ -145,11 +186,16 @@ def _simulate(args) -> int:
         return 1
     if not args.quiet:
         s = scenario.summarize(result, sc)
-        state = f"diverged at t = {result.diverged_at:.3f} s" if result.diverged else (
-            "success" if s["success"] else "no success")
-        print(f"{sc.name}: {state}; final errors {s['final_position_error']:.4g} m, "
-              f"{s['final_rotation_error']:.4g} rad; peak thrust {s['peak_thrust']:.4g} N; "
-              f"saturated {s['saturated_time']:.3g} s")
+        state = (
+            f"diverged at t = {result.diverged_at:.3f} s"
+            if result.diverged
+            else ("success" if s["success"] else "no success")
+        )
+        print(
+            f"{sc.name}: {state}; final errors {s['final_position_error']:.4g} m, "
+            f"{s['final_rotation_error']:.4g} rad; peak thrust {s['peak_thrust']:.4g} N; "
+            f"saturated {s['saturated_time']:.3g} s"
+        )
         for f in files:
             print(f"  wrote {f}")
     return 0
@@ -168,8 +214,14 @@ def _montecarlo(args) -> int:
         return 2
     executor = cf.ProcessPoolExecutor(max_workers=args.workers) if args.processes else None
     try:
-        study = montecarlo.run(sc, runs=args.runs, seed=args.seed, executor=executor,
-                               max_workers=args.workers, progress=not args.quiet)
+        study = montecarlo.run(
+            sc,
+            runs=args.runs,
+            seed=args.seed,
+            executor=executor,
+            max_workers=args.workers,
+            progress=not args.quiet,
+        )
     except ValueError as exc:
         print(f"auvtrack montecarlo: error: {exc}", file=sys.stderr)
         return 2
@@ -184,9 +236,11 @@ def _montecarlo(args) -> int:
     if not args.quiet:
         s = study.summary
         fp = s["final_position_error"]
-        print(f"{sc.name}: {s['runs']} runs, success {100 * s['success_rate']:.1f} %, diverged "
-              f"{s['diverged']}; final position error median {fp.get('p50', float('nan')):.4g} m, "
-              f"p95 {fp.get('p95', float('nan')):.4g} m")
+        print(
+            f"{sc.name}: {s['runs']} runs, success {100 * s['success_rate']:.1f} %, diverged "
+            f"{s['diverged']}; final position error median {fp.get('p50', float('nan')):.4g} m, "
+            f"p95 {fp.get('p95', float('nan')):.4g} m"
+        )
         for f in files:
             print(f"  wrote {f}")
     return 0
@@ -215,8 +269,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return 2
     if args.command == "reproduce":
         if args.control_period is not None and args.control_period < args.dt:
-            print(f"auvtrack reproduce: error: --control-period ({args.control_period:g}) must "
-                  f"be >= --dt ({args.dt:g})", file=sys.stderr)
+            print(
+                f"auvtrack reproduce: error: --control-period ({args.control_period:g}) must "
+                f"be >= --dt ({args.dt:g})",
+                file=sys.stderr,
+            )
             return 2
         try:
             from .reproduce import run_paper
@@ -224,11 +281,16 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             print(f"auvtrack: error: cannot load the simulation core: {exc}", file=sys.stderr)
             return 1
         try:
-            run_paper(args.out, dt=args.dt, control_period=args.control_period,
-                      progress=None if args.quiet else print)
+            run_paper(
+                args.out,
+                dt=args.dt,
+                control_period=args.control_period,
+                progress=None if args.quiet else print,
+            )
         except OSError as exc:
-            print(f"auvtrack reproduce: error: cannot write to {args.out!r}: {exc}",
-                  file=sys.stderr)
+            print(
+                f"auvtrack reproduce: error: cannot write to {args.out!r}: {exc}", file=sys.stderr
+            )
             return 1
         except ValueError as exc:
             print(f"auvtrack reproduce: error: {exc}", file=sys.stderr)

@@ -22,7 +22,7 @@ step, so the sample mean is the time average over the covered interval.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple, Optional, Tuple
+from typing import NamedTuple, Optional
 
 import numpy as np
 
@@ -88,7 +88,7 @@ def _arrays(result, need_u: bool = False, need_errors: bool = False):
     return out
 
 
-def _check_window(window) -> Optional[Tuple[float, float]]:
+def _check_window(window) -> Optional[tuple[float, float]]:
     if window is None:
         return None
     try:
@@ -137,7 +137,7 @@ def window_mask(t, window=None) -> np.ndarray:
     return mask
 
 
-def input_amplitudes(result, window=None) -> Tuple[np.ndarray, np.ndarray]:
+def input_amplitudes(result, window=None) -> tuple[np.ndarray, np.ndarray]:
     """Maximal and average amplitudes of the six input components.
 
     These are the statistics of the paper's Tables 1-4: ``max_t |u_i(t)|`` and

@@ -23,9 +23,10 @@ import csv
 import json
 import math
 import os
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Callable, Optional, Union
 
 import numpy as np
 
@@ -43,15 +44,22 @@ __all__ = [
 ]
 
 #: The keys of each ``[montecarlo.*]`` table, with the size of the quantity they draw.
-DISTRIBUTION_KEYS: Dict[str, Dict[str, int]] = {
+DISTRIBUTION_KEYS: dict[str, dict[str, int]] = {
     "initial": {"position_offset": 3, "attitude_deg": 1, "velocity": 6},
-    "mismatch": {"inertia": 6, "damping_linear": 6, "damping_quadratic": 6, "weight": 1, "buoyancy": 1},
+    "mismatch": {
+        "inertia": 6,
+        "damping_linear": 6,
+        "damping_quadratic": 6,
+        "weight": 1,
+        "buoyancy": 1,
+    },
     "current": {"speed": 1, "direction": 0, "sigma": 3, "time_constant": 0},
     "noise": {"position": 1, "attitude": 1, "linear_velocity": 1, "angular_velocity": 1},
 }
 _POSITIVE = {("mismatch", k) for k in DISTRIBUTION_KEYS["mismatch"]}
 _NONNEG = {("initial", "attitude_deg"), ("current", "speed"), ("current", "sigma")} | {
-    ("noise", k) for k in DISTRIBUTION_KEYS["noise"]}
+    ("noise", k) for k in DISTRIBUTION_KEYS["noise"]
+}
 _PERCENTILES = (5, 25, 50, 75, 95)
 
 
@@ -67,16 +75,26 @@ class _Distribution:
             extra = set(spec) - {"uniform", "normal", "shared"}
             kinds = [k for k in ("uniform", "normal") if k in spec]
             if extra or len(kinds) != 1:
-                raise ValueError(f"{where} must be a number, {{uniform = [a, b]}} or {{normal = [mean, std]}} "
-                                 f"(optionally with shared = true), got {dict(spec)!r}")
+                raise ValueError(
+                    f"{where} must be a number, {{uniform = [a, b]}} or {{normal = [mean, std]}} "
+                    f"(optionally with shared = true), got {dict(spec)!r}"
+                )
             self.kind = kinds[0]
             args = spec[self.kind]
-            if not (isinstance(args, list) and len(args) == 2 and all(
-                    isinstance(a, (int, float)) and not isinstance(a, bool) and math.isfinite(a) for a in args)):
+            if not (
+                isinstance(args, list)
+                and len(args) == 2
+                and all(
+                    isinstance(a, (int, float)) and not isinstance(a, bool) and math.isfinite(a)
+                    for a in args
+                )
+            ):
                 raise ValueError(f"{where}.{self.kind} must be two finite numbers, got {args!r}")
             self.args = (float(args[0]), float(args[1]))
             if self.kind == "uniform" and self.args[1] < self.args[0]:
-                raise ValueError(f"{where}.uniform must be [low, high] with low <= high, got {args!r}")
+                raise ValueError(
+                    f"{where}.uniform must be [low, high] with low <= high, got {args!r}"
+                )
             if self.kind == "normal" and self.args[1] < 0:
                 raise ValueError(f"{where}.normal must be [mean, std] with std >= 0, got {args!r}")
             shared = spec.get("shared", False)
@@ -84,13 +102,20 @@ class _Distribution:
                 raise ValueError(f"{where}.shared must be true or false")
             self.shared = shared
         else:
-            raise ValueError(f"{where} must be a number, {{uniform = [a, b]}} or {{normal = [mean, std]}}, got {spec!r}")
+            raise ValueError(
+                f"{where} must be a number, {{uniform = [a, b]}} or "
+                f"{{normal = [mean, std]}}, got {spec!r}"
+            )
         low = self.args[0] if self.kind in ("fixed", "uniform") else None
         if (positive or nonneg) and self.kind == "normal":
-            raise ValueError(f"{where}: a normal distribution can go negative; use a number or "
-                             "{uniform = [a, b]} for this quantity")
+            raise ValueError(
+                f"{where}: a normal distribution can go negative; use a number or "
+                "{uniform = [a, b]} for this quantity"
+            )
         if positive and not low > 0:
-            raise ValueError(f"{where} must be > 0 (factors of the nominal parameters), got {spec!r}")
+            raise ValueError(
+                f"{where} must be > 0 (factors of the nominal parameters), got {spec!r}"
+            )
         if nonneg and not low >= 0:
             raise ValueError(f"{where} must be >= 0, got {spec!r}")
 
@@ -105,44 +130,57 @@ class _Distribution:
         return np.broadcast_to(x, (n,)).copy() if self.shared else x
 
 
-def _parse(mc: Mapping, source: str) -> Dict[str, Any]:
+def _parse(mc: Mapping, source: str) -> dict[str, Any]:
     """Validates ``[montecarlo]``; returns runs, seed, envelope_points and the distributions."""
     where = f"{source}: [montecarlo]"
     allowed = {"runs", "seed", "envelope_points"} | set(DISTRIBUTION_KEYS)
     extra = set(mc) - allowed
     if extra:
         raise ValueError(f"{where}: unknown key(s) {sorted(extra)}; allowed: {sorted(allowed)}")
-    out: Dict[str, Any] = {}
+    out: dict[str, Any] = {}
     for key, default in (("runs", 100), ("seed", 0), ("envelope_points", 400)):
         v = mc.get(key, default)
         if isinstance(v, bool) or not isinstance(v, int) or v < (0 if key == "seed" else 1):
-            raise ValueError(f"{where}.{key} must be an integer >= {0 if key == 'seed' else 1}, got {v!r}")
+            raise ValueError(
+                f"{where}.{key} must be an integer >= {0 if key == 'seed' else 1}, got {v!r}"
+            )
         out[key] = v
-    dists: Dict[str, Dict[str, Any]] = {}
+    dists: dict[str, dict[str, Any]] = {}
     for table, keys in DISTRIBUTION_KEYS.items():
         t = mc.get(table, {})
         if not isinstance(t, Mapping):
             raise ValueError(f"{where}: '{table}' must be a table ([montecarlo.{table}])")
         extra = set(t) - set(keys)
         if extra:
-            raise ValueError(f"{source}: [montecarlo.{table}]: unknown key(s) {sorted(extra)}; allowed: {sorted(keys)}")
-        d: Dict[str, Any] = {}
+            raise ValueError(
+                f"{source}: [montecarlo.{table}]: unknown key(s) {sorted(extra)}; allowed: "
+                f"{sorted(keys)}"
+            )
+        d: dict[str, Any] = {}
         for key, value in t.items():
             w = f"{source}: [montecarlo.{table}].{key}"
             if (table, key) == ("current", "direction"):
                 if value in ("horizontal", "any"):
                     d[key] = value
-                elif isinstance(value, list) and len(value) == 3 and all(
-                        isinstance(x, (int, float)) and not isinstance(x, bool) for x in value) and any(value):
+                elif (
+                    isinstance(value, list)
+                    and len(value) == 3
+                    and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in value)
+                    and any(value)
+                ):
                     d[key] = np.asarray(value, dtype=float) / np.linalg.norm(value)
                 else:
-                    raise ValueError(f"{w} must be 'horizontal', 'any' or a non-zero [x, y, z], got {value!r}")
+                    raise ValueError(
+                        f"{w} must be 'horizontal', 'any' or a non-zero [x, y, z], got {value!r}"
+                    )
             elif (table, key) == ("current", "time_constant"):
                 if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
                     raise ValueError(f"{w} must be a number > 0 (s), got {value!r}")
                 d[key] = float(value)
             else:
-                d[key] = _Distribution(value, w, positive=(table, key) in _POSITIVE, nonneg=(table, key) in _NONNEG)
+                d[key] = _Distribution(
+                    value, w, positive=(table, key) in _POSITIVE, nonneg=(table, key) in _NONNEG
+                )
         if table == "current" and d and "speed" not in d:
             raise ValueError(f"{source}: [montecarlo.current]: missing key 'speed'")
         if table == "current" and "sigma" in d and "time_constant" not in d:
@@ -181,7 +219,9 @@ class RunSpec:
     envelope_points: int
 
 
-def sample(sc: "scn.Scenario", runs: Optional[int] = None, seed: Optional[int] = None) -> List[RunSpec]:
+def sample(
+    sc: scn.Scenario, runs: Optional[int] = None, seed: Optional[int] = None
+) -> list[RunSpec]:
     """Draws the runs of a study from the scenario's ``[montecarlo]`` distributions.
 
     Run i uses the generator ``default_rng(SeedSequence(seed).spawn(runs)[i])`` (and its own
@@ -216,12 +256,14 @@ def sample(sc: "scn.Scenario", runs: Optional[int] = None, seed: Optional[int] =
         rng = np.random.default_rng(child)
         run_seed = int(child.generate_state(1, np.uint64)[0])
         data = copy.deepcopy(base)
-        sampled: Dict[str, float] = {}
+        sampled: dict[str, float] = {}
         _sample_initial(dists["initial"], rng, data, sampled, R0, p0, V0)
         _sample_mismatch(dists["mismatch"], rng, data, sampled)
         _sample_current(dists["current"], rng, data, sampled)
         _sample_noise(dists["noise"], rng, data, sampled)
-        specs.append(RunSpec(i, run_seed, data, sc.base_dir, sc.source, sampled, cfg["envelope_points"]))
+        specs.append(
+            RunSpec(i, run_seed, data, sc.base_dir, sc.source, sampled, cfg["envelope_points"])
+        )
     return specs
 
 
@@ -258,7 +300,9 @@ def _sample_mismatch(d, rng, data, sampled) -> None:
         n = DISTRIBUTION_KEYS["mismatch"][key]
         x = d[key].draw(rng, n)
         mm[key] = x.tolist() if n > 1 else float(x[0])
-        sampled.update({f"{key}_{j + 1}": float(v) for j, v in enumerate(x)} if n > 1 else {key: float(x[0])})
+        sampled.update(
+            {f"{key}_{j + 1}": float(v) for j, v in enumerate(x)} if n > 1 else {key: float(x[0])}
+        )
 
 
 def _sample_current(d, rng, data, sampled) -> None:
@@ -297,8 +341,8 @@ def _sample_noise(d, rng, data, sampled) -> None:
             sampled[f"noise_{key}"] = noise[key]
 
 
-def _flatten(summary: Mapping[str, Any]) -> Dict[str, Any]:
-    out: Dict[str, Any] = {}
+def _flatten(summary: Mapping[str, Any]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
     for k, v in summary.items():
         if isinstance(v, list):
             out.update({f"{k}_{j + 1}": float(x) for j, x in enumerate(v)})
@@ -307,7 +351,7 @@ def _flatten(summary: Mapping[str, Any]) -> Dict[str, Any]:
     return out
 
 
-def run_one(spec: RunSpec) -> Dict[str, Any]:
+def run_one(spec: RunSpec) -> dict[str, Any]:
     """Runs one sampled run (rebuilding the scenario from its plain data) and returns its metrics.
 
     Returns
@@ -320,7 +364,7 @@ def run_one(spec: RunSpec) -> Dict[str, Any]:
     """
     sc = scn.from_mapping(spec.data, base_dir=spec.base_dir, source=spec.source)
     result = scn.run(sc, seed=spec.seed)
-    row: Dict[str, Any] = {"index": spec.index, "seed": spec.seed}
+    row: dict[str, Any] = {"index": spec.index, "seed": spec.seed}
     row.update(_flatten(scn.summarize(result, sc)))
     row.update(spec.sampled)
     grid = np.linspace(0.0, sc.duration, spec.envelope_points)
@@ -334,21 +378,32 @@ def run_one(spec: RunSpec) -> Dict[str, Any]:
     return row
 
 
-def summarize_rows(rows: Sequence[Mapping[str, Any]]) -> Dict[str, Any]:
+def summarize_rows(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     """Success rate and percentiles (5, 25, 50, 75, 95 and max) of the main per-run metrics."""
     n = len(rows)
     succ = sum(bool(r["success"]) for r in rows)
-    out: Dict[str, Any] = {
+    out: dict[str, Any] = {
         "runs": n,
         "successes": succ,
         "success_rate": succ / n if n else float("nan"),
         "diverged": sum(bool(r["diverged"]) for r in rows),
     }
-    for key in ("final_position_error", "final_rotation_error", "rms_position_error", "max_position_error",
-                "peak_thrust", "peak_command", "saturated_time", "saturated_fraction", "control_energy"):
+    for key in (
+        "final_position_error",
+        "final_rotation_error",
+        "rms_position_error",
+        "max_position_error",
+        "peak_thrust",
+        "peak_command",
+        "saturated_time",
+        "saturated_fraction",
+        "control_energy",
+    ):
         v = np.array([r[key] for r in rows], dtype=float)
         finite = v[np.isfinite(v)]
-        stats = {f"p{q}": float(np.percentile(finite, q)) for q in _PERCENTILES} if finite.size else {}
+        stats = (
+            {f"p{q}": float(np.percentile(finite, q)) for q in _PERCENTILES} if finite.size else {}
+        )
         if finite.size:
             stats["max"] = float(finite.max())
             stats["mean"] = float(finite.mean())
@@ -374,19 +429,21 @@ class MonteCarloResult:
     """
 
     name: str
-    rows: List[Dict[str, Any]]
+    rows: list[dict[str, Any]]
     t: np.ndarray
     position_error: np.ndarray
     rotation_error: np.ndarray
-    summary: Dict[str, Any]
+    summary: dict[str, Any]
 
-    def write(self, out_dir: Union[str, os.PathLike], plots: bool = True, prefix: str = "") -> List[str]:
+    def write(
+        self, out_dir: Union[str, os.PathLike], plots: bool = True, prefix: str = ""
+    ) -> list[str]:
         """Writes ``runs.csv``, ``summary.json``, ``summary.md``, ``traces.npz`` and (with plots)
         ``histograms.png`` and ``envelopes.png`` into ``out_dir``; returns the files written."""
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         written = []
-        columns: List[str] = []
+        columns: list[str] = []
         for r in self.rows:
             columns.extend(k for k in r if k not in columns)
         with open(out / f"{prefix}runs.csv", "w", newline="") as f:
@@ -401,8 +458,12 @@ class MonteCarloResult:
         with open(out / f"{prefix}summary.md", "w") as f:
             f.write(self.markdown())
         written.append(str(out / f"{prefix}summary.md"))
-        np.savez_compressed(out / f"{prefix}traces.npz", t=self.t, position_error=self.position_error,
-                            rotation_error=self.rotation_error)
+        np.savez_compressed(
+            out / f"{prefix}traces.npz",
+            t=self.t,
+            position_error=self.position_error,
+            rotation_error=self.rotation_error,
+        )
         written.append(str(out / f"{prefix}traces.npz"))
         if plots:
             from .scenario_plots import montecarlo_figures
@@ -413,20 +474,35 @@ class MonteCarloResult:
     def markdown(self) -> str:
         """The summary as a Markdown table."""
         s = self.summary
-        lines = [f"# {self.name}", "", f"{s['runs']} runs (seed {s.get('seed')}): success rate "
-                 f"{100 * s['success_rate']:.1f} % ({s['successes']}), diverged {s['diverged']}.", "",
-                 "| metric | p5 | p25 | median | p75 | p95 | max |", "|---|---|---|---|---|---|---|"]
-        for key in ("final_position_error", "final_rotation_error", "rms_position_error", "peak_thrust",
-                    "peak_command", "saturated_time"):
+        lines = [
+            f"# {self.name}",
+            "",
+            f"{s['runs']} runs (seed {s.get('seed')}): success rate "
+            f"{100 * s['success_rate']:.1f} % ({s['successes']}), diverged {s['diverged']}.",
+            "",
+            "| metric | p5 | p25 | median | p75 | p95 | max |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for key in (
+            "final_position_error",
+            "final_rotation_error",
+            "rms_position_error",
+            "peak_thrust",
+            "peak_command",
+            "saturated_time",
+        ):
             st = s.get(key, {})
             if st:
-                lines.append(f"| {key} | " + " | ".join(f"{st[k]:.4g}" for k in
-                                                       ("p5", "p25", "p50", "p75", "p95", "max")) + " |")
+                lines.append(
+                    f"| {key} | "
+                    + " | ".join(f"{st[k]:.4g}" for k in ("p5", "p25", "p50", "p75", "p95", "max"))
+                    + " |"
+                )
         return "\n".join(lines) + "\n"
 
 
 def run(
-    sc: "scn.Scenario",
+    sc: scn.Scenario,
     runs: Optional[int] = None,
     seed: Optional[int] = None,
     executor: Optional[cf.Executor] = None,
@@ -467,7 +543,7 @@ def run(
         from tqdm import tqdm
 
         bar = tqdm(total=len(specs), desc=sc.name[:40], unit="run", leave=False)
-    rows: List[Dict[str, Any]] = []
+    rows: list[dict[str, Any]] = []
     try:
         futures = [executor.submit(run_one, s) for s in specs]
         for fut in cf.as_completed(futures):
@@ -489,4 +565,6 @@ def run(
         r.pop("_t")
     summary = summarize_rows(rows)
     summary.update(seed=int(cfg_seed), scenario=sc.name)
-    return MonteCarloResult(name=sc.name, rows=rows, t=t, position_error=pos, rotation_error=rot, summary=summary)
+    return MonteCarloResult(
+        name=sc.name, rows=rows, t=t, position_error=pos, rotation_error=rot, summary=summary
+    )

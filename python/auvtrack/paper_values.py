@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Dict, Tuple
 
 __all__ = [
     "PaperTable",
@@ -70,16 +69,16 @@ class PaperTable:
     number: int
     statistic: str
     trajectory: str
-    window: Tuple[float, float]
-    printed: Dict[str, Tuple[str, ...]]
+    window: tuple[float, float]
+    printed: dict[str, tuple[str, ...]]
     caption: str
 
     @property
-    def controllers(self) -> Tuple[str, ...]:
+    def controllers(self) -> tuple[str, ...]:
         """Controller names of the table's rows, in printed order."""
         return tuple(self.printed)
 
-    def values(self, controller: str) -> Tuple[float, ...]:
+    def values(self, controller: str) -> tuple[float, ...]:
         """Return the six entries of one row as floats.
 
         Parameters
@@ -106,7 +105,7 @@ class PaperTable:
 
 
 #: Tables 1-4 of the paper, keyed by table number.
-TABLES: Dict[int, PaperTable] = {
+TABLES: dict[int, PaperTable] = {
     1: PaperTable(
         number=1,
         statistic="max",
@@ -166,7 +165,7 @@ TABLES: Dict[int, PaperTable] = {
 }
 
 #: Long names of the four controllers.
-CONTROLLER_NAMES: Dict[str, str] = {
+CONTROLLER_NAMES: dict[str, str] = {
     "1": "Controller 1 (Euler-angle adaptive baseline, after Zhao & Yuh 2005)",
     "1+": "Controller 1+ (hierarchical adaptive, eqs. 12, 13, 20, 22, 27)",
     "2": "Controller 2 (Euler-angle RISE baseline, after Fischer et al. 2014)",
@@ -174,7 +173,7 @@ CONTROLLER_NAMES: Dict[str, str] = {
 }
 
 #: Gains of Section 5.1, per controller, with the keyword names of the auvtrack controllers.
-PAPER_GAINS: Dict[str, Dict[str, float]] = {
+PAPER_GAINS: dict[str, dict[str, float]] = {
     "1": {"sigma": 1.0, "f": 1.0, "delta": 0.1, "theta0": 0.0},
     "1+": {"k1": 4.0, "k2": math.sqrt(2.0), "f": 1.0, "delta": 0.1, "theta0": 0.0},
     "2": {"alpha1": 1.0, "alpha2": 1.0, "ks": 200.0, "beta": 20.0},

@@ -18,7 +18,8 @@ from __future__ import annotations
 
 import math
 import os
-from typing import Callable, Dict, Mapping, Optional, Sequence, Tuple
+from collections.abc import Mapping, Sequence
+from typing import Callable, Optional
 
 import matplotlib
 
@@ -66,7 +67,7 @@ _STYLES = {
 _CYCLE = ["tab:purple", "tab:brown", "tab:pink", "tab:gray", "tab:olive", "tab:cyan"]
 
 #: File name of every figure written by :func:`paper_figures`, keyed by figure id.
-FIGURE_FILES: Dict[str, str] = {
+FIGURE_FILES: dict[str, str] = {
     "fig1": "fig1_position_error_helix_ctr1_vs_ctr1plus.png",
     "fig2": "fig2_rotation_angle_helix_ctr1_vs_ctr1plus.png",
     "fig3": "fig3_errors_pitch_loop_ctr1plus.png",
@@ -83,7 +84,7 @@ FIGURE_FILES: Dict[str, str] = {
 }
 
 
-def style_for(label: str, index: int = 0) -> Dict[str, str]:
+def style_for(label: str, index: int = 0) -> dict[str, str]:
     """Line style used for a run label.
 
     Parameters
@@ -104,7 +105,7 @@ def style_for(label: str, index: int = 0) -> Dict[str, str]:
     return {"color": _CYCLE[index % len(_CYCLE)], "linestyle": "-"}
 
 
-def _check_runs(runs) -> Sequence[Tuple[str, object]]:
+def _check_runs(runs) -> Sequence[tuple[str, object]]:
     if isinstance(runs, Mapping):
         items = list(runs.items())
     else:
@@ -323,8 +324,9 @@ def plot_error_panels(runs, t_max=None, title=None, logy=False, mark_times=()):
         if t_max is not None and ts > t_max:
             continue
         for k, ax in enumerate((ax1, ax2)):
-            ax.axvline(ts, color="0.45", linestyle="-.", linewidth=0.9,
-                       label=text if k == 0 else None)
+            ax.axvline(
+                ts, color="0.45", linestyle="-.", linewidth=0.9, label=text if k == 0 else None
+            )
     if len(items) == 1:
         res = items[0][1]
         t = np.asarray(res.t, dtype=float)
@@ -332,10 +334,22 @@ def plot_error_panels(runs, t_max=None, title=None, logy=False, mark_times=()):
             tail = t >= t[-1] - 1.0
             for ax, name, unit in ((ax1, "position_error", "m"), (ax2, "rotation_error", "rad")):
                 val = float(np.mean(np.asarray(getattr(res, name), dtype=float)[tail]))
-                ax.text(0.98, 0.55, f"final (mean over the last 1 s): {val:.3g} {unit}",
-                        transform=ax.transAxes, ha="right", va="center", fontsize=8,
-                        color="0.2", bbox={"facecolor": "white", "edgecolor": "0.8",
-                                           "alpha": 0.9, "boxstyle": "round,pad=0.3"})
+                ax.text(
+                    0.98,
+                    0.55,
+                    f"final (mean over the last 1 s): {val:.3g} {unit}",
+                    transform=ax.transAxes,
+                    ha="right",
+                    va="center",
+                    fontsize=8,
+                    color="0.2",
+                    bbox={
+                        "facecolor": "white",
+                        "edgecolor": "0.8",
+                        "alpha": 0.9,
+                        "boxstyle": "round,pad=0.3",
+                    },
+                )
     ax1.set_title("position error", fontsize=9)
     ax2.set_title("rotation angle", fontsize=9)
     ax2.set_xlabel("time t (s)")
@@ -378,8 +392,10 @@ def plot_input(runs, component, t_max=None, title=None, ax=None):
         If ``component`` is not an integer from 1 to 6, ``runs`` is empty or not made of
         results, or ``t_max`` is not positive.
     """
-    if isinstance(component, bool) or not isinstance(component, (int, np.integer)) or not (
-        1 <= int(component) <= 6
+    if (
+        isinstance(component, bool)
+        or not isinstance(component, (int, np.integer))
+        or not (1 <= int(component) <= 6)
     ):
         raise ValueError(f"component must be an integer from 1 to 6, got {component!r}")
     i = int(component)
@@ -387,9 +403,7 @@ def plot_input(runs, component, t_max=None, title=None, ax=None):
     t_max = _check_t_max(t_max)
     fig, ax = _new_axes(ax)
     name, unit = INPUT_NAMES[i]
-    _series_axes(
-        ax, items, lambda r: np.asarray(r.u)[:, i - 1], t_max, f"u{i}: {name} ({unit})"
-    )
+    _series_axes(ax, items, lambda r: np.asarray(r.u)[:, i - 1], t_max, f"u{i}: {name} ({unit})")
     ax.axhline(0.0, color="0.5", linewidth=0.6)
     ax.set_xlabel("time t (s)")
     if title:
@@ -461,17 +475,37 @@ def plot_path_3d(runs, title=None, t_max=None):
             lab += ", partly outside view"
         ax.plot(shown[:, 1], shown[:, 0], shown[:, 2], label=lab, linewidth=1.3, **st)
         # shadow on the floor of the box (the deepest plane) to help reading depth
-        ax.plot(shown[:, 1], shown[:, 0], np.full(len(shown), hi[2]), color=st["color"],
-                linewidth=0.8, alpha=0.25)
+        ax.plot(
+            shown[:, 1],
+            shown[:, 0],
+            np.full(len(shown), hi[2]),
+            color=st["color"],
+            linewidth=0.8,
+            alpha=0.25,
+        )
         ax.scatter([p[0, 1]], [p[0, 0]], [p[0, 2]], color=st["color"], marker="o", s=18)
         if div is not None and np.any(inside):
             last = p[np.flatnonzero(inside)[-1]]
             ax.scatter([last[1]], [last[0]], [last[2]], color=st["color"], marker="x", s=60)
-    ax.plot(pd[:, 1], pd[:, 0], pd[:, 2], color="black", linestyle="--", linewidth=1.6,
-            label="desired p_d")
+    ax.plot(
+        pd[:, 1],
+        pd[:, 0],
+        pd[:, 2],
+        color="black",
+        linestyle="--",
+        linewidth=1.6,
+        label="desired p_d",
+    )
     ax.scatter([pd[0, 1]], [pd[0, 0]], [pd[0, 2]], color="black", marker="o", s=18)
-    ax.plot(pd[:, 1], pd[:, 0], np.full(len(pd), hi[2]), color="black", linewidth=0.8,
-            alpha=0.3, label="shadows: paths projected on the deepest plane")
+    ax.plot(
+        pd[:, 1],
+        pd[:, 0],
+        np.full(len(pd), hi[2]),
+        color="black",
+        linewidth=0.8,
+        alpha=0.3,
+        label="shadows: paths projected on the deepest plane",
+    )
     ax.set_xlim(lo[1], hi[1])
     ax.set_ylim(lo[0], hi[0])
     ax.set_zlim(lo[2], hi[2])
@@ -479,21 +513,39 @@ def plot_path_3d(runs, title=None, t_max=None):
     ax.view_init(elev=22, azim=-125)
     ax.set_proj_type("ortho")
     span = hi - lo
-    ax.set_box_aspect((max(span[1], 0.35 * span.max()), max(span[0], 0.35 * span.max()),
-                       max(span[2], 0.35 * span.max())))
+    ax.set_box_aspect(
+        (
+            max(span[1], 0.35 * span.max()),
+            max(span[0], 0.35 * span.max()),
+            max(span[2], 0.35 * span.max()),
+        )
+    )
     ax.set_xlabel("y east (m)", fontsize=8)
     ax.set_ylabel("x north (m)", fontsize=8)
     ax.set_zlabel("z down (m), depth", fontsize=8)
     ax.tick_params(labelsize=7)
     for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
         axis.set_major_locator(MaxNLocator(5))
-    fig.legend(*ax.get_legend_handles_labels(), fontsize=7, loc="upper center", ncol=2,
-               bbox_to_anchor=(0.5, 0.955), frameon=False)
+    fig.legend(
+        *ax.get_legend_handles_labels(),
+        fontsize=7,
+        loc="upper center",
+        ncol=2,
+        bbox_to_anchor=(0.5, 0.955),
+        frameon=False,
+    )
     if title:
         fig.suptitle(title, fontsize=10)
-    fig.text(0.99, 0.01, "NED frame: z points down (depth axis drawn downwards); "
-             "o = start, x = last point before divergence",
-             ha="right", va="bottom", fontsize=7, color="0.35")
+    fig.text(
+        0.99,
+        0.01,
+        "NED frame: z points down (depth axis drawn downwards); "
+        "o = start, x = last point before divergence",
+        ha="right",
+        va="bottom",
+        fontsize=7,
+        color="0.35",
+    )
     fig.subplots_adjust(left=0.0, right=1.0, bottom=0.0, top=0.95)
     return fig
 
@@ -521,11 +573,13 @@ def save_figure(fig, path) -> str:
 
 _SINGULAR_TIME = 5.0 * math.pi
 
-_TRAJ_NAME = {"helix": "first trajectory (helix, eq. 48)",
-              "pitch_loop": "second trajectory (pitch loop, eq. 49)"}
+_TRAJ_NAME = {
+    "helix": "first trajectory (helix, eq. 48)",
+    "pitch_loop": "second trajectory (pitch loop, eq. 49)",
+}
 
 
-def paper_figures(results, out_dir) -> Dict[str, str]:
+def paper_figures(results, out_dir) -> dict[str, str]:
     """Draw and save the paper's Figs. 1-6 and A.1-A.4, the 3-D paths and a pitch-loop overview.
 
     Parameters
@@ -557,41 +611,54 @@ def paper_figures(results, out_dir) -> Dict[str, str]:
     def runs(traj, *ctrs):
         return {f"Ctr {c}": results[(c, traj)] for c in ctrs}
 
-    marks = [((2 * n + 1) * _SINGULAR_TIME, "pitch of p_d = -90°" if n == 0 else None)
-             for n in range(3)]
+    marks = [
+        ((2 * n + 1) * _SINGULAR_TIME, "pitch of p_d = -90°" if n == 0 else None) for n in range(3)
+    ]
     h1 = runs("helix", "1", "1+")
     h2 = runs("helix", "2", "2+")
     figs = {
         "fig1": plot_position_error(
-            h1, 25.0, "Fig. 1: position error, first trajectory, 0-25 s: Ctr 1 vs Ctr 1+"),
+            h1, 25.0, "Fig. 1: position error, first trajectory, 0-25 s: Ctr 1 vs Ctr 1+"
+        ),
         "fig2": plot_rotation_error(
-            h1, 25.0, "Fig. 2: rotation angle, first trajectory, 0-25 s: Ctr 1 vs Ctr 1+"),
+            h1, 25.0, "Fig. 2: rotation angle, first trajectory, 0-25 s: Ctr 1 vs Ctr 1+"
+        ),
         "fig3": plot_error_panels(
-            runs("pitch_loop", "1+"), 20.0,
+            runs("pitch_loop", "1+"),
+            20.0,
             "Fig. 3: position error and rotation angle, second trajectory, 0-20 s: Ctr 1+",
-            mark_times=marks),
+            mark_times=marks,
+        ),
         "fig4": plot_position_error(
-            h2, 20.0, "Fig. 4: position error, first trajectory, 0-20 s: Ctr 2 vs Ctr 2+"),
+            h2, 20.0, "Fig. 4: position error, first trajectory, 0-20 s: Ctr 2 vs Ctr 2+"
+        ),
         "fig5": plot_rotation_error(
-            h2, 20.0, "Fig. 5: rotation angle, first trajectory, 0-20 s: Ctr 2 vs Ctr 2+"),
+            h2, 20.0, "Fig. 5: rotation angle, first trajectory, 0-20 s: Ctr 2 vs Ctr 2+"
+        ),
         "fig6": plot_error_panels(
-            runs("pitch_loop", "2+"), 40.0,
+            runs("pitch_loop", "2+"),
+            40.0,
             "Fig. 6: position error and rotation angle, second trajectory, 0-40 s: Ctr 2+",
-            mark_times=marks),
+            mark_times=marks,
+        ),
         "figA1": plot_input(h1, 1, 25.0, "Fig. A.1: input u1, first trajectory: Ctr 1 vs Ctr 1+"),
         "figA2": plot_input(h1, 6, 25.0, "Fig. A.2: input u6, first trajectory: Ctr 1 vs Ctr 1+"),
         "figA3": plot_input(h2, 1, 20.0, "Fig. A.3: input u1, first trajectory: Ctr 2 vs Ctr 2+"),
         "figA4": plot_input(h2, 2, 20.0, "Fig. A.4: input u2, first trajectory: Ctr 2 vs Ctr 2+"),
         "path3d_helix": plot_path_3d(
-            runs("helix", "1", "1+", "2", "2+"),
-            "Actual and desired paths, " + _TRAJ_NAME["helix"]),
+            runs("helix", "1", "1+", "2", "2+"), "Actual and desired paths, " + _TRAJ_NAME["helix"]
+        ),
         "path3d_pitch_loop": plot_path_3d(
             runs("pitch_loop", "1", "1+", "2", "2+"),
-            "Actual and desired paths, " + _TRAJ_NAME["pitch_loop"]),
+            "Actual and desired paths, " + _TRAJ_NAME["pitch_loop"],
+        ),
         "pitch_loop_all": plot_error_panels(
-            runs("pitch_loop", "1", "1+", "2", "2+"), 40.0,
+            runs("pitch_loop", "1", "1+", "2", "2+"),
+            40.0,
             "Second trajectory, all controllers (log scale); pitch = -90° at t = 5π ≈ 15.7 s",
-            logy=True, mark_times=marks),
+            logy=True,
+            mark_times=marks,
+        ),
     }
     written = {}
     for key, fig in figs.items():

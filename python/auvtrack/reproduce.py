@@ -21,7 +21,7 @@ import datetime as _dt
 import math
 import os
 import time
-from typing import Callable, Dict, List, Optional
+from typing import Callable, Optional
 
 import numpy as np
 
@@ -108,7 +108,7 @@ _CONTROLLER_CLASSES = {
 _TRAJECTORY_CLASSES = {"helix": "Helix", "pitch_loop": "PitchLoop"}
 _TRAJECTORY_TEXT = {
     "helix": "first trajectory (helix, eq. 48): R_d = R_z(-t/10), "
-             "p_d = (2 sin(t/10), 2 cos(t/10), t/20)",
+    "p_d = (2 sin(t/10), 2 cos(t/10), t/20)",
     "pitch_loop": "second trajectory (pitch loop, eq. 49): R_d = R_y(-t/10), p_d = (0, 0, t/20)",
 }
 
@@ -199,7 +199,7 @@ def _ratio(auv: float, paper: float) -> float:
     return auv / paper if paper != 0.0 else float("nan")
 
 
-def table_rows(results) -> List[Dict[str, object]]:
+def table_rows(results) -> list[dict[str, object]]:
     """Tables 1-4 side by side with the values of a set of runs.
 
     Parameters
@@ -276,11 +276,13 @@ def _mat(m) -> str:
     return "[" + "; ".join(_vec(r) for r in a) + "]"
 
 
-def _vehicle_lines(vehicle) -> List[str]:
+def _vehicle_lines(vehicle) -> list[str]:
     lines = []
     name = getattr(vehicle, "name", None)
-    lines.append(f"- Vehicle: **{name or 'ODIN surrogate'}** (`auvtrack.Vehicle.odin()`); the "
-                 "ODIN model of the paper is not published, see the departures below.")
+    lines.append(
+        f"- Vehicle: **{name or 'ODIN surrogate'}** (`auvtrack.Vehicle.odin()`); the "
+        "ODIN model of the paper is not published, see the departures below."
+    )
     fields = [
         ("M", "mass matrix M = M_RB + M_A (kg, kg m²)", _mat),
         ("D_linear", "linear damping D_l (N s/m, N m s/rad)", _mat),
@@ -340,13 +342,12 @@ def _outcome_text(result, ascii_only: bool = False) -> str:
     return f"{cls} (final {pos} = {_g(fe.position, 3)} m, {rot} = {_g(fe.rotation, 3)} rad)"
 
 
-def _table_markdown(number, rows, results) -> List[str]:
+def _table_markdown(number, rows, results) -> list[str]:
     tab = pv.TABLES[number]
     ctrs = tab.controllers
     stat = "max |u_i|" if tab.statistic == "max" else "mean |u_i|"
     out = [
-        f"### Table {number}: {stat}, {tab.trajectory}, "
-        f"{tab.window[0]:g}-{tab.window[1]:g} s",
+        f"### Table {number}: {stat}, {tab.trajectory}, {tab.window[0]:g}-{tab.window[1]:g} s",
         "",
         f"Paper caption: *{tab.caption}*.",
         "",
@@ -368,15 +369,17 @@ def _table_markdown(number, rows, results) -> List[str]:
     for c in ctrs:
         res = results[(c, tab.trajectory)]
         if bool(res.diverged) and (res.diverged_at is None or res.diverged_at < tab.window[1]):
-            out.append(f"Note: Ctr {c} diverged at t = {_g(res.diverged_at)} s; its statistics "
-                       "use the samples recorded before the divergence.")
+            out.append(
+                f"Note: Ctr {c} diverged at t = {_g(res.diverged_at)} s; its statistics "
+                "use the samples recorded before the divergence."
+            )
             out.append("")
     out += _table_remarks(number, rows)
     out.append("")
     return out
 
 
-def _table_remarks(number, rows) -> List[str]:
+def _table_remarks(number, rows) -> list[str]:
     tab = pv.TABLES[number]
     mine = [r for r in rows if r["table"] == number]
     out = []
@@ -384,15 +387,16 @@ def _table_remarks(number, rows) -> List[str]:
     near = [r for r in mine if math.isfinite(r["ratio"]) and 0.8 <= r["ratio"] <= 1.25]
     comparable = [r for r in mine if math.isfinite(r["ratio"])]
     if far:
-        items = ", ".join(
-            f"Ctr {r['controller']} {r['input']} (×{_g(r['ratio'], 3)})" for r in far
-        )
+        items = ", ".join(f"Ctr {r['controller']} {r['input']} (×{_g(r['ratio'], 3)})" for r in far)
         out.append(f"- Differ from the paper by more than a factor 2: {items}.")
     else:
         out.append("- No entry differs from the paper by more than a factor 2.")
-    out.append(f"- Within 0.8-1.25× of the paper: {len(near)} of {len(comparable)} non-zero "
-               "entries" + (": " + ", ".join(f"Ctr {r['controller']} {r['input']}" for r in near)
-                            if near else "") + ".")
+    out.append(
+        f"- Within 0.8-1.25× of the paper: {len(near)} of {len(comparable)} non-zero "
+        "entries"
+        + (": " + ", ".join(f"Ctr {r['controller']} {r['input']}" for r in near) if near else "")
+        + "."
+    )
     zeros = [r for r in mine if r["paper"] == 0.0]
     if zeros:
         bad = [r for r in zeros if r["auvtrack"] >= pv.ZERO_ENTRY_BOUND]
@@ -426,8 +430,7 @@ def _table_remarks(number, rows) -> List[str]:
             f"u{i} (paper: Ctr {hier} {paper_rel} Ctr {base}; "
             f"auvtrack: {_g(rh['auvtrack'])} {ours_rel} {_g(rb['auvtrack'])})"
         )
-    out.append(f"- Comparison of Ctr {hier} with Ctr {base} ('≈': within "
-               f"{100 * SAME_WITHIN:g} %):")
+    out.append(f"- Comparison of Ctr {hier} with Ctr {base} ('≈': within {100 * SAME_WITHIN:g} %):")
     if agree:
         out.append("  - as in the paper for " + "; ".join(agree) + ".")
     if disagree:
@@ -435,7 +438,7 @@ def _table_remarks(number, rows) -> List[str]:
     return out
 
 
-def _run_table(entries, trajectory) -> List[str]:
+def _run_table(entries, trajectory) -> list[str]:
     out = [
         "| controller | duration (s) | outcome | diverged at (s) | final ‖p - p_d‖ (m) | "
         f"final Δθ (rad) | RMS ‖p - p_d‖ (m) | RMS Δθ (rad) | settles below "
@@ -458,7 +461,7 @@ def _run_table(entries, trajectory) -> List[str]:
     return out
 
 
-def _helix_remarks(entry) -> List[str]:
+def _helix_remarks(entry) -> list[str]:
     out = []
     for base, hier in (("1", "1+"), ("2", "2+")):
         b, h = entry[(base, "helix")], entry[(hier, "helix")]
@@ -489,7 +492,7 @@ def _helix_remarks(entry) -> List[str]:
     return out
 
 
-def _pitch_loop_lines(entry) -> List[str]:
+def _pitch_loop_lines(entry) -> list[str]:
     out = [
         f"The pitch of the reference passes -90° (the ZYX Euler-angle singularity) at "
         f"t = 5π ≈ {pv.SINGULAR_TIME:.3f} s. A run that did not diverge is called converged if "
@@ -510,8 +513,10 @@ def _pitch_loop_lines(entry) -> List[str]:
             f"| {_g(e['max_position_error_after_5s'], 3)} |"
         )
     out.append("")
-    out.append("Final errors of a diverged run are those of its last recorded second, before "
-               "the divergence.")
+    out.append(
+        "Final errors of a diverged run are those of its last recorded second, before "
+        "the divergence."
+    )
     out.append("")
     paper = {"1": "fails", "1+": "stabilises", "2": "fails", "2+": "stabilises"}
     text = {"fails": "fails to stabilise the vehicle", "stabilises": "stabilises the vehicle"}
@@ -520,14 +525,16 @@ def _pitch_loop_lines(entry) -> List[str]:
         st = entry[(ctr, "pitch_loop")]["status"]
         ours = "stabilises" if st == "converged" else "fails"
         ok.append(ours == paper[ctr])
-        out.append(f"- Ctr {ctr}: in the paper it {text[paper[ctr]]}; auvtrack: {st} "
-                   f"({'agrees' if ours == paper[ctr] else 'DISAGREES'}).")
+        out.append(
+            f"- Ctr {ctr}: in the paper it {text[paper[ctr]]}; auvtrack: {st} "
+            f"({'agrees' if ours == paper[ctr] else 'DISAGREES'})."
+        )
     out.append(f"- Agreement with the paper on the second trajectory: {sum(ok)} of 4 controllers.")
     out.append("")
     return out
 
 
-def _summarise(ctr, traj, duration, result, wall) -> Dict[str, object]:
+def _summarise(ctr, traj, duration, result, wall) -> dict[str, object]:
     fe = metrics.final_errors(result, FINAL_WINDOW)
     rms = metrics.rms_errors(result)
     t = np.asarray(result.t)
@@ -559,11 +566,20 @@ def _write_csv(path, rows) -> None:
         w = csv.writer(fh)
         w.writerow(["table", "controller", "input", "statistic", "paper", "auvtrack", "ratio"])
         for r in rows:
-            w.writerow([r["table"], r["controller"], r["input"], r["statistic"],
-                        repr(r["paper"]), repr(r["auvtrack"]), repr(r["ratio"])])
+            w.writerow(
+                [
+                    r["table"],
+                    r["controller"],
+                    r["input"],
+                    r["statistic"],
+                    repr(r["paper"]),
+                    repr(r["auvtrack"]),
+                    repr(r["ratio"]),
+                ]
+            )
 
 
-def _why_lines(vehicle, results, dt: float, control_period: Optional[float]) -> List[str]:
+def _why_lines(vehicle, results, dt: float, control_period: Optional[float]) -> list[str]:
     """Remarks on why the numbers differ from the paper, each backed by a number computed here.
 
     Two effects are quantified (steady-state inputs of the surrogate and the Sgn chatter of the
@@ -593,12 +609,18 @@ def _why_lines(vehicle, results, dt: float, control_period: Optional[float]) -> 
         f"The yaw torque u6 = D_l,66 |w_d| + D_q,66 w_d^2 = {_g(abs(u_ss[5]), 3)} N m dominates "
         "the mean |u6| of Table 4 for both controllers"
         + f" (paper: {paper_u6[0]:g} and {paper_u6[1]:g} N m)"
-        + ", which suggests ODIN's yaw damping is about twice the surrogate's; the u6 ratios near 0.5 follow from it.",
+        + ", which suggests ODIN's yaw damping is about twice the surrogate's; the u6 "
+        + "ratios near 0.5 follow from it.",
     ]
     # RISE chatter: rerun Ctr 2+ at half the step and compare max |u4|, |u5|.
-    half = auvtrack.simulate(vehicle, make_controller("2+"), make_trajectory("helix"),
-                             float(r2p.t[-1]), dt=dt / 2,
-                             control_period=None if control_period is None else control_period / 2)
+    half = auvtrack.simulate(
+        vehicle,
+        make_controller("2+"),
+        make_trajectory("helix"),
+        float(r2p.t[-1]),
+        dt=dt / 2,
+        control_period=None if control_period is None else control_period / 2,
+    )
     m_full = float(np.abs(r2p.u[:, 3:5]).max())
     m_half = float(np.abs(half.u[:, 3:5]).max())
     lines += [
@@ -629,7 +651,7 @@ def run_paper(
     dt: float = 1e-3,
     progress: Optional[Callable[[str], None]] = print,
     control_period: Optional[float] = None,
-) -> Dict[str, object]:
+) -> dict[str, object]:
     """Run the paper's eight simulations and write the report, tables and figures.
 
     Controllers 1, 1+, 2 and 2+ (gains of Section 5.1) each track the helix (eq. 48; 25 s for
@@ -684,6 +706,7 @@ def run_paper(
     say = progress if progress is not None else (lambda _msg: None)
 
     import auvtrack
+
     from . import plotting
 
     out_dir = os.fspath(out_dir)
@@ -699,14 +722,17 @@ def run_paper(
         controllers_used.setdefault(ctr, controller)
         trajectory = make_trajectory(traj)
         t0 = time.perf_counter()
-        res = auvtrack.simulate(vehicle, controller, trajectory, duration, dt=dt,
-                                control_period=control_period)
+        res = auvtrack.simulate(
+            vehicle, controller, trajectory, duration, dt=dt, control_period=control_period
+        )
         wall = time.perf_counter() - t0
         results[(ctr, traj)] = res
         e = _summarise(ctr, traj, duration, res, wall)
         entries.append(e)
-        say(f"[{k}/{len(RUNS)}] Ctr {ctr:<2} {traj:<10} {duration:4.0f} s simulated  "
-            f"wall {wall:7.3f} s  {_outcome_text(res, ascii_only=True)}")
+        say(
+            f"[{k}/{len(RUNS)}] Ctr {ctr:<2} {traj:<10} {duration:4.0f} s simulated  "
+            f"wall {wall:7.3f} s  {_outcome_text(res, ascii_only=True)}"
+        )
     sim_wall = time.perf_counter() - t_start
 
     rows = table_rows(results)
@@ -741,8 +767,10 @@ def run_paper(
         "- Gains (paper Section 5.1):",
     ]
     for ctr in ("1", "1+", "2", "2+"):
-        lines.append(f"  - {pv.CONTROLLER_NAMES[ctr]}, `auvtrack.controllers."
-                     f"{_CONTROLLER_CLASSES[ctr]}`: {_gains_text(controllers_used[ctr], ctr)}")
+        lines.append(
+            f"  - {pv.CONTROLLER_NAMES[ctr]}, `auvtrack.controllers."
+            f"{_CONTROLLER_CLASSES[ctr]}`: {_gains_text(controllers_used[ctr], ctr)}"
+        )
     lines += ["", "## Departures from the paper", ""]
     lines += [f"{i}. {d}" for i, d in enumerate(DEPARTURES, start=1)]
     lines += [

@@ -25,9 +25,10 @@ import json
 import math
 import os
 import sys
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Dict, List, Mapping, Optional, Union
+from typing import Any, Optional, Union
 
 import numpy as np
 
@@ -63,10 +64,23 @@ BUILTIN_VEHICLES = {
 """Names accepted by ``[vehicle] builtin``, mapped to the shipped vehicle files."""
 
 #: Every section of a scenario file and the keys it accepts.
-SECTIONS: Dict[str, set] = {
+SECTIONS: dict[str, set] = {
     "vehicle": {"builtin", "file"},
-    "thrusters": {"use", "f_min", "f_max", "peak_fraction", "peak_window", "saturation", "time_constant", "positions",
-                  "directions", "allocation", "names", "source", "note"},
+    "thrusters": {
+        "use",
+        "f_min",
+        "f_max",
+        "peak_fraction",
+        "peak_window",
+        "saturation",
+        "time_constant",
+        "positions",
+        "directions",
+        "allocation",
+        "names",
+        "source",
+        "note",
+    },
     "trajectory": {"type", "radius", "rate", "climb", "points"},
     "controller": {"type", "gains"},
     "initial": {"position", "rpy_deg", "R", "velocity"},
@@ -81,7 +95,11 @@ SECTIONS: Dict[str, set] = {
 }
 _TOP = {"name", "description"} | set(SECTIONS)
 _REQUIRED = ("vehicle", "trajectory", "controller", "simulation")
-_TRAJECTORY_KEYS = {"helix": {"radius", "rate", "climb"}, "pitch_loop": {"rate", "climb"}, "waypoints": {"points"}}
+_TRAJECTORY_KEYS = {
+    "helix": {"radius", "rate", "climb"},
+    "pitch_loop": {"rate", "climb"},
+    "waypoints": {"points"},
+}
 
 
 class _Where:
@@ -109,13 +127,17 @@ def _num(value: Any, where: str, *, positive=False, nonneg=False, integer=False)
     return x
 
 
-def _vec(value: Any, n: int, where: str, *, scalar_ok=False, nonneg=False, positive=False) -> np.ndarray:
+def _vec(
+    value: Any, n: int, where: str, *, scalar_ok=False, nonneg=False, positive=False
+) -> np.ndarray:
     if scalar_ok and isinstance(value, (int, float)) and not isinstance(value, bool):
         value = [value] * n
     if not isinstance(value, list) or len(value) != n:
         what = f"a number or a list of {n} numbers" if scalar_ok else f"a list of {n} numbers"
         raise ValueError(f"{where} must be {what}, got {value!r}")
-    return np.array([_num(v, f"{where}[{i}]", nonneg=nonneg, positive=positive) for i, v in enumerate(value)])
+    return np.array(
+        [_num(v, f"{where}[{i}]", nonneg=nonneg, positive=positive) for i, v in enumerate(value)]
+    )
 
 
 def _table(data: Mapping, section: str, where: _Where) -> Mapping:
@@ -124,7 +146,10 @@ def _table(data: Mapping, section: str, where: _Where) -> Mapping:
         raise ValueError(f"{where.source}: '{section}' must be a table ([{section}])")
     extra = set(value) - SECTIONS[section]
     if extra:
-        raise ValueError(f"{where(section)}: unknown key(s) {sorted(extra)}; allowed: {sorted(SECTIONS[section])}")
+        raise ValueError(
+            f"{where(section)}: unknown key(s) {sorted(extra)}; allowed: "
+            f"{sorted(SECTIONS[section])}"
+        )
     return value
 
 
@@ -237,14 +262,18 @@ def load(path: Union[str, os.PathLike]) -> Scenario:
     return from_mapping(read_mapping(path), base_dir=str(path.resolve().parent), source=str(path))
 
 
-def from_mapping(data: Mapping, base_dir: Union[str, os.PathLike] = ".", source: str = "<mapping>") -> Scenario:
+def from_mapping(
+    data: Mapping, base_dir: Union[str, os.PathLike] = ".", source: str = "<mapping>"
+) -> Scenario:
     """Validates a parsed scenario and builds its objects (see :func:`load`)."""
     where = _Where(source)
     if not isinstance(data, Mapping):
         raise ValueError(f"{source}: a scenario must be a table, got {type(data).__name__}")
     unknown = set(data) - _TOP
     if unknown:
-        raise ValueError(f"{source}: unknown key(s) or section(s) {sorted(unknown)}; allowed: {sorted(_TOP)}")
+        raise ValueError(
+            f"{source}: unknown key(s) or section(s) {sorted(unknown)}; allowed: {sorted(_TOP)}"
+        )
     for section in _REQUIRED:
         if section not in data:
             raise ValueError(f"{source}: missing section [{section}]")
@@ -268,21 +297,41 @@ def from_mapping(data: Mapping, base_dir: Union[str, os.PathLike] = ".", source:
     success = _success(tables["success"], where)
     montecarlo = dict(tables["montecarlo"]) if "montecarlo" in data else None
     plant = mismatch.apply(vehicle)
-    thrusters, has_thrusters, peak_fraction = _thrusters(tables["thrusters"], "thrusters" in data, vehicle, where)
+    thrusters, has_thrusters, peak_fraction = _thrusters(
+        tables["thrusters"], "thrusters" in data, vehicle, where
+    )
 
     scenario = Scenario(
-        name=str(data.get("name", Path(source).stem)), description=str(data.get("description", "")),
-        source=source, data=copy.deepcopy(dict(data)), base_dir=base_dir, vehicle=vehicle, plant=plant,
-        thrusters=thrusters, has_thrusters=has_thrusters, trajectory=trajectory, controller_key=key,
-        controller_gains=gains, initial=initial, current=current, disturbance=disturbance, noise=noise,
-        mismatch=mismatch, outputs=outputs, success=success, montecarlo=montecarlo, **sim,
+        name=str(data.get("name", Path(source).stem)),
+        description=str(data.get("description", "")),
+        source=source,
+        data=copy.deepcopy(dict(data)),
+        base_dir=base_dir,
+        vehicle=vehicle,
+        plant=plant,
+        thrusters=thrusters,
+        has_thrusters=has_thrusters,
+        trajectory=trajectory,
+        controller_key=key,
+        controller_gains=gains,
+        initial=initial,
+        current=current,
+        disturbance=disturbance,
+        noise=noise,
+        mismatch=mismatch,
+        outputs=outputs,
+        success=success,
+        montecarlo=montecarlo,
+        **sim,
     )
     if peak_fraction is not None:
         window = tables["thrusters"].get("peak_window")
         peak = nominal_peak_thrust(scenario, window=window)
         if not peak > 0:
-            raise ValueError(f"{where('thrusters', 'peak_fraction')}: the unsaturated run needs no thrust, "
-                             "so no limit can be derived from its peak")
+            raise ValueError(
+                f"{where('thrusters', 'peak_fraction')}: the unsaturated run needs no thrust, "
+                "so no limit can be derived from its peak"
+            )
         limit = peak_fraction * peak
         scenario.thrusters = thr.with_limits(scenario.thrusters, f_min=-limit, f_max=limit)
         scenario.peak_limit = limit
@@ -292,18 +341,26 @@ def from_mapping(data: Mapping, base_dir: Union[str, os.PathLike] = ".", source:
         t.pop("peak_window", None)
         t["f_max"], t["f_min"] = limit, -limit
         over = "" if window is None else f" over its first {window:g} s"
-        t["note"] = (str(t.get("note", "")) + f" (limits = {peak_fraction:g} x unsaturated peak {peak:.6g} N"
-                     f"{over})").strip()
+        t["note"] = (
+            str(t.get("note", "")) + f" (limits = {peak_fraction:g} x unsaturated peak {peak:.6g} N"
+            f"{over})"
+        ).strip()
     return scenario
 
 
 def _vehicle(t: Mapping, base_dir: str, where: _Where) -> Vehicle:
     if ("builtin" in t) == ("file" in t):
-        raise ValueError(f"{where('vehicle')}: give exactly one of 'builtin' ({sorted(BUILTIN_VEHICLES)}) or 'file'")
+        raise ValueError(
+            f"{where('vehicle')}: give exactly one of 'builtin' "
+            f"({sorted(BUILTIN_VEHICLES)}) or 'file'"
+        )
     if "builtin" in t:
         name = t["builtin"]
         if name not in BUILTIN_VEHICLES:
-            raise ValueError(f"{where('vehicle', 'builtin')} must be one of {sorted(BUILTIN_VEHICLES)}, got {name!r}")
+            raise ValueError(
+                f"{where('vehicle', 'builtin')} must be one of {sorted(BUILTIN_VEHICLES)}, "
+                f"got {name!r}"
+            )
         return Vehicle.from_file(DATA_DIR / BUILTIN_VEHICLES[name])
     if not isinstance(t["file"], str):
         raise ValueError(f"{where('vehicle', 'file')} must be a path (string)")
@@ -322,12 +379,16 @@ def _thrusters(t: Mapping, present: bool, vehicle: Vehicle, where: _Where):
         return thr.direct(), False, None
     use = t.get("use", "vehicle")
     if use not in ("vehicle", "custom", "direct"):
-        raise ValueError(f"{where('thrusters', 'use')} must be 'vehicle', 'custom' or 'direct', got {use!r}")
+        raise ValueError(
+            f"{where('thrusters', 'use')} must be 'vehicle', 'custom' or 'direct', got {use!r}"
+        )
     geometry_keys = {"positions", "directions", "allocation", "names", "source", "note"} & set(t)
     if use != "custom" and geometry_keys - {"note"}:
         raise ValueError(f"{where('thrusters')}: {sorted(geometry_keys)} need use = 'custom'")
     if "peak_fraction" in t and ("f_max" in t or "f_min" in t):
-        raise ValueError(f"{where('thrusters')}: give either 'peak_fraction' or 'f_max'/'f_min', not both")
+        raise ValueError(
+            f"{where('thrusters')}: give either 'peak_fraction' or 'f_max'/'f_min', not both"
+        )
     peak_fraction = None
     if "peak_fraction" in t:
         peak_fraction = _num(t["peak_fraction"], where("thrusters", "peak_fraction"), positive=True)
@@ -337,15 +398,19 @@ def _thrusters(t: Mapping, present: bool, vehicle: Vehicle, where: _Where):
         _num(t["peak_window"], where("thrusters", "peak_window"), positive=True)
     if use == "vehicle":
         if vehicle.thrusters is None:
-            raise ValueError(f"{where('thrusters', 'use')}: the vehicle {vehicle.name!r} has no [thrusters] "
-                             "section; use 'custom' (with positions/directions or allocation) or 'direct'")
+            raise ValueError(
+                f"{where('thrusters', 'use')}: the vehicle {vehicle.name!r} has no [thrusters] "
+                "section; use 'custom' (with positions/directions or allocation) or 'direct'"
+            )
         base = vehicle.thrusters
     elif use == "custom":
         custom = {k: t[k] for k in geometry_keys}
         try:
             info = thrusters_from_mapping(custom, where=where.source)
         except ValueError as e:
-            raise ValueError(str(e).replace("[thrusters]", "[thrusters] (use = 'custom')")) from None
+            raise ValueError(
+                str(e).replace("[thrusters]", "[thrusters] (use = 'custom')")
+            ) from None
         try:
             base = thr.make_thrusters(info["allocation"])
         except ValueError as e:
@@ -353,18 +418,23 @@ def _thrusters(t: Mapping, present: bool, vehicle: Vehicle, where: _Where):
     else:
         base = thr.direct()
     n = base.count
-    kwargs: Dict[str, Any] = {}
+    kwargs: dict[str, Any] = {}
     for key in ("f_min", "f_max"):
         if key in t:  # +-inf (TOML's inf) means no limit
             kwargs[key] = _limits(t[key], n, where("thrusters", key))
     if "saturation" in t:
         if t["saturation"] not in ("scale", "clip", "none"):
-            raise ValueError(f"{where('thrusters', 'saturation')} must be 'scale', 'clip' or 'none', got {t['saturation']!r}")
+            raise ValueError(
+                f"{where('thrusters', 'saturation')} must be 'scale', 'clip' or 'none', "
+                f"got {t['saturation']!r}"
+            )
         kwargs["saturation"] = t["saturation"]
     elif use == "direct" and ("f_max" in t or "f_min" in t or peak_fraction is not None):
         kwargs["saturation"] = "scale"
     if "time_constant" in t:
-        kwargs["time_constant"] = _num(t["time_constant"], where("thrusters", "time_constant"), nonneg=True)
+        kwargs["time_constant"] = _num(
+            t["time_constant"], where("thrusters", "time_constant"), nonneg=True
+        )
     try:
         return thr.with_limits(base, **kwargs), True, peak_fraction
     except ValueError as e:
@@ -374,27 +444,43 @@ def _thrusters(t: Mapping, present: bool, vehicle: Vehicle, where: _Where):
 def _limits(value: Any, n: int, where: str) -> np.ndarray:
     if isinstance(value, (int, float)) and not isinstance(value, bool):
         value = [value] * n
-    if not isinstance(value, list) or len(value) != n or not all(
-            isinstance(v, (int, float)) and not isinstance(v, bool) and not math.isnan(v) for v in value):
-        raise ValueError(f"{where} must be a number or a list of {n} numbers (inf: no limit), got {value!r}")
+    if (
+        not isinstance(value, list)
+        or len(value) != n
+        or not all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) and not math.isnan(v)
+            for v in value
+        )
+    ):
+        raise ValueError(
+            f"{where} must be a number or a list of {n} numbers (inf: no limit), got {value!r}"
+        )
     return np.array(value, dtype=float)
 
 
 def _trajectory(t: Mapping, where: _Where) -> Trajectory:
     kind = t.get("type")
     if kind not in _TRAJECTORY_KEYS:
-        raise ValueError(f"{where('trajectory', 'type')} must be one of {sorted(_TRAJECTORY_KEYS)}, got {kind!r}")
+        raise ValueError(
+            f"{where('trajectory', 'type')} must be one of {sorted(_TRAJECTORY_KEYS)}, got {kind!r}"
+        )
     extra = set(t) - {"type"} - _TRAJECTORY_KEYS[kind]
     if extra:
-        raise ValueError(f"{where('trajectory')}: key(s) {sorted(extra)} do not apply to type = '{kind}'; "
-                         f"allowed: {sorted(_TRAJECTORY_KEYS[kind])}")
+        raise ValueError(
+            f"{where('trajectory')}: key(s) {sorted(extra)} do not apply to type = '{kind}'; "
+            f"allowed: {sorted(_TRAJECTORY_KEYS[kind])}"
+        )
     if kind == "helix":
-        return Helix(radius=_num(t.get("radius", 2.0), where("trajectory", "radius"), positive=True),
-                     rate=_num(t.get("rate", 0.1), where("trajectory", "rate")),
-                     climb=_num(t.get("climb", 0.05), where("trajectory", "climb")))
+        return Helix(
+            radius=_num(t.get("radius", 2.0), where("trajectory", "radius"), positive=True),
+            rate=_num(t.get("rate", 0.1), where("trajectory", "rate")),
+            climb=_num(t.get("climb", 0.05), where("trajectory", "climb")),
+        )
     if kind == "pitch_loop":
-        return PitchLoop(rate=_num(t.get("rate", 0.1), where("trajectory", "rate")),
-                         climb=_num(t.get("climb", 0.05), where("trajectory", "climb")))
+        return PitchLoop(
+            rate=_num(t.get("rate", 0.1), where("trajectory", "rate")),
+            climb=_num(t.get("climb", 0.05), where("trajectory", "climb")),
+        )
     points = t.get("points")
     w = where("trajectory", "points")
     if not isinstance(points, list) or not points:
@@ -411,8 +497,10 @@ def _trajectory(t: Mapping, where: _Where) -> Trajectory:
 def _controller_spec(t: Mapping, where: _Where):
     key = t.get("type")
     if key not in CONTROLLERS:
-        raise ValueError(f"{where('controller', 'type')} must be one of {sorted(CONTROLLERS)} "
-                         f"(1+ and 2+ the paper's hierarchical ones), got {key!r}")
+        raise ValueError(
+            f"{where('controller', 'type')} must be one of {sorted(CONTROLLERS)} "
+            f"(1+ and 2+ the paper's hierarchical ones), got {key!r}"
+        )
     gains = t.get("gains", {})
     if not isinstance(gains, Mapping):
         raise ValueError(f"{where('controller', 'gains')} must be a table of keyword arguments")
@@ -426,8 +514,10 @@ def _make_controller(key: str, gains: Mapping, where: _Where):
     except TypeError:
         doc = (cls.__init__.__doc__ or "").strip().splitlines()
         signature = doc[0] if doc else cls.__name__
-        raise ValueError(f"{where('controller', 'gains')}: {sorted(gains)} not all accepted by {cls.__name__}; "
-                         f"its signature is {signature}") from None
+        raise ValueError(
+            f"{where('controller', 'gains')}: {sorted(gains)} not all accepted by {cls.__name__}; "
+            f"its signature is {signature}"
+        ) from None
     except ValueError as e:
         raise ValueError(f"{where('controller', 'gains')}: {e}") from None
 
@@ -437,8 +527,11 @@ def _initial(t: Mapping, where: _Where):
     if "rpy_deg" in t and "R" in t:
         raise ValueError(f"{where('initial')}: give 'rpy_deg' or 'R', not both")
     if "R" in t:
-        R = np.array([_vec(r, 3, where("initial", f"R[{i}]")) for i, r in enumerate(t["R"])]) \
-            if isinstance(t["R"], list) and len(t["R"]) == 3 else None
+        R = (
+            np.array([_vec(r, 3, where("initial", f"R[{i}]")) for i, r in enumerate(t["R"])])
+            if isinstance(t["R"], list) and len(t["R"]) == 3
+            else None
+        )
         if R is None:
             raise ValueError(f"{where('initial', 'R')} must be 3 rows of 3 numbers")
     else:
@@ -461,24 +554,34 @@ def _current(t: Mapping, where: _Where):
 
 
 def _disturbance(t: Mapping, where: _Where):
-    kw = {k: _vec(t.get(k, 0.0), 6, where("disturbance", k), scalar_ok=True)
-          for k in ("constant", "amplitude", "frequency", "phase")}
-    kw["sigma"] = _vec(t.get("sigma", 0.0), 6, where("disturbance", "sigma"), scalar_ok=True, nonneg=True)
-    kw["time_constant"] = _num(t.get("time_constant", 0.0), where("disturbance", "time_constant"), nonneg=True)
+    kw = {
+        k: _vec(t.get(k, 0.0), 6, where("disturbance", k), scalar_ok=True)
+        for k in ("constant", "amplitude", "frequency", "phase")
+    }
+    kw["sigma"] = _vec(
+        t.get("sigma", 0.0), 6, where("disturbance", "sigma"), scalar_ok=True, nonneg=True
+    )
+    kw["time_constant"] = _num(
+        t.get("time_constant", 0.0), where("disturbance", "time_constant"), nonneg=True
+    )
     if np.any(kw["sigma"] > 0) and not kw["time_constant"] > 0:
         raise ValueError(f"{where('disturbance', 'time_constant')} must be > 0 when sigma > 0")
     return _core.scenario.WrenchDisturbance(**kw)
 
 
 def _noise(t: Mapping, where: _Where):
-    kw = {k: _num(t.get(k, 0.0), where("noise", k), nonneg=True)
-          for k in ("position", "attitude", "linear_velocity", "angular_velocity")}
+    kw = {
+        k: _num(t.get(k, 0.0), where("noise", k), nonneg=True)
+        for k in ("position", "attitude", "linear_velocity", "angular_velocity")
+    }
     return _core.scenario.SensorNoise(**kw)
 
 
 def _mismatch(t: Mapping, where: _Where):
-    kw: Dict[str, Any] = {k: _vec(t.get(k, 1.0), 6, where("mismatch", k), scalar_ok=True, positive=True)
-                          for k in ("inertia", "damping_linear", "damping_quadratic")}
+    kw: dict[str, Any] = {
+        k: _vec(t.get(k, 1.0), 6, where("mismatch", k), scalar_ok=True, positive=True)
+        for k in ("inertia", "damping_linear", "damping_quadratic")
+    }
     for k in ("weight", "buoyancy"):
         kw[k] = _num(t.get(k, 1.0), where("mismatch", k), positive=True)
     return _core.scenario.ParameterScaling(**kw)
@@ -492,11 +595,26 @@ def _simulation(t: Mapping, where: _Where) -> dict:
     period = _num(t.get("control_period", dt), where("simulation", "control_period"), positive=True)
     ratio = period / dt
     if round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio):
-        raise ValueError(f"{where('simulation', 'control_period')} must be a positive integer multiple of "
-                         f"dt = {dt:g}, got {period:g}")
-    record_every = int(_num(t.get("record_every", 1), where("simulation", "record_every"), positive=True, integer=True))
+        raise ValueError(
+            f"{where('simulation', 'control_period')} must be a positive integer multiple of "
+            f"dt = {dt:g}, got {period:g}"
+        )
+    record_every = int(
+        _num(
+            t.get("record_every", 1),
+            where("simulation", "record_every"),
+            positive=True,
+            integer=True,
+        )
+    )
     seed = int(_num(t.get("seed", 0), where("simulation", "seed"), nonneg=True, integer=True))
-    return dict(duration=duration, dt=dt, control_period=dt * round(ratio), record_every=record_every, seed=seed)
+    return dict(
+        duration=duration,
+        dt=dt,
+        control_period=dt * round(ratio),
+        record_every=record_every,
+        seed=seed,
+    )
 
 
 def _outputs(t: Mapping, where: _Where) -> dict:
@@ -582,34 +700,82 @@ class ScenarioResult:
     control_period: float
     u: np.ndarray = field(repr=False, default=None)  # type: ignore[assignment]
 
-    ARRAYS = ("t", "p", "R", "V", "measured_p", "measured_V", "p_d", "R_d", "u_command", "u_applied",
-              "f_command", "f_applied", "limited", "current", "disturbance", "position_error", "rotation_error")
+    ARRAYS = (
+        "t",
+        "p",
+        "R",
+        "V",
+        "measured_p",
+        "measured_V",
+        "p_d",
+        "R_d",
+        "u_command",
+        "u_applied",
+        "f_command",
+        "f_applied",
+        "limited",
+        "current",
+        "disturbance",
+        "position_error",
+        "rotation_error",
+    )
 
     def __post_init__(self):
         object.__setattr__(self, "u", self.u_applied)
 
     def save_npz(self, path: Union[str, os.PathLike]) -> str:
         """Writes every array and scalar to a compressed ``.npz`` file; returns the path."""
-        scalars = dict(diverged=self.diverged, diverged_at=np.nan if self.diverged_at is None else self.diverged_at,
-                       fault=self.fault, saturated_time=self.saturated_time, peak_thrust=self.peak_thrust,
-                       peak_command=self.peak_command, dt=self.dt, control_period=self.control_period)
-        np.savez_compressed(path, **{k: getattr(self, k) for k in self.ARRAYS},
-                            **{k: np.asarray(v) for k, v in scalars.items()})
+        scalars = dict(
+            diverged=self.diverged,
+            diverged_at=np.nan if self.diverged_at is None else self.diverged_at,
+            fault=self.fault,
+            saturated_time=self.saturated_time,
+            peak_thrust=self.peak_thrust,
+            peak_command=self.peak_command,
+            dt=self.dt,
+            control_period=self.control_period,
+        )
+        np.savez_compressed(
+            path,
+            **{k: getattr(self, k) for k in self.ARRAYS},
+            **{k: np.asarray(v) for k, v in scalars.items()},
+        )
         return os.fspath(path)
 
 
-def _run_raw(sc: Scenario, *, plant=None, thrusters=None, current=None, disturbance=None, noise=None,
-             initial=None, record_every=None, seed=None) -> dict:
+def _run_raw(
+    sc: Scenario,
+    *,
+    plant=None,
+    thrusters=None,
+    current=None,
+    disturbance=None,
+    noise=None,
+    initial=None,
+    record_every=None,
+    seed=None,
+) -> dict:
     controller = sc.make_controller()
     return _core.scenario._run_scenario(
-        sc.plant if plant is None else plant, controller, sc.trajectory,
-        sc.thrusters if thrusters is None else thrusters, sc.initial if initial is None else initial,
-        sc.duration, sc.dt, sc.control_every, sc.record_every if record_every is None else record_every,
-        sc.current if current is None else current, sc.disturbance if disturbance is None else disturbance,
-        sc.noise if noise is None else noise, int(sc.seed if seed is None else seed))
+        sc.plant if plant is None else plant,
+        controller,
+        sc.trajectory,
+        sc.thrusters if thrusters is None else thrusters,
+        sc.initial if initial is None else initial,
+        sc.duration,
+        sc.dt,
+        sc.control_every,
+        sc.record_every if record_every is None else record_every,
+        sc.current if current is None else current,
+        sc.disturbance if disturbance is None else disturbance,
+        sc.noise if noise is None else noise,
+        int(sc.seed if seed is None else seed),
+    )
 
 
-def run(sc: Scenario, *, seed: Optional[int] = None, record_every: Optional[int] = None) -> ScenarioResult:
+def run(
+    sc: Scenario, *, seed: Optional[int] = None, record_every: Optional[int] = None
+) -> ScenarioResult:
     """Runs a scenario in C++ (the GIL is released) and returns the recorded samples.
 
     Parameters
@@ -621,18 +787,29 @@ def run(sc: Scenario, *, seed: Optional[int] = None, record_every: Optional[int]
     record_every : int, optional
         Overrides ``[simulation] record_every``.
     """
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
+    if seed is not None and (
+        isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0
+    ):
         raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
-    if record_every is not None and (isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer))
-                                     or record_every < 1):
+    if record_every is not None and (
+        isinstance(record_every, bool)
+        or not isinstance(record_every, (int, np.integer))
+        or record_every < 1
+    ):
         raise ValueError(f"record_every must be an integer >= 1, got {record_every!r}")
     raw = _run_raw(sc, seed=seed, record_every=record_every)
     n = raw["samples"]
     return ScenarioResult(
         **{k: raw[k][:n] for k in ScenarioResult.ARRAYS},
-        diverged=bool(raw["diverged"]), diverged_at=raw["diverged_at"], fault=raw["fault"],
-        saturated_time=float(raw["saturated_time"]), peak_thrust=float(raw["peak_thrust"]),
-        peak_command=float(raw["peak_command"]), dt=sc.dt, control_period=sc.control_period)
+        diverged=bool(raw["diverged"]),
+        diverged_at=raw["diverged_at"],
+        fault=raw["fault"],
+        saturated_time=float(raw["saturated_time"]),
+        peak_thrust=float(raw["peak_thrust"]),
+        peak_command=float(raw["peak_command"]),
+        dt=sc.dt,
+        control_period=sc.control_period,
+    )
 
 
 def nominal_peak_thrust(sc: Scenario, window: Optional[float] = None) -> float:
@@ -649,13 +826,19 @@ def nominal_peak_thrust(sc: Scenario, window: Optional[float] = None) -> float:
     duration = sc.duration if window is None else min(sc.duration, float(window))
     short = copy.copy(sc)
     short.duration = duration
-    raw = _run_raw(short, plant=sc.vehicle, thrusters=unlimited, current=_core.scenario.Current(),
-                   disturbance=_core.scenario.WrenchDisturbance(), noise=_core.scenario.SensorNoise(),
-                   record_every=max(1, int(round(duration / sc.dt)) + 1))
+    raw = _run_raw(
+        short,
+        plant=sc.vehicle,
+        thrusters=unlimited,
+        current=_core.scenario.Current(),
+        disturbance=_core.scenario.WrenchDisturbance(),
+        noise=_core.scenario.SensorNoise(),
+        record_every=max(1, int(round(duration / sc.dt)) + 1),
+    )
     return float(raw["peak_thrust"])
 
 
-def summarize(result: ScenarioResult, sc: Scenario) -> Dict[str, Any]:
+def summarize(result: ScenarioResult, sc: Scenario) -> dict[str, Any]:
     """The metrics of a run (uses :mod:`auvtrack.metrics`).
 
     Returns
@@ -710,7 +893,9 @@ def _json_default(x):
     raise TypeError(type(x).__name__)
 
 
-def write_outputs(result: ScenarioResult, sc: Scenario, out_dir: Union[str, os.PathLike]) -> List[str]:
+def write_outputs(
+    result: ScenarioResult, sc: Scenario, out_dir: Union[str, os.PathLike]
+) -> list[str]:
     """Writes what ``[outputs]`` asks for into ``out_dir`` (created if needed).
 
     - ``result.npz``: every recorded array (:meth:`ScenarioResult.save_npz`);

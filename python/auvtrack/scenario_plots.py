@@ -9,20 +9,27 @@
 from __future__ import annotations
 
 import warnings
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import List, Mapping, Optional, Sequence, Union
+from typing import Optional, Union
 
 import numpy as np
 
 from . import plotting
 from .plotting import plt, save_figure
 
-__all__ = ["compare_envelopes", "envelope_axes", "histogram_axes", "montecarlo_figures", "scenario_figures"]
+__all__ = [
+    "compare_envelopes",
+    "envelope_axes",
+    "histogram_axes",
+    "montecarlo_figures",
+    "scenario_figures",
+]
 
 _AXES = ("surge X (N)", "sway Y (N)", "heave Z (N)", "roll K (N m)", "pitch M (N m)", "yaw N (N m)")
 
 
-def scenario_figures(result, scenario, out_dir: Union[str, Path]) -> List[str]:
+def scenario_figures(result, scenario, out_dir: Union[str, Path]) -> list[str]:
     """Draws and saves the figures of one scenario run; returns the files written."""
     out = Path(out_dir)
     label = f"Ctr {scenario.controller_key}"
@@ -64,7 +71,9 @@ def scenario_figures(result, scenario, out_dir: Union[str, Path]) -> List[str]:
     return written
 
 
-def histogram_axes(ax, values: Sequence[float], xlabel: str, log: bool = False, bins: int = 30) -> None:
+def histogram_axes(
+    ax, values: Sequence[float], xlabel: str, log: bool = False, bins: int = 30
+) -> None:
     """A histogram of finite ``values`` on ``ax`` (log-spaced bins when ``log``)."""
     v = np.asarray([x for x in values if x is not None and np.isfinite(x)], dtype=float)
     if v.size == 0:
@@ -82,8 +91,15 @@ def histogram_axes(ax, values: Sequence[float], xlabel: str, log: bool = False, 
     ax.grid(True, alpha=0.3)
 
 
-def envelope_axes(ax, t: np.ndarray, traces: np.ndarray, ylabel: str, color: str = "tab:blue",
-                  label: Optional[str] = None, logy: bool = True) -> None:
+def envelope_axes(
+    ax,
+    t: np.ndarray,
+    traces: np.ndarray,
+    ylabel: str,
+    color: str = "tab:blue",
+    label: Optional[str] = None,
+    logy: bool = True,
+) -> None:
     """Median and 5-95 % / 25-75 % bands of ``traces`` (runs x len(t)) against ``t``; NaN (runs
     that diverged before t) are left out of the percentiles at that time."""
     traces = np.asarray(traces, dtype=float)
@@ -99,7 +115,7 @@ def envelope_axes(ax, t: np.ndarray, traces: np.ndarray, ylabel: str, color: str
     ax.grid(True, alpha=0.3)
 
 
-def montecarlo_figures(study, out_dir: Union[str, Path], prefix: str = "") -> List[str]:
+def montecarlo_figures(study, out_dir: Union[str, Path], prefix: str = "") -> list[str]:
     """Histograms and error envelopes of a Monte-Carlo study; returns the files written.
 
     ``study`` is a :class:`auvtrack.montecarlo.MonteCarloResult`.
@@ -108,8 +124,15 @@ def montecarlo_figures(study, out_dir: Union[str, Path], prefix: str = "") -> Li
     rows: Sequence[Mapping] = study.rows
     written = []
     fig, axes = plt.subplots(2, 2, figsize=(9.0, 6.0), dpi=plotting.DPI)
-    histogram_axes(axes[0, 0], [r["final_position_error"] for r in rows], "final position error (m)", log=True)
-    histogram_axes(axes[0, 1], [r["final_rotation_error"] for r in rows], "final rotation error (rad)", log=True)
+    histogram_axes(
+        axes[0, 0], [r["final_position_error"] for r in rows], "final position error (m)", log=True
+    )
+    histogram_axes(
+        axes[0, 1],
+        [r["final_rotation_error"] for r in rows],
+        "final rotation error (rad)",
+        log=True,
+    )
     histogram_axes(axes[1, 0], [r["peak_thrust"] for r in rows], "peak thruster force (N)")
     histogram_axes(axes[1, 1], [r["saturated_time"] for r in rows], "saturated time (s)")
     rate = study.summary["success_rate"]
@@ -127,8 +150,9 @@ def montecarlo_figures(study, out_dir: Union[str, Path], prefix: str = "") -> Li
     return written
 
 
-def compare_envelopes(studies: Mapping[str, object], which: str = "position", title: str = "",
-                      ax=None):
+def compare_envelopes(
+    studies: Mapping[str, object], which: str = "position", title: str = "", ax=None
+):
     """Overlays the median and 25-75 % band of several studies (label -> MonteCarloResult)."""
     if ax is None:
         fig, ax = plt.subplots(figsize=plotting.FIGSIZE, dpi=plotting.DPI)
@@ -137,8 +161,14 @@ def compare_envelopes(studies: Mapping[str, object], which: str = "position", ti
     for i, (label, st) in enumerate(studies.items()):
         color = plotting.style_for(label, i)["color"]
         traces = st.position_error if which == "position" else st.rotation_error
-        envelope_axes(ax, st.t, traces, f"{which} error ({'m' if which == 'position' else 'rad'})",
-                      color=color, label=label)
+        envelope_axes(
+            ax,
+            st.t,
+            traces,
+            f"{which} error ({'m' if which == 'position' else 'rad'})",
+            color=color,
+            label=label,
+        )
     ax.set_xlabel("t (s)")
     ax.legend(fontsize=7)
     if title:

@@ -162,20 +162,27 @@ def simulate(
         ratio = control_period / dt
         if not ratio <= MAX_STEPS:
             raise ValueError(
-                f"control_period / dt must be <= 2**53, got control_period={control_period!r}, dt={dt!r}"
+                "control_period / dt must be <= 2**53, got "
+                f"control_period={control_period!r}, dt={dt!r}"
             )
         control_every = int(round(ratio))
         if control_every < 1 or abs(ratio - control_every) > 1e-9 * max(1.0, ratio):
             raise ValueError(
-                f"control_period must be a positive integer multiple of dt={dt}, got {control_period}"
+                f"control_period must be a positive integer multiple of dt={dt}, got "
+                f"{control_period}"
             )
-    if isinstance(record_every, (bool, np.bool_)) or not isinstance(record_every, (int, np.integer)) or record_every < 1:
+    if (
+        isinstance(record_every, (bool, np.bool_))
+        or not isinstance(record_every, (int, np.integer))
+        or record_every < 1
+    ):
         raise ValueError(f"record_every must be an integer >= 1, got {record_every!r}")
     samples = steps // int(record_every) + 1
     memory = _physical_memory()
     if memory is not None and samples * _SAMPLE_BYTES > memory:
         raise ValueError(
-            f"the run would record {samples} samples ({samples * _SAMPLE_BYTES / 2**30:.1f} GiB), more than "
+            f"the run would record {samples} samples "
+            f"({samples * _SAMPLE_BYTES / 2**30:.1f} GiB), more than "
             f"this machine's {memory / 2**30:.1f} GiB of memory: raise record_every (>= "
             f"{math.ceil(steps * _SAMPLE_BYTES / memory)}) or shorten the run"
         )
@@ -183,7 +190,8 @@ def simulate(
         raise ValueError(f"vehicle must be an auvtrack.Vehicle, got {type(vehicle).__name__}")
     if not isinstance(trajectory, Trajectory):
         raise ValueError(
-            f"trajectory must be an auvtrack.trajectories.Trajectory, got {type(trajectory).__name__}"
+            "trajectory must be an auvtrack.trajectories.Trajectory, got "
+            f"{type(trajectory).__name__}"
         )
     if initial is None:
         initial = paper_initial_state()
@@ -191,7 +199,8 @@ def simulate(
         raise ValueError(f"initial must be an auvtrack.State or None, got {type(initial).__name__}")
     if not isinstance(controller, tuple(ALL.values())):
         raise ValueError(
-            "controller must be one of auvtrack.controllers (HierarchicalAdaptive, HierarchicalRise, "
+            "controller must be one of auvtrack.controllers (HierarchicalAdaptive, "
+            "HierarchicalRise, "
             f"EulerAdaptive, EulerRise), got {type(controller).__name__}"
         )
     if not isinstance(trajectory, (_core.trajectories.Helix, _core.trajectories.PitchLoop)):
@@ -207,7 +216,10 @@ def simulate(
         vehicle, controller, trajectory, initial, duration, dt, control_every, int(record_every)
     )
     n = raw["samples"]
-    arrays = {k: raw[k][:n] for k in ("t", "p", "R", "V", "u", "p_d", "R_d", "position_error", "rotation_error")}
+    arrays = {
+        k: raw[k][:n]
+        for k in ("t", "p", "R", "V", "u", "p_d", "R_d", "position_error", "rotation_error")
+    }
     return SimulationResult(
         **arrays,
         diverged=bool(raw["diverged"]),

@@ -81,7 +81,9 @@ def make_thrusters(
     saturation: str = "scale",
     time_constant: float = 0.0,
 ) -> Thrusters:
-    """Builds the thrusters of allocation matrix ``allocation`` (6, N), N in :data:`SUPPORTED_COUNTS`.
+    """Builds the thrusters of allocation matrix ``allocation`` (6, N).
+
+    N is one of :data:`SUPPORTED_COUNTS`.
 
     Parameters
     ----------
@@ -131,7 +133,9 @@ def direct(limit: Optional[float] = None, saturation: str = "scale") -> Thruster
     return Thrusters6(np.eye(6), -lim, lim, saturation, 0.0)
 
 
-def with_limits(thrusters: Thrusters, f_min=None, f_max=None, saturation=None, time_constant=None) -> Thrusters:
+def with_limits(
+    thrusters: Thrusters, f_min=None, f_max=None, saturation=None, time_constant=None
+) -> Thrusters:
     """A copy of ``thrusters`` with some settings replaced (None keeps the current one)."""
     return make_thrusters(
         thrusters.allocation,

@@ -8,8 +8,9 @@ docs/vehicles.md): copy one, edit it, and load it with ``Vehicle.from_file(path)
 from __future__ import annotations
 
 import sys
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping, Optional, Union
+from typing import Any, Optional, Union
 
 import numpy as np
 
@@ -25,9 +26,26 @@ __all__ = ["DATA_DIR", "Vehicle", "parameters_from_mapping", "thrusters_from_map
 DATA_DIR = Path(__file__).resolve().parent / "data" / "vehicles"
 """Folder of the built-in vehicle parameter files."""
 
-_TOP_KEYS = {"name", "source", "M", "rigid_body", "added_mass", "damping", "hydrostatics", "thrusters"}
+_TOP_KEYS = {
+    "name",
+    "source",
+    "M",
+    "rigid_body",
+    "added_mass",
+    "damping",
+    "hydrostatics",
+    "thrusters",
+}
 _THRUSTER_KEYS = {
-    "source", "note", "names", "positions", "directions", "allocation", "f_min", "f_max", "saturation",
+    "source",
+    "note",
+    "names",
+    "positions",
+    "directions",
+    "allocation",
+    "f_min",
+    "f_max",
+    "saturation",
     "time_constant",
 }
 _SECTION_KEYS = {
@@ -100,7 +118,11 @@ def thrusters_from_mapping(section: Mapping[str, Any], where: str = "vehicle") -
         for key in ("positions", "directions"):
             if key not in section:
                 raise ValueError(f"{w}: missing key '{key}'")
-        positions = np.asarray(section["positions"], dtype=float) if _is_numeric(section["positions"]) else None
+        positions = (
+            np.asarray(section["positions"], dtype=float)
+            if _is_numeric(section["positions"])
+            else None
+        )
         if positions is None or positions.ndim != 2 or positions.shape[1] != 3:
             raise ValueError(f"{w}.positions must be a list of [x, y, z] (N x 3)")
         directions = _array(section["directions"], f"{w}.directions", (positions.shape,))
@@ -110,7 +132,11 @@ def thrusters_from_mapping(section: Mapping[str, Any], where: str = "vehicle") -
         except ValueError as e:
             raise ValueError(f"{w}: {e}") from None
     else:
-        raw = np.asarray(section["allocation"], dtype=float) if _is_numeric(section["allocation"]) else None
+        raw = (
+            np.asarray(section["allocation"], dtype=float)
+            if _is_numeric(section["allocation"])
+            else None
+        )
         if raw is None or raw.ndim != 2 or raw.shape[0] != 6:
             raise ValueError(f"{w}.allocation must be 6 rows of N numbers (6 x N)")
         allocation = _array(section["allocation"], f"{w}.allocation", (raw.shape,))
@@ -134,9 +160,16 @@ def thrusters_from_mapping(section: Mapping[str, Any], where: str = "vehicle") -
     if not (isinstance(names, list) and len(names) == n and all(isinstance(x, str) for x in names)):
         raise ValueError(f"{w}.names must be a list of {n} strings")
     return dict(
-        allocation=allocation, f_min=limits["f_min"], f_max=limits["f_max"], saturation=saturation,
-        time_constant=time_constant, names=names, source=str(section.get("source", "")),
-        note=str(section.get("note", "")), positions=positions, directions=directions,
+        allocation=allocation,
+        f_min=limits["f_min"],
+        f_max=limits["f_max"],
+        saturation=saturation,
+        time_constant=time_constant,
+        names=names,
+        source=str(section.get("source", "")),
+        note=str(section.get("note", "")),
+        positions=positions,
+        directions=directions,
     )
 
 
@@ -180,7 +213,8 @@ def parameters_from_mapping(data: Mapping[str, Any], where: str = "vehicle") -> 
             extra = set(data[section]) - allowed
             if extra:
                 raise ValueError(
-                    f"{where}: unknown key(s) {sorted(extra)} in [{section}]; allowed: {sorted(allowed)}"
+                    f"{where}: unknown key(s) {sorted(extra)} in [{section}]; allowed: "
+                    f"{sorted(allowed)}"
                 )
     for section in ("rigid_body", "damping", "hydrostatics"):
         if section not in data:
@@ -191,12 +225,16 @@ def parameters_from_mapping(data: Mapping[str, Any], where: str = "vehicle") -> 
     r_g = _array(body.get("r_g", [0.0, 0.0, 0.0]), f"{where} [rigid_body].r_g", ((3,),))
     if "M" in data:
         if "inertia" in body or "added_mass" in data:
-            raise ValueError(f"{where}: give either M or [rigid_body].inertia with [added_mass], not both")
+            raise ValueError(
+                f"{where}: give either M or [rigid_body].inertia with [added_mass], not both"
+            )
         M = _array(data["M"], f"{where} M", ((6,), (6, 6)))
         M = np.diag(M) if M.ndim == 1 else M
     else:
         if "inertia" not in body:
-            raise ValueError(f"{where} [rigid_body]: missing key 'inertia' (or give M at the top level)")
+            raise ValueError(
+                f"{where} [rigid_body]: missing key 'inertia' (or give M at the top level)"
+            )
         inertia = _array(body["inertia"], f"{where} [rigid_body].inertia", ((3,), (3, 3)))
         inertia = np.diag(inertia) if inertia.ndim == 1 else inertia
         M = np.zeros((6, 6))
@@ -233,8 +271,10 @@ def parameters_from_mapping(data: Mapping[str, Any], where: str = "vehicle") -> 
     elif "buoyancy" in hydro:
         B = _number(hydro, "buoyancy", f"{where} [hydrostatics]")
     else:
-        B = _number(hydro, "water_density", f"{where} [hydrostatics]") * gravity * _number(
-            hydro, "displaced_volume", f"{where} [hydrostatics]"
+        B = (
+            _number(hydro, "water_density", f"{where} [hydrostatics]")
+            * gravity
+            * _number(hydro, "displaced_volume", f"{where} [hydrostatics]")
         )
     r_b = _array(hydro.get("r_b", [0.0, 0.0, 0.0]), f"{where} [hydrostatics].r_b", ((3,),))
     return dict(M=M, D_linear=D_linear, D_quadratic=D_quadratic, W=W, B=B, r_g=r_g, r_b=r_b)
@@ -245,8 +285,9 @@ def _thrusters_or_none(info):
         return None
     from .thrusters import make_thrusters
 
-    return make_thrusters(info["allocation"], info["f_min"], info["f_max"], info["saturation"],
-                          info["time_constant"])
+    return make_thrusters(
+        info["allocation"], info["f_min"], info["f_max"], info["saturation"], info["time_constant"]
+    )
 
 
 class Vehicle(_core.Vehicle):
@@ -257,11 +298,24 @@ class Vehicle(_core.Vehicle):
     The model itself (``coriolis``, ``damping``, ``restoring``, ``acceleration``) is C++.
     """
 
-    def __init__(self, M, D_linear, D_quadratic, W, B, r_g, r_b, name: str = "custom vehicle",
-                 thruster_info: Optional[dict] = None):
-        super().__init__(M=M, D_linear=D_linear, D_quadratic=D_quadratic, W=W, B=B, r_g=r_g, r_b=r_b)
+    def __init__(
+        self,
+        M,
+        D_linear,
+        D_quadratic,
+        W,
+        B,
+        r_g,
+        r_b,
+        name: str = "custom vehicle",
+        thruster_info: Optional[dict] = None,
+    ):
+        super().__init__(
+            M=M, D_linear=D_linear, D_quadratic=D_quadratic, W=W, B=B, r_g=r_g, r_b=r_b
+        )
         self.name = name
-        #: The parsed ``[thrusters]`` section of the vehicle file (see thrusters_from_mapping), or None.
+        #: The parsed ``[thrusters]`` section of the vehicle file (see thrusters_from_mapping),
+        #: or None.
         self.thruster_info = thruster_info
         #: The vehicle's thrusters (auvtrack.thrusters.Thrusters6/Thrusters8), or None.
         self.thrusters = _thrusters_or_none(thruster_info)
@@ -270,7 +324,7 @@ class Vehicle(_core.Vehicle):
         return f"Vehicle({self.name!r})"
 
     @classmethod
-    def from_file(cls, path: Union[str, Path]) -> "Vehicle":
+    def from_file(cls, path: Union[str, Path]) -> Vehicle:
         """Loads a vehicle from a TOML parameter file (schema: ``parameters_from_mapping``).
 
         Raises
@@ -288,23 +342,27 @@ class Vehicle(_core.Vehicle):
         except tomllib.TOMLDecodeError as e:
             raise ValueError(f"{path}: not valid TOML: {e}") from None
         params = parameters_from_mapping(data, where=str(path))
-        info = thrusters_from_mapping(data["thrusters"], where=str(path)) if "thrusters" in data else None
+        info = (
+            thrusters_from_mapping(data["thrusters"], where=str(path))
+            if "thrusters" in data
+            else None
+        )
         try:
             return cls(**params, name=str(data.get("name", path.stem)), thruster_info=info)
         except ValueError as e:
             raise ValueError(f"{path}: {e}") from None
 
     @classmethod
-    def odin(cls) -> "Vehicle":
+    def odin(cls) -> Vehicle:
         """The ODIN surrogate (the paper reproduction's default; see docs/vehicles.md)."""
         return cls.from_file(DATA_DIR / "odin.toml")
 
     @classmethod
-    def fossen1994(cls) -> "Vehicle":
+    def fossen1994(cls) -> Vehicle:
         """The generic vehicle of Fjellstad & Fossen (1994)."""
         return cls.from_file(DATA_DIR / "fossen1994.toml")
 
     @classmethod
-    def bluerov2_heavy(cls) -> "Vehicle":
+    def bluerov2_heavy(cls) -> Vehicle:
         """The BlueROV2 Heavy of von Benzon et al. (2022)."""
         return cls.from_file(DATA_DIR / "bluerov2_heavy.toml")

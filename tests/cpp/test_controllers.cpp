@@ -19,10 +19,11 @@ RunSummary run(Controller controller, const Traj& traj, double duration) {
   SimulationOptions<double> options;
   options.duration = duration;
   RunSummary s;
-  s.outcome = simulate(vehicle, controller, traj, x0, options, [&](std::int64_t, const Sample<double>& sample) {
-    s.final_position_error = sample.position_error;
-    s.final_rotation_error = sample.rotation_error;
-  });
+  s.outcome = simulate(vehicle, controller, traj, x0, options,
+                       [&](std::int64_t, const Sample<double>& sample) {
+                         s.final_position_error = sample.position_error;
+                         s.final_rotation_error = sample.rotation_error;
+                       });
   return s;
 }
 
@@ -39,7 +40,8 @@ TEST(Controllers, HierarchicalControllersConvergeOnThePitchLoop) {
 TEST(Controllers, EulerBaselinesDivergeAtThePitchSingularity) {
   const PitchLoop<double> loop;
   const double singular_time = 5 * kPi<double>;
-  for (const RunSummary& s : {run(EulerAdaptive<double>(), loop, 20.0), run(EulerRise<double>(), loop, 40.0)}) {
+  for (const RunSummary& s :
+       {run(EulerAdaptive<double>(), loop, 20.0), run(EulerRise<double>(), loop, 40.0)}) {
     EXPECT_TRUE(s.outcome.diverged);
     EXPECT_GT(s.outcome.diverged_at, singular_time - 1.0);
     EXPECT_LT(s.outcome.diverged_at, singular_time + 2.0);
@@ -48,8 +50,9 @@ TEST(Controllers, EulerBaselinesDivergeAtThePitchSingularity) {
 
 TEST(Controllers, AllFourTrackTheHelix) {
   const Helix<double> helix;
-  for (const RunSummary& s : {run(HierarchicalAdaptive<double>(), helix, 25.0), run(EulerAdaptive<double>(), helix, 25.0),
-                              run(HierarchicalRise<double>(), helix, 20.0), run(EulerRise<double>(), helix, 20.0)}) {
+  for (const RunSummary& s :
+       {run(HierarchicalAdaptive<double>(), helix, 25.0), run(EulerAdaptive<double>(), helix, 25.0),
+        run(HierarchicalRise<double>(), helix, 20.0), run(EulerRise<double>(), helix, 20.0)}) {
     EXPECT_FALSE(s.outcome.diverged);
     EXPECT_LT(s.final_position_error, 0.1);
     EXPECT_LT(s.final_rotation_error, 0.05);
@@ -64,8 +67,9 @@ TEST(Controllers, FloatControllersTrackTheHelix) {
   options.duration = 20.0f;
   HierarchicalRise<float> controller;
   float final_error = 1e9f;
-  const auto out = simulate(vehicle, controller, Helix<float>(), x0, options,
-                            [&](std::int64_t, const Sample<float>& s) { final_error = s.position_error; });
+  const auto out =
+      simulate(vehicle, controller, Helix<float>(), x0, options,
+               [&](std::int64_t, const Sample<float>& s) { final_error = s.position_error; });
   EXPECT_FALSE(out.diverged);
   EXPECT_LT(final_error, 0.01f);
 }

@@ -63,7 +63,8 @@ TYPED_TEST(FixedRate, ClassTemplateArgumentDeduction) {
   FixedRateConfig<S> config;
   config.period = S(0.01);
   FixedRateController fixed(Helix<S>(), HierarchicalRise<S>(), config);
-  static_assert(std::is_same_v<decltype(fixed), FixedRateController<S, HierarchicalRise<S>, Helix<S>>>);
+  static_assert(
+      std::is_same_v<decltype(fixed), FixedRateController<S, HierarchicalRise<S>, Helix<S>>>);
   EXPECT_EQ(fixed.period(), S(0.01));
 }
 
@@ -110,7 +111,8 @@ void expect_fault_then_recovery() {
   expect_zero_fault(faulted.update(nan, x.R, x.p, x.V), Fault::non_finite_input);
   expect_zero_fault(faulted.update(inf, x.R, x.p, x.V), Fault::non_finite_input);
   // A garbled attitude: scaled by 1.01 (|R^T R - I|_F ~ 0.035) and a reflection.
-  expect_zero_fault(faulted.update(t, Matrix3<S>(S(1.01) * x.R), x.p, x.V), Fault::invalid_rotation);
+  expect_zero_fault(faulted.update(t, Matrix3<S>(S(1.01) * x.R), x.p, x.V),
+                    Fault::invalid_rotation);
   expect_zero_fault(faulted.update(t, Matrix3<S>(-x.R), x.p, x.V), Fault::invalid_rotation);
   expect_zero_fault(faulted.update(t, Matrix3<S>::Zero(), x.p, x.V), Fault::invalid_rotation);
   EXPECT_EQ(faulted.status().faults, 8u);

@@ -18,7 +18,8 @@ std::atomic<bool> g_counting{false};
 extern "C" void* __libc_malloc(std::size_t);  // glibc's real malloc and free
 extern "C" void __libc_free(void*);
 extern "C" void* malloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (g_counting.load(std::memory_order_relaxed))
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
   return __libc_malloc(size);
 }
 
@@ -26,8 +27,12 @@ void* operator new(std::size_t size) {
   if (void* p = malloc(size ? size : 1)) return p;  // counted by malloc above
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
+void operator delete(void* p) noexcept {
+  __libc_free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  __libc_free(p);
+}
 
 namespace auvtrack {
 namespace {
@@ -74,10 +79,18 @@ TEST(NoHeap, CountingWorks) {
   EXPECT_GE(g_allocations.load(), 1);
 }
 
-TEST(NoHeap, HierarchicalAdaptive) { expect_no_allocation<HierarchicalAdaptive<double>>(); }
-TEST(NoHeap, HierarchicalRise) { expect_no_allocation<HierarchicalRise<double>>(); }
-TEST(NoHeap, EulerAdaptive) { expect_no_allocation<EulerAdaptive<double>>(); }
-TEST(NoHeap, EulerRise) { expect_no_allocation<EulerRise<double>>(); }
+TEST(NoHeap, HierarchicalAdaptive) {
+  expect_no_allocation<HierarchicalAdaptive<double>>();
+}
+TEST(NoHeap, HierarchicalRise) {
+  expect_no_allocation<HierarchicalRise<double>>();
+}
+TEST(NoHeap, EulerAdaptive) {
+  expect_no_allocation<EulerAdaptive<double>>();
+}
+TEST(NoHeap, EulerRise) {
+  expect_no_allocation<EulerRise<double>>();
+}
 
 TEST(NoHeap, SimulateWithAFixedRecorder) {
   const Vehicled vehicle(test::odin_parameters<double>());
@@ -89,8 +102,9 @@ TEST(NoHeap, SimulateWithAFixedRecorder) {
   g_allocations = 0;
   Eigen::internal::set_is_malloc_allowed(false);
   g_counting = true;
-  const auto out = simulate(vehicle, controller, Helix<double>(), x0, options,
-                            [&](std::int64_t, const Sample<double>& s) { last = s.position_error; });
+  const auto out =
+      simulate(vehicle, controller, Helix<double>(), x0, options,
+               [&](std::int64_t, const Sample<double>& s) { last = s.position_error; });
   g_counting = false;
   Eigen::internal::set_is_malloc_allowed(true);
   EXPECT_EQ(out.samples, 10001);

@@ -21,15 +21,20 @@ std::atomic<bool> g_counting{false};
 extern "C" void* __libc_malloc(std::size_t);
 extern "C" void __libc_free(void*);
 extern "C" void* malloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (g_counting.load(std::memory_order_relaxed))
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
   return __libc_malloc(size);
 }
 void* operator new(std::size_t size) {
   if (void* p = malloc(size ? size : 1)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
+void operator delete(void* p) noexcept {
+  __libc_free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  __libc_free(p);
+}
 
 namespace auvtrack {
 namespace {
@@ -53,7 +58,12 @@ TEST(Plant, GenericRk4MatchesRk4StepWithoutCurrent) {
     x.V = rng.vector6(1);
     const Vector6<double> u = rng.vector6(100), d = rng.vector6(10);
     const Stated a = rk4_step(vehicle, x, u, 1e-2, d);
-    const Stated b = plant.step(x, 1e-2, [&](double) { Forcing<double> f; f.tau = u; f.d = d; return f; });
+    const Stated b = plant.step(x, 1e-2, [&](double) {
+      Forcing<double> f;
+      f.tau = u;
+      f.d = d;
+      return f;
+    });
     EXPECT_LE((a.R - b.R).norm(), 1e-14);
     EXPECT_LE((a.p - b.p).norm(), 1e-14);
     EXPECT_LE((a.V - b.V).norm(), 1e-12);
@@ -116,7 +126,12 @@ TEST(Plant, RelativeVelocitySatisfiesFossensModel) {
   const double h = 1e-4;
   std::vector<Stated> xs{x};
   for (int k = 0; k < 2000; ++k) {
-    xs.push_back(plant.step(xs.back(), h, [&](double) { Forcing<double> f; f.tau = tau; f.d = d; return f; }));
+    xs.push_back(plant.step(xs.back(), h, [&](double) {
+      Forcing<double> f;
+      f.tau = tau;
+      f.d = d;
+      return f;
+    }));
   }
   for (int k : {500, 1000, 1500}) {
     const Vector6<double> nu_a = plant.relative_velocity(xs[k - 1].R, xs[k - 1].V);
@@ -149,7 +164,8 @@ TEST(Disturbances, NormalVariatesAreDeterministicAndStandard) {
 
 TEST(Disturbances, GaussMarkovHasItsStationaryStatistics) {
   const double sigma = 0.2, T = 5.0, h = 0.1;
-  GaussMarkov<double, 1> gm(Eigen::Matrix<double, 1, 1>(0.3), Eigen::Matrix<double, 1, 1>(sigma), T);
+  GaussMarkov<double, 1> gm(Eigen::Matrix<double, 1, 1>(0.3), Eigen::Matrix<double, 1, 1>(sigma),
+                            T);
   ASSERT_EQ(gm.check(), nullptr);
   std::mt19937_64 gen(2024);
   const int n = 400000, lag = static_cast<int>(T / h);
@@ -274,17 +290,19 @@ TEST(ScenarioLoop, WithoutDisturbancesItIsTheClosedLoopOfSimulate) {
   std::vector<Vector3<double>> pa, pb;
   std::vector<Vector6<double>> ua, ub;
   HierarchicalRise<double> c1, c2;
-  const auto out_a = simulate(vehicle, c1, helix, x0, opt, [&](std::int64_t, const Sample<double>& s) {
-    pa.push_back(s.state.p);
-    ua.push_back(s.u);
-  });
+  const auto out_a =
+      simulate(vehicle, c1, helix, x0, opt, [&](std::int64_t, const Sample<double>& s) {
+        pa.push_back(s.state.p);
+        ua.push_back(s.u);
+      });
   std::mt19937_64 gen(1);
-  const auto out_b = run_scenario(vehicle, c2, helix, direct_thrusters<double>(), ScenarioConditions<double>{},
-                                  x0, opt, gen, [&](std::int64_t, const ScenarioSample<double, 6>& s) {
-                                    pb.push_back(s.state.p);
-                                    ub.push_back(s.u_applied);
-                                    EXPECT_EQ(s.u_applied, s.u_command);
-                                  });
+  const auto out_b =
+      run_scenario(vehicle, c2, helix, direct_thrusters<double>(), ScenarioConditions<double>{}, x0,
+                   opt, gen, [&](std::int64_t, const ScenarioSample<double, 6>& s) {
+                     pb.push_back(s.state.p);
+                     ub.push_back(s.u_applied);
+                     EXPECT_EQ(s.u_applied, s.u_command);
+                   });
   ASSERT_EQ(out_a.samples, out_b.samples);
   EXPECT_FALSE(out_b.diverged);
   EXPECT_EQ(out_b.saturated_time, 0.0);
@@ -312,8 +330,9 @@ TEST(ScenarioLoop, FloatScenarioRuns) {
   cond.noise.position = 1e-3f;
   std::mt19937_64 gen(3);
   float last = 0;
-  const auto out = run_scenario(vehicle, controller, loop, direct_thrusters<float>(), cond, x0, opt, gen,
-                                [&](std::int64_t, const ScenarioSample<float, 6>& s) { last = s.position_error; });
+  const auto out = run_scenario(
+      vehicle, controller, loop, direct_thrusters<float>(), cond, x0, opt, gen,
+      [&](std::int64_t, const ScenarioSample<float, 6>& s) { last = s.position_error; });
   EXPECT_FALSE(out.diverged);
   EXPECT_LT(last, 0.2f);
 }
@@ -321,8 +340,8 @@ TEST(ScenarioLoop, FloatScenarioRuns) {
 /// A scenario with everything switched on: ODIN-like thrusters with limits and lag, a varying
 /// current, a random wrench and sensor noise.
 template <class Recorder>
-ScenarioOutcome<double> busy_run(std::uint64_t seed, const ParameterScaling<double>& mismatch, Recorder&& rec,
-                                 double limit = 30.0) {
+ScenarioOutcome<double> busy_run(std::uint64_t seed, const ParameterScaling<double>& mismatch,
+                                 Recorder&& rec, double limit = 30.0) {
   const VehicleParameters<double> nominal = test::odin_parameters<double>();
   const Vehicled plant(mismatch.apply(nominal));
   Eigen::Matrix<double, 3, 8> r, d;
@@ -400,7 +419,9 @@ TEST(ScenarioLoop, ModelMismatchChangesThePlantOnly) {
 TEST(ScenarioLoop, NeverAllocates) {
   long count = 0;
   double sink = 0;
-  auto rec = [&sink](std::int64_t, const ScenarioSample<double, 8>& s) { sink += s.position_error; };
+  auto rec = [&sink](std::int64_t, const ScenarioSample<double, 8>& s) {
+    sink += s.position_error;
+  };
   g_allocations = 0;
   Eigen::internal::set_is_malloc_allowed(false);
   g_counting = true;

@@ -137,11 +137,21 @@ Toml parse_toml(const std::string& path) {
       toml.numbers[key] = {x};
     }
   }
-  const std::set<std::string> known = {
-      "name", "source", "M", "rigid_body.mass", "rigid_body.inertia", "rigid_body.r_g",
-      "added_mass.diagonal", "damping.linear", "damping.quadratic", "hydrostatics.gravity",
-      "hydrostatics.neutral", "hydrostatics.buoyancy", "hydrostatics.water_density",
-      "hydrostatics.displaced_volume", "hydrostatics.r_b"};
+  const std::set<std::string> known = {"name",
+                                       "source",
+                                       "M",
+                                       "rigid_body.mass",
+                                       "rigid_body.inertia",
+                                       "rigid_body.r_g",
+                                       "added_mass.diagonal",
+                                       "damping.linear",
+                                       "damping.quadratic",
+                                       "hydrostatics.gravity",
+                                       "hydrostatics.neutral",
+                                       "hydrostatics.buoyancy",
+                                       "hydrostatics.water_density",
+                                       "hydrostatics.displaced_volume",
+                                       "hydrostatics.r_b"};
   auto check_known = [&](const std::string& key) {
     if (!known.count(key)) toml.errors.push_back(path + ": key '" + key + "' unknown to this test");
   };
@@ -151,9 +161,13 @@ Toml parse_toml(const std::string& path) {
   return toml;
 }
 
-Matrix3<double> skew(const Vector3<double>& x) { return so3::hat<double>(x); }
+Matrix3<double> skew(const Vector3<double>& x) {
+  return so3::hat<double>(x);
+}
 
-Vector3<double> vec3(const std::vector<double>& xs) { return Vector3<double>(xs[0], xs[1], xs[2]); }
+Vector3<double> vec3(const std::vector<double>& xs) {
+  return Vector3<double>(xs[0], xs[1], xs[2]);
+}
 
 /// The loader's rules (python/auvtrack/vehicles.py, parameters_from_mapping), in its order.
 VehicleParameters<double> parameters_from_toml(Toml& toml) {
@@ -194,7 +208,8 @@ VehicleParameters<double> parameters_from_toml(Toml& toml) {
           toml.scalar("hydrostatics.displaced_volume");
   }
   p.r_g = r_g;
-  p.r_b = toml.has("hydrostatics.r_b") ? vec3(toml.list("hydrostatics.r_b", 3)) : Vector3<double>::Zero();
+  p.r_b = toml.has("hydrostatics.r_b") ? vec3(toml.list("hydrostatics.r_b", 3))
+                                       : Vector3<double>::Zero();
   return p;
 }
 
@@ -224,7 +239,9 @@ void expect_equal(const VehicleParameters<double>& preset, const VehicleParamete
 
 /// The float preset is the double one rounded (to a few ulp: float sums round differently).
 void expect_close(const VehicleParameters<float>& f, const VehicleParameters<double>& d) {
-  auto near = [](float a, double b) { return std::abs(double(a) - b) <= 4e-7 * std::abs(b) + 1e-12; };
+  auto near = [](float a, double b) {
+    return std::abs(double(a) - b) <= 4e-7 * std::abs(b) + 1e-12;
+  };
   for (int r = 0; r < 6; ++r) {
     for (int c = 0; c < 6; ++c) {
       EXPECT_TRUE(near(f.M(r, c), d.M(r, c))) << "M(" << r << "," << c << ")";

@@ -13,7 +13,8 @@
 namespace auvtrack {
 namespace {
 
-template <class C> struct ScalarOf;
+template <class C>
+struct ScalarOf;
 template <template <typename> class C, typename S>
 struct ScalarOf<C<S>> {
   using type = S;
@@ -21,16 +22,22 @@ struct ScalarOf<C<S>> {
 
 // The internal state of each controller, all of it, is finite.
 template <typename S>
-bool state_finite(const HierarchicalAdaptive<S>& c) { return c.theta().allFinite(); }
+bool state_finite(const HierarchicalAdaptive<S>& c) {
+  return c.theta().allFinite();
+}
 template <typename S>
-bool state_finite(const EulerAdaptive<S>& c) { return c.theta().allFinite(); }
+bool state_finite(const EulerAdaptive<S>& c) {
+  return c.theta().allFinite();
+}
 template <typename S>
 bool state_finite(const HierarchicalRise<S>& c) {
   return c.e0().allFinite() && c.integral().allFinite() && std::isfinite(c.sign_integral()) &&
          std::isfinite(c.beta());
 }
 template <typename S>
-bool state_finite(const EulerRise<S>& c) { return c.e2_0().allFinite() && c.integral().allFinite(); }
+bool state_finite(const EulerRise<S>& c) {
+  return c.e2_0().allFinite() && c.integral().allFinite();
+}
 
 // Adaptive controllers start with theta = theta0 = 0, i.e. u = 0; these gains make u non-zero at
 // once so that the comparisons below can fail.
@@ -103,16 +110,26 @@ TYPED_TEST(ControllerRobustness, NonFiniteInputGivesZeroAndFaultAndKeepsState) {
       State<S> xb = x;
       Reference<S> rb = ref;
       S t = S(0.005);
-      if (field < 9) xb.R(field / 3, field % 3) = bad;
-      else if (field < 12) xb.p[field - 9] = bad;
-      else if (field < 18) xb.V[field - 12] = bad;
-      else if (field < 27) rb.R((field - 18) / 3, (field - 18) % 3) = bad;
-      else if (field < 30) rb.p[field - 27] = bad;
-      else if (field < 33) rb.v[field - 30] = bad;
-      else if (field < 36) rb.w[field - 33] = bad;
-      else if (field < 39) rb.v_dot[field - 36] = bad;
-      else if (field < 42) rb.w_dot[field - 39] = bad;
-      else t = bad;
+      if (field < 9)
+        xb.R(field / 3, field % 3) = bad;
+      else if (field < 12)
+        xb.p[field - 9] = bad;
+      else if (field < 18)
+        xb.V[field - 12] = bad;
+      else if (field < 27)
+        rb.R((field - 18) / 3, (field - 18) % 3) = bad;
+      else if (field < 30)
+        rb.p[field - 27] = bad;
+      else if (field < 33)
+        rb.v[field - 30] = bad;
+      else if (field < 36)
+        rb.w[field - 33] = bad;
+      else if (field < 39)
+        rb.v_dot[field - 36] = bad;
+      else if (field < 42)
+        rb.w_dot[field - 39] = bad;
+      else
+        t = bad;
       C c = primed_controller<C>();
       C before = c;
       const Vector6<S> u = c.step(t, xb, rb, S(1e-3));
@@ -174,12 +191,28 @@ TYPED_TEST(ControllerRobustness, HugeFiniteInputNeverGivesNonFiniteOutputOrState
     State<S> x = offset_state<S>();
     Reference<S> ref = Helix<S>().at(S(1));
     switch (trial % 6) {
-      case 0: x.p = rng.vector3(scale); break;
-      case 1: x.V = rng.vector6(scale); break;
-      case 2: ref.p = rng.vector3(scale); break;
-      case 3: ref.v = rng.vector3(scale); ref.w = rng.vector3(scale); break;
-      case 4: ref.v_dot = rng.vector3(scale); ref.w_dot = rng.vector3(scale); break;
-      default: x.V = rng.vector6(scale); x.p = rng.vector3(scale); ref.w = rng.vector3(scale); break;
+      case 0:
+        x.p = rng.vector3(scale);
+        break;
+      case 1:
+        x.V = rng.vector6(scale);
+        break;
+      case 2:
+        ref.p = rng.vector3(scale);
+        break;
+      case 3:
+        ref.v = rng.vector3(scale);
+        ref.w = rng.vector3(scale);
+        break;
+      case 4:
+        ref.v_dot = rng.vector3(scale);
+        ref.w_dot = rng.vector3(scale);
+        break;
+      default:
+        x.V = rng.vector6(scale);
+        x.p = rng.vector3(scale);
+        ref.w = rng.vector3(scale);
+        break;
     }
     C c = primed_controller<C>();
     for (int k = 0; k < 3; ++k) {
@@ -207,8 +240,10 @@ TYPED_TEST(ControllerRobustness, PitchExactlyNinetyDegrees) {
   constexpr bool euler = std::is_same_v<C, EulerAdaptive<S>> || std::is_same_v<C, EulerRise<S>>;
   for (const S sign : {S(1), S(-1)}) {
     for (const S yaw : {S(0), S(0.7), S(-2.5)}) {
-      const Matrix3<S> R90 = so3::rot_z<S>(yaw) * so3::rot_y<S>(sign * kPi<S> / S(2)) * so3::rot_x<S>(S(0.3));
-      for (int which = 0; which < 2; ++which) {  // the state, then the reference, at the singularity
+      const Matrix3<S> R90 =
+          so3::rot_z<S>(yaw) * so3::rot_y<S>(sign * kPi<S> / S(2)) * so3::rot_x<S>(S(0.3));
+      for (int which = 0; which < 2;
+           ++which) {  // the state, then the reference, at the singularity
         State<S> x = offset_state<S>();
         Reference<S> ref = Helix<S>().at(S(0.005));
         (which == 0 ? x.R : ref.R) = R90;
@@ -386,7 +421,8 @@ void expect_continuous_through_pitch_ninety(double sign) {
   auto u_at = [&](double s) {
     C c = base;
     State<double> x = offset_state<double>();
-    x.R = so3::rot_z<double>(0.4) * so3::rot_y<double>(sign * kPi<double> / 2 + s) * so3::rot_x<double>(-0.2);
+    x.R = so3::rot_z<double>(0.4) * so3::rot_y<double>(sign * kPi<double> / 2 + s) *
+          so3::rot_x<double>(-0.2);
     const Vector6<double> u = c.step(0.005, x, ref, 1e-3);
     EXPECT_EQ(c.fault(), Fault::none) << s;
     EXPECT_TRUE(u.allFinite()) << s;
@@ -540,12 +576,13 @@ TYPED_TEST(SimulationRobustness, ZeroLengthRunRecordsTheInitialState) {
     options.duration = duration;
     HierarchicalRise<S> c;
     int recorded = 0;
-    const auto out = simulate(vehicle, c, Helix<S>(), x0, options, [&](std::int64_t i, const Sample<S>& s) {
-      EXPECT_EQ(i, 0);
-      EXPECT_EQ(s.t, S(0));
-      EXPECT_EQ(s.state.p, x0.p);
-      ++recorded;
-    });
+    const auto out =
+        simulate(vehicle, c, Helix<S>(), x0, options, [&](std::int64_t i, const Sample<S>& s) {
+          EXPECT_EQ(i, 0);
+          EXPECT_EQ(s.t, S(0));
+          EXPECT_EQ(s.state.p, x0.p);
+          ++recorded;
+        });
     EXPECT_EQ(recorded, 1);
     EXPECT_EQ(out.samples, 1);
     EXPECT_FALSE(out.diverged);
@@ -565,9 +602,11 @@ TYPED_TEST(SimulationRobustness, ExtremeStepsAreHandled) {
     options.duration = S(200) * dt;
     HierarchicalAdaptive<S> c;
     bool all_finite = true;
-    const auto out = simulate(vehicle, c, Helix<S>(), x0, options, [&](std::int64_t, const Sample<S>& s) {
-      all_finite = all_finite && s.state.finite() && s.u.allFinite() && std::isfinite(s.position_error);
-    });
+    const auto out =
+        simulate(vehicle, c, Helix<S>(), x0, options, [&](std::int64_t, const Sample<S>& s) {
+          all_finite =
+              all_finite && s.state.finite() && s.u.allFinite() && std::isfinite(s.position_error);
+        });
     EXPECT_TRUE(all_finite) << "dt " << dt;
     EXPECT_GE(out.samples, 1);
     if (!out.diverged) {

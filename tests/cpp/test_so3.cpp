@@ -49,7 +49,8 @@ TYPED_TEST(So3Test, LogIsAccurateNearZeroAndNearPi) {
     axis.normalize();
     const Vector3<S> w = angle * axis;
     const Matrix3<S> R = so3::exp<S>(w);
-    EXPECT_LE((so3::log<S>(R) - w).norm(), S(20) * eps * std::max(S(1), angle)) << "angle " << angle;
+    EXPECT_LE((so3::log<S>(R) - w).norm(), S(20) * eps * std::max(S(1), angle))
+        << "angle " << angle;
   }
   // Exactly pi: either axis direction, with the right angle.
   const Matrix3<S> R_pi = so3::rot_y<S>(kPi<S>);
@@ -66,7 +67,8 @@ TYPED_TEST(So3Test, AngleBetweenIsAccurateNearZeroAndNearPi) {
     const Matrix3<S> R_a = rng.rotation();
     Vector3<S> axis = rng.vector3();
     axis.normalize();
-    for (S angle : {S(0), S(1e-9), S(1e-6), S(1e-3), S(1), kPi<S> - S(1e-3), kPi<S> - S(1e-6), kPi<S>}) {
+    for (S angle :
+         {S(0), S(1e-9), S(1e-6), S(1e-3), S(1), kPi<S> - S(1e-3), kPi<S> - S(1e-6), kPi<S>}) {
       const Matrix3<S> R_b = R_a * so3::exp<S>(Vector3<S>(angle * axis));
       // Absolute error of a few ulps of pi, at both ends (acos of the trace would lose ~1e-8 at 0).
       EXPECT_NEAR(so3::angle_between<S>(R_a, R_b), angle, S(16) * eps) << "angle " << angle;
@@ -93,7 +95,8 @@ TYPED_TEST(So3Test, EulerZyxRoundTripAndGimbalLock) {
   using S = TypeParam;
   test::Random<S> rng;
   for (int i = 0; i < 500; ++i) {
-    const Vector3<S> e(rng.uniform(-S(3), S(3)), rng.uniform(-S(1.5), S(1.5)), rng.uniform(-S(3), S(3)));
+    const Vector3<S> e(rng.uniform(-S(3), S(3)), rng.uniform(-S(1.5), S(1.5)),
+                       rng.uniform(-S(3), S(3)));
     const Matrix3<S> R = so3::from_euler_zyx<S>(e[0], e[1], e[2]);
     EXPECT_LE((so3::to_euler_zyx<S>(R) - e).norm(), S(1e3) * tol<S>());
   }

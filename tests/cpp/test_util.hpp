@@ -27,7 +27,8 @@ struct Random {
   }
 };
 
-/// The ODIN surrogate's parameters (docs/vehicles.md), as in python/auvtrack/data/vehicles/odin.toml.
+/// The ODIN surrogate's parameters (docs/vehicles.md), as in
+/// python/auvtrack/data/vehicles/odin.toml.
 template <typename S>
 VehicleParameters<S> odin_parameters() {
   return odin_surrogate<S>();  // presets.hpp, checked against the TOML file by test_presets

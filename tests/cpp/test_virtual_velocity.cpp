@@ -23,7 +23,8 @@ TEST(VirtualVelocity, CorrectedSignDecreasesRotationAngle) {
     const VirtualVelocity<double> vv(1.0, 0.7, ff);
     for (int i = 0; i < 500; ++i) {
       Reference<double> ref = random_reference(rng);
-      if (ff == Feedforward::paper) ref.w.setZero();  // the printed feedforward is exact for w_d = 0
+      if (ff == Feedforward::paper)
+        ref.w.setZero();  // the printed feedforward is exact for w_d = 0
       Stated x;
       x.R = rng.rotation(3.1);
       const double angle0 = so3::angle_between<double>(ref.R, x.R);

@@ -12,7 +12,8 @@ namespace {
 Waypoints<double, 8> square() {
   Waypoints<double, 8> w;
   EXPECT_EQ(w.add(0.0, Vector3<double>(0, 0, 0), Matrix3<double>::Identity()), nullptr);
-  EXPECT_EQ(w.add(10.0, Vector3<double>(4, 0, 1), so3::from_euler_zyx(0.0, 0.0, kPi<double> / 2)), nullptr);
+  EXPECT_EQ(w.add(10.0, Vector3<double>(4, 0, 1), so3::from_euler_zyx(0.0, 0.0, kPi<double> / 2)),
+            nullptr);
   EXPECT_EQ(w.add(18.0, Vector3<double>(4, 4, 1), so3::from_euler_zyx(0.3, -1.4, 2.5)), nullptr);
   EXPECT_EQ(w.add(30.0, Vector3<double>(0, 4, 2), so3::from_euler_zyx(-0.2, 1.5, -2.9)), nullptr);
   return w;
@@ -55,7 +56,8 @@ TEST(Waypoints, DerivativesMatchFiniteDifferences) {
 }
 
 TEST(Waypoints, MinimumJerkBlendHasZeroEndRates) {
-  const auto a = MinimumJerk<double>::at(0.0), b = MinimumJerk<double>::at(1.0), m = MinimumJerk<double>::at(0.5);
+  const auto a = MinimumJerk<double>::at(0.0), b = MinimumJerk<double>::at(1.0),
+             m = MinimumJerk<double>::at(0.5);
   EXPECT_EQ(a.s, 0.0);
   EXPECT_DOUBLE_EQ(b.s, 1.0);
   EXPECT_EQ(a.ds, 0.0);
@@ -73,9 +75,11 @@ TEST(Waypoints, AddRejectsBadWaypoints) {
   };
   EXPECT_EQ(w.at(1.0).p, Vector3<double>::Zero());  // empty: identity at rest
   ASSERT_EQ(w.add(1.0, Vector3<double>::Zero(), Matrix3<double>::Identity()), nullptr);
-  expect_error(w.add(1.0, Vector3<double>::Ones(), Matrix3<double>::Identity()), "strictly increasing");
+  expect_error(w.add(1.0, Vector3<double>::Ones(), Matrix3<double>::Identity()),
+               "strictly increasing");
   expect_error(w.add(2.0, Vector3<double>::Ones(), 2 * Matrix3<double>::Identity()), "rotation");
-  expect_error(w.add(2.0, Vector3<double>(std::nan(""), 0, 0), Matrix3<double>::Identity()), "finite");
+  expect_error(w.add(2.0, Vector3<double>(std::nan(""), 0, 0), Matrix3<double>::Identity()),
+               "finite");
   ASSERT_EQ(w.add(2.0, Vector3<double>::Ones(), Matrix3<double>::Identity()), nullptr);
   expect_error(w.add(3.0, Vector3<double>::Ones(), Matrix3<double>::Identity()), "MaxN");
   EXPECT_EQ(w.size(), 2);
@@ -94,8 +98,9 @@ TEST(Waypoints, FloatWaypointsAndTrackingByController2Plus) {
   opt.duration = 45.0;
   opt.record_every = 100;
   double last = 1;
-  const auto out = simulate(vehicle, controller, w, Stated{}, opt,
-                            [&](std::int64_t, const Sample<double>& s) { last = s.position_error; });
+  const auto out =
+      simulate(vehicle, controller, w, Stated{}, opt,
+               [&](std::int64_t, const Sample<double>& s) { last = s.position_error; });
   EXPECT_FALSE(out.diverged);
   EXPECT_LT(last, 1e-3);  // tracks through a pitch of +-80 deg and comes to rest at the last pose
 }

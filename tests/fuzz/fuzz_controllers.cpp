@@ -51,7 +51,8 @@ class Bytes {
   S number() {
     const std::uint8_t tag = byte();
     switch (tag % 8) {
-      case 0: return static_cast<S>(raw_double());
+      case 0:
+        return static_cast<S>(raw_double());
       case 1: {
         float f;
         std::uint32_t bits = std::uint32_t(byte()) | std::uint32_t(byte()) << 8 |
@@ -60,11 +61,20 @@ class Bytes {
         return static_cast<S>(f);
       }
       case 2: {
-        static const S specials[] = {S(0), -S(0), S(1), S(-1), std::numeric_limits<S>::min(),
-                                     std::numeric_limits<S>::denorm_min(), std::numeric_limits<S>::max(),
-                                     -std::numeric_limits<S>::max(), std::numeric_limits<S>::epsilon(),
-                                     kPi<S>, kPi<S> / S(2), -kPi<S> / S(2),
-                                     std::numeric_limits<S>::infinity(), std::numeric_limits<S>::quiet_NaN()};
+        static const S specials[] = {S(0),
+                                     -S(0),
+                                     S(1),
+                                     S(-1),
+                                     std::numeric_limits<S>::min(),
+                                     std::numeric_limits<S>::denorm_min(),
+                                     std::numeric_limits<S>::max(),
+                                     -std::numeric_limits<S>::max(),
+                                     std::numeric_limits<S>::epsilon(),
+                                     kPi<S>,
+                                     kPi<S> / S(2),
+                                     -kPi<S> / S(2),
+                                     std::numeric_limits<S>::infinity(),
+                                     std::numeric_limits<S>::quiet_NaN()};
         return specials[byte() % (sizeof specials / sizeof specials[0])];
       }
       default: {  // moderate: (-8, 8) with 16-bit resolution, scaled by 10^(-4 .. 4)
@@ -91,7 +101,9 @@ class Bytes {
         for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = number<S>();
         return m;
       }
-      case 1: return so3::from_euler_zyx<S>(number<S>(), (mode & 8) ? kPi<S> / S(2) : -kPi<S> / S(2), number<S>());
+      case 1:
+        return so3::from_euler_zyx<S>(number<S>(), (mode & 8) ? kPi<S> / S(2) : -kPi<S> / S(2),
+                                      number<S>());
       case 2: {
         Vector3<S> axis = vector<S, 3>();
         const S n = axis.norm();
@@ -103,7 +115,8 @@ class Bytes {
         m(byte() % 3, byte() % 3) += number<S>() * S(1e-7);
         return m;
       }
-      default: return so3::exp<S>(vector<S, 3>());
+      default:
+        return so3::exp<S>(vector<S, 3>());
     }
   }
 
@@ -118,27 +131,37 @@ class Bytes {
   std::abort();
 }
 
-#define REQUIRE(cond, what)                               \
-  do {                                                    \
+#define REQUIRE(cond, what)                                \
+  do {                                                     \
     if (!(cond)) violated(what, name, int(8 * sizeof(S))); \
   } while (0)
 
 template <typename S>
-bool state_finite(const HierarchicalAdaptive<S>& c) { return c.theta().allFinite(); }
+bool state_finite(const HierarchicalAdaptive<S>& c) {
+  return c.theta().allFinite();
+}
 template <typename S>
-bool state_finite(const EulerAdaptive<S>& c) { return c.theta().allFinite(); }
+bool state_finite(const EulerAdaptive<S>& c) {
+  return c.theta().allFinite();
+}
 template <typename S>
 bool state_finite(const HierarchicalRise<S>& c) {
   return c.e0().allFinite() && c.integral().allFinite() && std::isfinite(c.sign_integral()) &&
          std::isfinite(c.beta());
 }
 template <typename S>
-bool state_finite(const EulerRise<S>& c) { return c.e2_0().allFinite() && c.integral().allFinite(); }
+bool state_finite(const EulerRise<S>& c) {
+  return c.e2_0().allFinite() && c.integral().allFinite();
+}
 
 template <typename S>
-bool same_state(const HierarchicalAdaptive<S>& a, const HierarchicalAdaptive<S>& b) { return a.theta() == b.theta(); }
+bool same_state(const HierarchicalAdaptive<S>& a, const HierarchicalAdaptive<S>& b) {
+  return a.theta() == b.theta();
+}
 template <typename S>
-bool same_state(const EulerAdaptive<S>& a, const EulerAdaptive<S>& b) { return a.theta() == b.theta(); }
+bool same_state(const EulerAdaptive<S>& a, const EulerAdaptive<S>& b) {
+  return a.theta() == b.theta();
+}
 template <typename S>
 bool same_state(const HierarchicalRise<S>& a, const HierarchicalRise<S>& b) {
   return a.e0() == b.e0() && a.integral() == b.integral() &&
@@ -207,8 +230,10 @@ void check_step(C& c, const char* name, S t, const State<S>& x, const Reference<
   const Vector6<S> u = c.step(t, x, ref, dt);
   const bool inputs_finite = std::isfinite(t) && x.finite() && ref.finite();
   const bool dt_valid = dt > S(0) && std::isfinite(dt);
-  if (!inputs_finite) REQUIRE(c.fault() == Fault::non_finite_input, "non-finite input not reported");
-  else if (!dt_valid) REQUIRE(c.fault() == Fault::invalid_period, "invalid dt not reported");
+  if (!inputs_finite)
+    REQUIRE(c.fault() == Fault::non_finite_input, "non-finite input not reported");
+  else if (!dt_valid)
+    REQUIRE(c.fault() == Fault::invalid_period, "invalid dt not reported");
   if (c.fault() == Fault::none) {
     REQUIRE(u.allFinite(), "non-finite u without a fault");
   } else {
@@ -245,14 +270,17 @@ void check_fixed_rate(Bytes& in, const C& controller, const Traj& trajectory, co
     if (change & 1) R = in.rotation<S>();
     if (change & 2) p = in.vector<S, 3>();
     if (change & 4) V = in.vector<S, 6>();
-    if (change & 8) t = in.number<S>();
-    else t += config.period;
+    if (change & 8)
+      t = in.number<S>();
+    else
+      t += config.period;
     const C before = fixed.controller();
     const FixedRateStatus status_before = fixed.status();
     const Vector6<S> u = fixed.update(t, R, p, V);
     const FixedRateStatus& st = fixed.status();
     REQUIRE(st.updates == status_before.updates + 1, "update not counted");
-    REQUIRE(st.faults == status_before.faults + (st.fault != Fault::none ? 1u : 0u), "fault not counted");
+    REQUIRE(st.faults == status_before.faults + (st.fault != Fault::none ? 1u : 0u),
+            "fault not counted");
     REQUIRE(u == fixed.output(), "output() differs from the returned u");
     State<S> x;
     x.R = R;
@@ -277,7 +305,8 @@ void check_fixed_rate(Bytes& in, const C& controller, const Traj& trajectory, co
         REQUIRE(clipped ? std::abs(u[i]) == limit : u[i] == demand[i], "clipping wrong");
       }
     } else {
-      REQUIRE(u == Vector6<S>::Zero() && st.saturated == 0, "non-zero u or saturation with a fault");
+      REQUIRE(u == Vector6<S>::Zero() && st.saturated == 0,
+              "non-zero u or saturation with a fault");
       REQUIRE(same_state(fixed.controller(), before), "a faulted update changed the controller");
     }
     REQUIRE(state_finite(fixed.controller()), "controller state became non-finite");
@@ -291,7 +320,8 @@ void run(Bytes& in) {
   EulerAdaptive<S> c1(gains_1<S>(in));
   EulerRise<S> c2(gains_2<S>(in));
   const S k1 = in.number<S>(), k2 = in.number<S>();
-  const VirtualVelocity<S> vv(k1, k2, (in.byte() & 1) ? Feedforward::transported : Feedforward::paper);
+  const VirtualVelocity<S> vv(k1, k2,
+                              (in.byte() & 1) ? Feedforward::transported : Feedforward::paper);
   const int steps = 1 + in.byte() % 16;
   State<S> x;
   Reference<S> ref;
@@ -321,10 +351,12 @@ void run(Bytes& in) {
     if (vv.check() == nullptr) {  // (VirtualVelocity's constructor has no precondition)
       const VirtualVelocityOutput<S> out = vv.evaluate(x, ref);
       const char* name = "VirtualVelocity";
-      const bool rotations = so3::orthogonality_error<S>(x.R) < S(1e-3) && so3::orthogonality_error<S>(ref.R) < S(1e-3);
+      const bool rotations = so3::orthogonality_error<S>(x.R) < S(1e-3) &&
+                             so3::orthogonality_error<S>(ref.R) < S(1e-3);
       const S gain_limit = std::is_same_v<S, float> ? S(1e6) : S(1e50);
       if (moderate(x, ref) && rotations && k1 <= gain_limit && k2 <= gain_limit) {
-        REQUIRE(out.V_r.allFinite() && out.V_r_dot.allFinite(), "non-finite V_r for moderate finite input");
+        REQUIRE(out.V_r.allFinite() && out.V_r_dot.allFinite(),
+                "non-finite V_r for moderate finite input");
       }
     }
   }
@@ -335,14 +367,24 @@ void run_fixed_rate(Bytes& in) {
   const std::uint8_t which = in.byte();
   const bool loop = which & 8;
   const auto go = [&](const auto& controller, const char* name) {
-    if (loop) check_fixed_rate<S>(in, controller, PitchLoop<S>(), name);
-    else check_fixed_rate<S>(in, controller, Helix<S>(), name);
+    if (loop)
+      check_fixed_rate<S>(in, controller, PitchLoop<S>(), name);
+    else
+      check_fixed_rate<S>(in, controller, Helix<S>(), name);
   };
   switch (which % 4) {
-    case 0: go(HierarchicalAdaptive<S>(gains_1plus<S>(in)), "FixedRate<HierarchicalAdaptive>"); break;
-    case 1: go(HierarchicalRise<S>(gains_2plus<S>(in)), "FixedRate<HierarchicalRise>"); break;
-    case 2: go(EulerAdaptive<S>(gains_1<S>(in)), "FixedRate<EulerAdaptive>"); break;
-    default: go(EulerRise<S>(gains_2<S>(in)), "FixedRate<EulerRise>"); break;
+    case 0:
+      go(HierarchicalAdaptive<S>(gains_1plus<S>(in)), "FixedRate<HierarchicalAdaptive>");
+      break;
+    case 1:
+      go(HierarchicalRise<S>(gains_2plus<S>(in)), "FixedRate<HierarchicalRise>");
+      break;
+    case 2:
+      go(EulerAdaptive<S>(gains_1<S>(in)), "FixedRate<EulerAdaptive>");
+      break;
+    default:
+      go(EulerRise<S>(gains_2<S>(in)), "FixedRate<EulerRise>");
+      break;
   }
 }
 
@@ -351,10 +393,18 @@ void run_fixed_rate(Bytes& in) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   Bytes in(data, size);
   switch (in.byte() % 4) {
-    case 0: run<float>(in); break;
-    case 1: run<double>(in); break;
-    case 2: run_fixed_rate<float>(in); break;
-    default: run_fixed_rate<double>(in); break;
+    case 0:
+      run<float>(in);
+      break;
+    case 1:
+      run<double>(in);
+      break;
+    case 2:
+      run_fixed_rate<float>(in);
+      break;
+    default:
+      run_fixed_rate<double>(in);
+      break;
   }
   return 0;
 }

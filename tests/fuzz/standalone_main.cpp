@@ -45,15 +45,20 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a.rfind("-runs=", 0) == 0) runs = std::atoll(a.c_str() + 6);
-    else if (a.rfind("-seed=", 0) == 0) seed = std::strtoull(a.c_str() + 6, nullptr, 10);
-    else if (a.rfind("-max_total_time=", 0) == 0) max_seconds = std::atof(a.c_str() + 16);
-    else files.push_back(a);
+    if (a.rfind("-runs=", 0) == 0)
+      runs = std::atoll(a.c_str() + 6);
+    else if (a.rfind("-seed=", 0) == 0)
+      seed = std::strtoull(a.c_str() + 6, nullptr, 10);
+    else if (a.rfind("-max_total_time=", 0) == 0)
+      max_seconds = std::atof(a.c_str() + 16);
+    else
+      files.push_back(a);
   }
   if (!files.empty()) {
     for (const std::string& f : files) {
       std::ifstream in(f, std::ios::binary);
-      const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
+                                    std::istreambuf_iterator<char>());
       LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
       std::printf("replayed %s (%zu bytes)\n", f.c_str(), bytes.size());
     }
@@ -66,7 +71,8 @@ int main(int argc, char** argv) {
   long long done = 0;
   for (; runs < 0 || done < runs; ++done) {
     if ((done & 1023) == 0) {
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (elapsed >= max_seconds) break;
     }
     // Lengths from empty to 2 KiB, biased to short inputs; bytes biased to a few values so that

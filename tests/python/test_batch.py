@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-
 from auvtrack import BatchResult, State, Vehicle, simulate, simulate_batch, so3
 from auvtrack.controllers import EulerAdaptive, EulerRise, HierarchicalAdaptive, HierarchicalRise
 from auvtrack.trajectories import Helix, PitchLoop, Trajectory
@@ -48,34 +47,60 @@ def test_each_run_equals_sequential_simulate(odin, rng):
     trajectories = [Helix(), PitchLoop(), Helix(radius=3.0), Helix(), PitchLoop(rate=0.2)]
     initials = [random_initial(rng) for _ in range(5)]
     kwargs = dict(duration=1.5, dt=2e-3, control_period=4e-3, record_every=3)
-    batch = simulate_batch(vehicles, controllers, trajectories, initial=initials, threads=2, **kwargs)
+    batch = simulate_batch(
+        vehicles, controllers, trajectories, initial=initials, threads=2, **kwargs
+    )
     assert isinstance(batch, BatchResult) and len(batch) == 5
     for i in range(5):
-        single = simulate(vehicles[i], controllers[i], trajectories[i], initial=initials[i], **kwargs)
+        single = simulate(
+            vehicles[i], controllers[i], trajectories[i], initial=initials[i], **kwargs
+        )
         assert_same_run(batch.run(i), single)
 
 
 def test_diverged_runs_are_padded_with_nan(odin):
-    """The Euler baseline diverges at the pitch singularity (t ~ 5 pi); the hierarchical one does not."""
-    batch = simulate_batch(odin, [EulerAdaptive(), HierarchicalAdaptive()], PitchLoop(), 18.0, dt=2e-3,
-                           record_every=5)
+    """The Euler baseline diverges at the pitch singularity (t ~ 5 pi); the hierarchical "
+    "one does not."""
+    batch = simulate_batch(
+        odin, [EulerAdaptive(), HierarchicalAdaptive()], PitchLoop(), 18.0, dt=2e-3, record_every=5
+    )
     n = batch.t.shape[1]
     assert batch.diverged.tolist() == [True, False]
     assert 5 * np.pi - 1 < batch.diverged_at[0] < 5 * np.pi + 2 and np.isnan(batch.diverged_at[1])
     assert batch.samples[1] == n and 0 < batch.samples[0] < n
     k = batch.samples[0]
-    assert np.isfinite(batch.u[0, :k]).all() and np.isnan(batch.u[0, k:]).all() and np.isnan(batch.R[0, k:]).all()
+    assert (
+        np.isfinite(batch.u[0, :k]).all()
+        and np.isnan(batch.u[0, k:]).all()
+        and np.isnan(batch.R[0, k:]).all()
+    )
     assert batch.run(1).diverged_at is None
     single = simulate(odin, EulerAdaptive(), PitchLoop(), 18.0, dt=2e-3, record_every=5)
     assert_same_run(batch.run(0), single)
 
 
 def test_stacked_shapes(odin):
-    batch = simulate_batch(odin, HierarchicalRise(), Helix(), 1.0, dt=1e-3, record_every=10,
-                           initial=[State(p=[float(i), 0.0, 0.0]) for i in range(3)])
+    batch = simulate_batch(
+        odin,
+        HierarchicalRise(),
+        Helix(),
+        1.0,
+        dt=1e-3,
+        record_every=10,
+        initial=[State(p=[float(i), 0.0, 0.0]) for i in range(3)],
+    )
     n = 101
-    expected = {"t": (3, n), "p": (3, n, 3), "R": (3, n, 3, 3), "V": (3, n, 6), "u": (3, n, 6),
-                "p_d": (3, n, 3), "R_d": (3, n, 3, 3), "position_error": (3, n), "rotation_error": (3, n)}
+    expected = {
+        "t": (3, n),
+        "p": (3, n, 3),
+        "R": (3, n, 3, 3),
+        "V": (3, n, 6),
+        "u": (3, n, 6),
+        "p_d": (3, n, 3),
+        "R_d": (3, n, 3, 3),
+        "position_error": (3, n),
+        "rotation_error": (3, n),
+    }
     for k, shape in expected.items():
         assert getattr(batch, k).shape == shape, k
         assert getattr(batch, k).dtype == np.float64
@@ -113,7 +138,9 @@ def test_thread_count_does_not_change_results(odin, rng):
 
 def test_controllers_passed_in_are_not_changed(odin):
     c = HierarchicalAdaptive(theta0=0.5)
-    batch = simulate_batch(odin, [c, c], Helix(), 1.0, initial=[State(p=[5.0, 0, 0]), State(p=[1.0, 0, 0])])
+    batch = simulate_batch(
+        odin, [c, c], Helix(), 1.0, initial=[State(p=[5.0, 0, 0]), State(p=[1.0, 0, 0])]
+    )
     assert np.array_equal(c.theta, np.full(5, 0.5))
     assert not np.array_equal(batch.u[0], batch.u[1])
     assert_same_run(batch.run(0), simulate(odin, HierarchicalAdaptive(theta0=0.5), Helix(), 1.0))
@@ -138,7 +165,9 @@ class HelixSubclass(Helix):
 
 
 def test_python_trajectories_are_rejected(odin):
-    with pytest.raises(ValueError, match=r"trajectory is a trajectory defined in Python.*auvtrack.simulate"):
+    with pytest.raises(
+        ValueError, match=r"trajectory is a trajectory defined in Python.*auvtrack.simulate"
+    ):
         simulate_batch(odin, HierarchicalAdaptive(), PyHelix(), 1.0)
     with pytest.raises(ValueError, match=r"trajectory\[1\] is a trajectory defined in Python"):
         simulate_batch(odin, HierarchicalAdaptive(), [Helix(), HelixOverride()], 1.0)
@@ -152,8 +181,14 @@ def test_python_trajectories_are_rejected(odin):
     [
         (dict(vehicle=[None]), r"vehicle\[0\] must be an auvtrack.Vehicle"),
         (dict(vehicle="odin"), r"vehicle must be an auvtrack.Vehicle"),
-        (dict(controller=[HierarchicalAdaptive(), "pid"]), r"controller\[1\] must be one of auvtrack.controllers"),
-        (dict(trajectory=[Helix(), 3.0]), r"trajectory\[1\] must be an auvtrack.trajectories.Trajectory"),
+        (
+            dict(controller=[HierarchicalAdaptive(), "pid"]),
+            r"controller\[1\] must be one of auvtrack.controllers",
+        ),
+        (
+            dict(trajectory=[Helix(), 3.0]),
+            r"trajectory\[1\] must be an auvtrack.trajectories.Trajectory",
+        ),
         (dict(initial=[State(), "x"]), r"initial\[1\] must be an auvtrack.State"),
         (dict(controller=[HierarchicalAdaptive()] * 2, initial=[State()] * 3), r"same length"),
         (dict(controller=[]), r"empty list for controller"),
@@ -165,9 +200,18 @@ def test_python_trajectories_are_rejected(odin):
         (dict(control_period=1.5e-3), r"control_period must be a positive integer multiple of dt"),
         (dict(record_every=0), r"record_every must be an integer >= 1"),
         (dict(gains=[{"k1": 1.0}]), r"with gains, controller must be a controller class"),
-        (dict(controller=HierarchicalAdaptive, gains=[{"k9": 1.0}]), r"gains\[0\] for HierarchicalAdaptive"),
-        (dict(controller=HierarchicalAdaptive, gains=[{"k1": -1.0}]), r"gains\[0\] for HierarchicalAdaptive.*k1"),
-        (dict(controller=HierarchicalAdaptive, gains={"k1": 1.0}), r"gains must be a list of dicts"),
+        (
+            dict(controller=HierarchicalAdaptive, gains=[{"k9": 1.0}]),
+            r"gains\[0\] for HierarchicalAdaptive",
+        ),
+        (
+            dict(controller=HierarchicalAdaptive, gains=[{"k1": -1.0}]),
+            r"gains\[0\] for HierarchicalAdaptive.*k1",
+        ),
+        (
+            dict(controller=HierarchicalAdaptive, gains={"k1": 1.0}),
+            r"gains must be a list of dicts",
+        ),
     ],
 )
 def test_invalid_arguments_raise_value_error(odin, kwargs, match):
@@ -180,8 +224,17 @@ def test_invalid_arguments_raise_value_error(odin, kwargs, match):
 def test_low_level_binding_validates_too(odin):
     from auvtrack import _core
 
-    ok = dict(vehicles=[odin], controllers=[HierarchicalAdaptive()], trajectories=[Helix()], initials=[State()],
-              duration=0.1, dt=1e-3, control_every=1, record_every=1, threads=1)
+    ok = dict(
+        vehicles=[odin],
+        controllers=[HierarchicalAdaptive()],
+        trajectories=[Helix()],
+        initials=[State()],
+        duration=0.1,
+        dt=1e-3,
+        control_every=1,
+        record_every=1,
+        threads=1,
+    )
     with pytest.raises(ValueError, match="threads must be >= 1"):
         _core._simulate_batch(**{**ok, "threads": 0})
     with pytest.raises(ValueError, match="same length"):
@@ -189,4 +242,6 @@ def test_low_level_binding_validates_too(odin):
     with pytest.raises(ValueError, match=r"trajectories\[0\] must be a built-in trajectory"):
         _core._simulate_batch(**{**ok, "trajectories": [PyHelix()]})
     with pytest.raises(ValueError, match="at least one run"):
-        _core._simulate_batch(**{**ok, "vehicles": [], "controllers": [], "trajectories": [], "initials": []})
+        _core._simulate_batch(
+            **{**ok, "vehicles": [], "controllers": [], "trajectories": [], "initials": []}
+        )

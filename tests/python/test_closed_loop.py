@@ -1,9 +1,8 @@
 """Closed-loop behaviour (paper Section 5) and simulate()'s contract."""
 
+import auvtrack
 import numpy as np
 import pytest
-
-import auvtrack
 from auvtrack import State, Vehicle, simulate
 from auvtrack.controllers import EulerAdaptive, EulerRise, HierarchicalAdaptive, HierarchicalRise
 from auvtrack.trajectories import Helix, PitchLoop, Trajectory
@@ -14,7 +13,9 @@ def odin():
     return Vehicle.odin()
 
 
-@pytest.mark.parametrize("controller, duration", [(HierarchicalAdaptive(), 20.0), (HierarchicalRise(), 40.0)])
+@pytest.mark.parametrize(
+    "controller, duration", [(HierarchicalAdaptive(), 20.0), (HierarchicalRise(), 40.0)]
+)
 def test_hierarchical_controllers_converge_on_the_pitch_loop(odin, controller, duration):
     r = simulate(odin, controller, PitchLoop(), duration)
     assert not r.diverged and r.diverged_at is None
@@ -126,7 +127,9 @@ def test_controller_validation_and_state():
     x = State(p=[5.0, 0, 0])
     ref = Helix().at(0.0)
     c.step(0.0, x, ref, 1e-3)
-    assert np.all(c.theta > [0.1, 0.2, 0.3, 0.4, 0.5]) or np.all(c.theta >= [0.1, 0.2, 0.3, 0.4, 0.5])
+    assert np.all(c.theta > [0.1, 0.2, 0.3, 0.4, 0.5]) or np.all(
+        c.theta >= [0.1, 0.2, 0.3, 0.4, 0.5]
+    )
     c.reset()
     assert np.allclose(c.theta, [0.1, 0.2, 0.3, 0.4, 0.5])
     with pytest.raises(ValueError, match="dt must be"):

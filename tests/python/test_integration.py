@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-
 from auvtrack import State, Vehicle, rk4_step
 
 
@@ -48,8 +47,15 @@ def test_rk4_is_fourth_order(odin):
 
 
 def test_rotation_stays_orthonormal_after_1e5_fast_steps():
-    free = Vehicle(M=np.diag([189.0, 189, 189, 5.3, 5.3, 5.3]), D_linear=np.zeros(6), D_quadratic=np.zeros(6),
-                   W=0.0, B=0.0, r_g=np.zeros(3), r_b=np.zeros(3))
+    free = Vehicle(
+        M=np.diag([189.0, 189, 189, 5.3, 5.3, 5.3]),
+        D_linear=np.zeros(6),
+        D_quadratic=np.zeros(6),
+        W=0.0,
+        B=0.0,
+        r_g=np.zeros(3),
+        r_b=np.zeros(3),
+    )
     x = State(V=[0, 0, 0, 3.0, -2.0, 5.0])
     u = np.zeros(6)
     for _ in range(100_000):

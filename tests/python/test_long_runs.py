@@ -9,7 +9,6 @@ longer one, and simulate() leaves the controller's final state in the controller
 
 import numpy as np
 import pytest
-
 from auvtrack import Vehicle, simulate
 from auvtrack.controllers import HierarchicalAdaptive, HierarchicalRise
 from auvtrack.trajectories import Helix
@@ -86,8 +85,10 @@ def test_adaptive_controller_for_an_hour(adaptive):
     for value in theta.values():
         assert np.all(np.isfinite(value)) and np.all(value >= 0)
     mid, late = _rates(theta)
-    print(f"\n1+ theta(1 h) = {np.round(theta[HOUR], 3)}; dtheta/dt over 600-1800 s = {mid}, "
-          f"over 1800-3600 s = {late} (1/s)")
+    print(
+        f"\n1+ theta(1 h) = {np.round(theta[HOUR], 3)}; dtheta/dt over 600-1800 s = {mid}, "
+        f"over 1800-3600 s = {late} (1/s)"
+    )
     # The paper's eq. (22) drifts: theta only grows (|e| > 0 always), at most linearly.
     assert np.all(mid >= 0) and np.all(late >= 0)
     assert np.all(late <= 1.5 * mid + 1e-9)
@@ -106,17 +107,21 @@ def test_adaptive_controller_with_leakage_keeps_theta_bounded(adaptive_leaky, ad
 def test_rise_controller_for_an_hour(rise):
     _check_hour(rise, max_position_error=1e-3, max_rotation_error=1e-4)
     for _, c in rise.values():
-        assert np.all(np.isfinite(c.integral)) and np.isfinite(c.sign_integral) and np.isfinite(c.beta)
+        assert (
+            np.all(np.isfinite(c.integral)) and np.isfinite(c.sign_integral) and np.isfinite(c.beta)
+        )
     integral = {d: c.integral for d, (_, c) in rise.items()}
     sign_integral = {d: c.sign_integral for d, (_, c) in rise.items()}
     mid, late = _rates(sign_integral)
-    print(f"\n2+ integral(1 h) = {np.round(integral[HOUR], 3)}, int e^T Sgn(e) (1 h) = "
-          f"{sign_integral[HOUR]:.4f}, its rate over 600-1800 s = {mid:.3g}, over 1800-3600 s = "
-          f"{late:.3g} (1/s), beta(1 h) = {rise[HOUR][1].beta:.3f}")
+    print(
+        f"\n2+ integral(1 h) = {np.round(integral[HOUR], 3)}, int e^T Sgn(e) (1 h) = "
+        f"{sign_integral[HOUR]:.4f}, its rate over 600-1800 s = {mid:.3g}, over 1800-3600 s = "
+        f"{late:.3g} (1/s), beta(1 h) = {rise[HOUR][1].beta:.3f}"
+    )
     # int (k e + beta Sgn(e)) is the disturbance estimate: it stays bounded (here: within 10 %).
     assert np.linalg.norm(integral[HOUR]) <= 1.1 * np.linalg.norm(integral[600.0])
     # int e^T Sgn(e) = int |e|_1 only grows, at most linearly; beta follows it (eq. 29).
-    assert 0 <= mid and 0 <= late <= 1.5 * mid + 1e-9
+    assert mid >= 0 and 0 <= late <= 1.5 * mid + 1e-9
     # beta = beta0 + |e|_1 - |e(0)|_1 + int |e|_1 (eq. 29), with |e|_1 small once converged.
     c = rise[HOUR][1]
     assert c.beta == pytest.approx(20.0 - np.abs(c.e0).sum() + sign_integral[HOUR], abs=0.05)

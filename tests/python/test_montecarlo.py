@@ -7,7 +7,6 @@ import json
 
 import numpy as np
 import pytest
-
 from auvtrack import cli, montecarlo, scenario
 
 SCENARIO = """
@@ -77,7 +76,9 @@ def test_sampling_is_reproducible_and_per_run(study_file):
     # run i does not depend on how many runs are drawn
     assert [s.sampled for s in montecarlo.sample(sc, runs=3, seed=5)] == [s.sampled for s in a[:3]]
     s0 = a[0].sampled
-    assert -0.5 <= s0["initial_offset_x"] <= 0.5 and 0.0 <= s0["initial_attitude_offset_deg"] <= 20.0
+    assert (
+        -0.5 <= s0["initial_offset_x"] <= 0.5 and 0.0 <= s0["initial_attitude_offset_deg"] <= 20.0
+    )
     assert s0["initial_velocity_1"] == s0["initial_velocity_6"]  # shared = true
     assert 0.5 <= s0["inertia_3"] <= 1.5 and s0["current_z"] == 0.0
     assert abs(np.hypot(s0["current_x"], s0["current_y"]) - s0["current_speed"]) < 1e-12
@@ -107,7 +108,14 @@ def test_progress_callback_and_outputs(study_file, tmp_path):
     assert calls[-1] == (3, 3)
     files = study.write(tmp_path / "mc")
     names = {p.split("/")[-1] for p in files}
-    assert {"runs.csv", "summary.json", "summary.md", "traces.npz", "histograms.png", "envelopes.png"} <= names
+    assert {
+        "runs.csv",
+        "summary.json",
+        "summary.md",
+        "traces.npz",
+        "histograms.png",
+        "envelopes.png",
+    } <= names
     with open(tmp_path / "mc" / "runs.csv") as f:
         rows = list(csv.DictReader(f))
     assert len(rows) == 3 and "final_position_error" in rows[0] and "inertia_1" in rows[0]
@@ -116,18 +124,39 @@ def test_progress_callback_and_outputs(study_file, tmp_path):
     assert summary["seed"] == 99
 
 
-@pytest.mark.parametrize("section, fragment", [
-    ("[montecarlo]\nruns = 0\n", r"\[montecarlo\].runs must be an integer >= 1"),
-    ("[montecarlo]\nrun = 3\n", r"\[montecarlo\]: unknown key\(s\) \['run'\]"),
-    ("[montecarlo.initial]\nposition = 1.0\n", r"\[montecarlo.initial\]: unknown key\(s\) \['position'\]"),
-    ("[montecarlo.mismatch]\ninertia = { normal = [1.0, 0.3] }\n", r"\[montecarlo.mismatch\].inertia: a normal"),
-    ("[montecarlo.mismatch]\ninertia = { uniform = [0.0, 1.5] }\n", r"\[montecarlo.mismatch\].inertia must be > 0"),
-    ("[montecarlo.initial]\nvelocity = { uniform = [1.0] }\n", r"velocity.uniform must be two finite numbers"),
-    ("[montecarlo.initial]\nvelocity = { gauss = [0, 1] }\n", r"velocity must be a number, \{uniform"),
-    ("[montecarlo.current]\ndirection = 'up'\n", r"\[montecarlo.current\].direction must be"),
-    ("[montecarlo.current]\nspeed = 0.1\nsigma = 0.1\n", r"'sigma' needs 'time_constant'"),
-    ("[montecarlo.noise]\nposition = { uniform = [-0.1, 0.1] }\n", r"\[montecarlo.noise\].position must be >= 0"),
-])
+@pytest.mark.parametrize(
+    "section, fragment",
+    [
+        ("[montecarlo]\nruns = 0\n", r"\[montecarlo\].runs must be an integer >= 1"),
+        ("[montecarlo]\nrun = 3\n", r"\[montecarlo\]: unknown key\(s\) \['run'\]"),
+        (
+            "[montecarlo.initial]\nposition = 1.0\n",
+            r"\[montecarlo.initial\]: unknown key\(s\) \['position'\]",
+        ),
+        (
+            "[montecarlo.mismatch]\ninertia = { normal = [1.0, 0.3] }\n",
+            r"\[montecarlo.mismatch\].inertia: a normal",
+        ),
+        (
+            "[montecarlo.mismatch]\ninertia = { uniform = [0.0, 1.5] }\n",
+            r"\[montecarlo.mismatch\].inertia must be > 0",
+        ),
+        (
+            "[montecarlo.initial]\nvelocity = { uniform = [1.0] }\n",
+            r"velocity.uniform must be two finite numbers",
+        ),
+        (
+            "[montecarlo.initial]\nvelocity = { gauss = [0, 1] }\n",
+            r"velocity must be a number, \{uniform",
+        ),
+        ("[montecarlo.current]\ndirection = 'up'\n", r"\[montecarlo.current\].direction must be"),
+        ("[montecarlo.current]\nspeed = 0.1\nsigma = 0.1\n", r"'sigma' needs 'time_constant'"),
+        (
+            "[montecarlo.noise]\nposition = { uniform = [-0.1, 0.1] }\n",
+            r"\[montecarlo.noise\].position must be >= 0",
+        ),
+    ],
+)
 def test_bad_montecarlo_sections_name_the_key(tmp_path, section, fragment):
     base = SCENARIO.split("[montecarlo]")[0]
     path = tmp_path / "bad.toml"
@@ -138,8 +167,23 @@ def test_bad_montecarlo_sections_name_the_key(tmp_path, section, fragment):
 
 def test_cli_montecarlo(study_file, tmp_path, capsys):
     out = tmp_path / "cli"
-    assert cli.main(["montecarlo", str(study_file), "--runs", "2", "--seed", "1", "--out", str(out),
-                     "--no-plots", "--quiet"]) == 0
+    assert (
+        cli.main(
+            [
+                "montecarlo",
+                str(study_file),
+                "--runs",
+                "2",
+                "--seed",
+                "1",
+                "--out",
+                str(out),
+                "--no-plots",
+                "--quiet",
+            ]
+        )
+        == 0
+    )
     assert (out / "runs.csv").exists() and not (out / "histograms.png").exists()
     bad = tmp_path / "bad.toml"
     bad.write_text(SCENARIO.replace("speed = {", "sped = {"))

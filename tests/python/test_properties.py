@@ -10,12 +10,11 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, event, given, settings
-from hypothesis import strategies as st
-
 from auvtrack import State, Vehicle, VirtualVelocity, rk4_step, so3
 from auvtrack.controllers import EulerAdaptive, EulerRise, HierarchicalAdaptive, HierarchicalRise
 from auvtrack.trajectories import Helix, PitchLoop, Reference
+from hypothesis import HealthCheck, event, given, settings
+from hypothesis import strategies as st
 
 # The profile of this file (not registered globally): fixed examples, no example database.
 PROPERTIES = settings(
@@ -49,18 +48,23 @@ rotations = rotation_vectors.map(so3.exp)
 @st.composite
 def references(draw, max_exponent=3):
     return Reference(
-        draw(rotations), draw(wide_vectors(3, max_exponent)),
-        v=draw(wide_vectors(3, 1)), w=draw(wide_vectors(3, 1)),
-        v_dot=draw(wide_vectors(3, 1)), w_dot=draw(wide_vectors(3, 1)),
+        draw(rotations),
+        draw(wide_vectors(3, max_exponent)),
+        v=draw(wide_vectors(3, 1)),
+        w=draw(wide_vectors(3, 1)),
+        v_dot=draw(wide_vectors(3, 1)),
+        w_dot=draw(wide_vectors(3, 1)),
     )
 
 
 @st.composite
 def states(draw, max_exponent=3):
-    return State(R=draw(rotations), p=draw(wide_vectors(3, max_exponent)), V=draw(wide_vectors(6, 2)))
+    return State(
+        R=draw(rotations), p=draw(wide_vectors(3, max_exponent)), V=draw(wide_vectors(6, 2))
+    )
 
 
-positive_gains = finite(-3, 3).map(lambda e: 10.0 ** e)
+positive_gains = finite(-3, 3).map(lambda e: 10.0**e)
 
 
 def orthonormality(R):
@@ -68,6 +72,7 @@ def orthonormality(R):
 
 
 # --- SO(3) -----------------------------------------------------------------------------------
+
 
 @PROPERTIES
 @given(w=wide_vectors(3, 300))
@@ -77,7 +82,11 @@ def test_exp_is_always_a_rotation(w):
 
 
 @PROPERTIES
-@given(w=vectors(3, 3.1).map(lambda w: w if np.linalg.norm(w) < 3.1 else w * (3.1 / np.linalg.norm(w)) * 0.999))
+@given(
+    w=vectors(3, 3.1).map(
+        lambda w: w if np.linalg.norm(w) < 3.1 else w * (3.1 / np.linalg.norm(w)) * 0.999
+    )
+)
 def test_log_inverts_exp_inside_the_ball_of_radius_pi(w):
     assert np.allclose(so3.log(so3.exp(w)), w, atol=1e-10)
     assert so3.angle(so3.exp(w)) == pytest.approx(np.linalg.norm(w), abs=1e-12)
@@ -95,7 +104,7 @@ def test_angle_between_is_a_metric_value_in_range(R_a, R_b):
 @PROPERTIES
 @given(R=rotations, noise=vectors(9, 1.0), exponent=finite(-12, 1))
 def test_rotation_arguments_are_projected_within_tolerance_and_rejected_beyond(R, noise, exponent):
-    M = R + 10.0 ** exponent * noise.reshape(3, 3)
+    M = R + 10.0**exponent * noise.reshape(3, 3)
     error = orthonormality(M) if np.linalg.det(M) > 0 else math.inf
     if error <= so3.ROTATION_TOLERANCE:
         event("projected")
@@ -111,13 +120,17 @@ def test_rotation_arguments_are_projected_within_tolerance_and_rejected_beyond(R
 @PROPERTIES
 @given(M=vectors(9, 1.0), scale=finite(-300, 300))
 def test_project_gives_a_rotation_or_refuses_a_singular_matrix(M, scale):
-    M = M.reshape(3, 3) * 10.0 ** scale
+    M = M.reshape(3, 3) * 10.0**scale
     try:
         R = so3.project(M)
     except ValueError as error:
         event("refused")
         assert "non-singular" in str(error)
-        s = np.linalg.svd(M / np.abs(M).max(), compute_uv=False) if np.abs(M).max() > 0 else [0, 0, 0]
+        s = (
+            np.linalg.svd(M / np.abs(M).max(), compute_uv=False)
+            if np.abs(M).max() > 0
+            else [0, 0, 0]
+        )
         assert s[-1] <= 1e-15 * s[0] or np.abs(M).max() == 0
     else:
         assert orthonormality(R) < 1e-12 and np.linalg.det(R) > 0
@@ -134,9 +147,15 @@ def test_euler_angles_round_trip_away_from_the_singularity(roll, pitch, yaw):
 
 # --- The kinematic level: eq. (12), (13), (19) -----------------------------------------------
 
+
 @PROPERTIES
-@given(x=states(max_exponent=12), ref=references(max_exponent=12), k1=positive_gains, k2=positive_gains,
-       transported=st.booleans())
+@given(
+    x=states(max_exponent=12),
+    ref=references(max_exponent=12),
+    k1=positive_gains,
+    k2=positive_gains,
+    transported=st.booleans(),
+)
 def test_virtual_velocity_is_finite_and_bounded_as_eq_19(x, ref, k1, k2, transported):
     vv = VirtualVelocity(k1, k2, "transported" if transported else "paper")
     V_r, V_r_dot = vv.evaluate(x, ref)
@@ -148,7 +167,9 @@ def test_virtual_velocity_is_finite_and_bounded_as_eq_19(x, ref, k1, k2, transpo
     dtheta = so3.angle_between(ref.R, x.R)
     correction = np.linalg.norm(V_r[3:] - w_ff)
     assert correction <= 4 * math.sqrt(2) * k2 * (1 + 1e-12)
-    assert correction == pytest.approx(4 * math.sqrt(2) * k2 * math.sin(dtheta / 2), rel=1e-9, abs=1e-12 * k2)
+    assert correction == pytest.approx(
+        4 * math.sqrt(2) * k2 * math.sin(dtheta / 2), rel=1e-9, abs=1e-12 * k2
+    )
 
 
 # --- The four controllers ----------------------------------------------------------------------
@@ -168,9 +189,13 @@ def internal_state(c):
 
 
 @PROPERTIES
-@given(name=st.sampled_from(sorted(CONTROLLERS)), gains=st.lists(positive_gains, min_size=5, max_size=5),
-       xs=st.lists(states(max_exponent=200), min_size=1, max_size=4), ref=references(max_exponent=200),
-       dt=st.one_of(finite(-6, 1), finite(1, 308)).map(lambda e: 10.0 ** e))
+@given(
+    name=st.sampled_from(sorted(CONTROLLERS)),
+    gains=st.lists(positive_gains, min_size=5, max_size=5),
+    xs=st.lists(states(max_exponent=200), min_size=1, max_size=4),
+    ref=references(max_exponent=200),
+    dt=st.one_of(finite(-6, 1), finite(1, 308)).map(lambda e: 10.0**e),
+)
 def test_controller_outputs_are_finite_or_a_reported_fault(name, gains, xs, ref, dt):
     c = CONTROLLERS[name](gains)
     for k, x in enumerate(xs):
@@ -189,7 +214,7 @@ def test_controller_outputs_are_finite_or_a_reported_fault(name, gains, xs, ref,
 
 
 @PROPERTIES
-@given(x=states(max_exponent=4), u=wide_vectors(6, 300), dt=finite(-6, -1).map(lambda e: 10.0 ** e))
+@given(x=states(max_exponent=4), u=wide_vectors(6, 300), dt=finite(-6, -1).map(lambda e: 10.0**e))
 def test_rk4_step_stays_on_the_group_or_reports_overflow(x, u, dt):
     try:
         nxt = rk4_step(ODIN, x, u, dt)
@@ -202,10 +227,18 @@ def test_rk4_step_stays_on_the_group_or_reports_overflow(x, u, dt):
 
 
 @PROPERTIES
-@given(t=finite(-1e6, 1e6), which=st.sampled_from(["helix", "loop"]),
-       rate=finite(-10, 10), climb=finite(-10, 10))
+@given(
+    t=finite(-1e6, 1e6),
+    which=st.sampled_from(["helix", "loop"]),
+    rate=finite(-10, 10),
+    climb=finite(-10, 10),
+)
 def test_trajectories_give_finite_rotations(t, which, rate, climb):
-    traj = Helix(radius=2.0, rate=rate, climb=climb) if which == "helix" else PitchLoop(rate=rate, climb=climb)
+    traj = (
+        Helix(radius=2.0, rate=rate, climb=climb)
+        if which == "helix"
+        else PitchLoop(rate=rate, climb=climb)
+    )
     ref = traj.at(t)
     assert orthonormality(ref.R) < 1e-12
     for name in ("p", "v", "w", "v_dot", "w_dot"):

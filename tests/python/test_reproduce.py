@@ -7,7 +7,6 @@ import re
 import struct
 
 import pytest
-
 from auvtrack import cli, paper_values, plotting
 from auvtrack.reproduce import RUNS, run_paper
 

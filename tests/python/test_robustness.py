@@ -8,10 +8,9 @@ beyond auvtrack.so3.ROTATION_TOLERANCE) -> ValueError naming the argument and th
 import math
 import re
 
+import auvtrack
 import numpy as np
 import pytest
-
-import auvtrack
 from auvtrack import Pose, State, Vehicle, VirtualVelocity, rk4_step, simulate, so3
 from auvtrack.controllers import EulerAdaptive, EulerRise, HierarchicalAdaptive, HierarchicalRise
 from auvtrack.trajectories import Helix, PitchLoop, Reference, Trajectory
@@ -25,6 +24,7 @@ STATE = State(R=so3.rot_z(0.3), p=[4.0, 0.5, 0.0], V=[0.1, 0, 0, 0, 0, 0.01])
 
 
 # --- Bad values by kind of argument: (label, value, what the message must say) -----------------
+
 
 def _real_bads():
     return [
@@ -105,6 +105,7 @@ def _gain_bads(n, lower="> 0", allow_inf=False):
 
 # --- The public API: (name, call(**kwargs), {argument: valid value}, {argument: bad values}) ---
 
+
 def _controller_step(cls):
     def call(t=0.5, dt=1e-3):
         return cls().step(t, STATE, REF, dt)
@@ -118,84 +119,246 @@ API = [
     ("so3.exp", so3.exp, {"w": [0.1, 0.2, 0.3]}, {"w": _required_array_bads((3,))}),
     ("so3.log", so3.log, {"R": np.eye(3)}, {"R": _rotation_bads()}),
     ("so3.angle", so3.angle, {"R": np.eye(3)}, {"R": _rotation_bads()}),
-    ("so3.angle_between", so3.angle_between, {"R_a": np.eye(3), "R_b": np.eye(3)},
-     {"R_a": _rotation_bads(), "R_b": _rotation_bads()}),
-    ("so3.project", so3.project, {"M": np.eye(3)},
-     {"M": _required_array_bads((3, 3)) + [("singular", np.zeros((3, 3)), "non-singular"),
-                                           ("rank 2", np.diag([1.0, 1.0, 0.0]), "non-singular")]}),
+    (
+        "so3.angle_between",
+        so3.angle_between,
+        {"R_a": np.eye(3), "R_b": np.eye(3)},
+        {"R_a": _rotation_bads(), "R_b": _rotation_bads()},
+    ),
+    (
+        "so3.project",
+        so3.project,
+        {"M": np.eye(3)},
+        {
+            "M": _required_array_bads((3, 3))
+            + [
+                ("singular", np.zeros((3, 3)), "non-singular"),
+                ("rank 2", np.diag([1.0, 1.0, 0.0]), "non-singular"),
+            ]
+        },
+    ),
     ("so3.rot_x", so3.rot_x, {"angle": 0.1}, {"angle": _real_bads()}),
     ("so3.rot_y", so3.rot_y, {"angle": 0.1}, {"angle": _real_bads()}),
     ("so3.rot_z", so3.rot_z, {"angle": 0.1}, {"angle": _real_bads()}),
-    ("so3.from_euler_zyx", so3.from_euler_zyx, {"roll": 0.1, "pitch": 0.2, "yaw": 0.3},
-     {"roll": _real_bads(), "pitch": _real_bads(), "yaw": _real_bads()}),
+    (
+        "so3.from_euler_zyx",
+        so3.from_euler_zyx,
+        {"roll": 0.1, "pitch": 0.2, "yaw": 0.3},
+        {"roll": _real_bads(), "pitch": _real_bads(), "yaw": _real_bads()},
+    ),
     ("so3.to_euler_zyx", so3.to_euler_zyx, {"R": np.eye(3)}, {"R": _rotation_bads()}),
-    ("Pose", Pose, {"R": np.eye(3), "p": [1.0, 2.0, 3.0]},
-     {"R": _optional_rotation_bads(), "p": _optional_array_bads((3,))}),
-    ("Pose.act", lambda x: Pose().act(x), {"x": [1.0, 2.0, 3.0]}, {"x": _required_array_bads((3,))}),
-    ("State", State, {"R": np.eye(3), "p": [1.0, 2.0, 3.0], "V": np.zeros(6)},
-     {"R": _optional_rotation_bads(), "p": _optional_array_bads((3,)), "V": _optional_array_bads((6,))}),
+    (
+        "Pose",
+        Pose,
+        {"R": np.eye(3), "p": [1.0, 2.0, 3.0]},
+        {"R": _optional_rotation_bads(), "p": _optional_array_bads((3,))},
+    ),
+    (
+        "Pose.act",
+        lambda x: Pose().act(x),
+        {"x": [1.0, 2.0, 3.0]},
+        {"x": _required_array_bads((3,))},
+    ),
+    (
+        "State",
+        State,
+        {"R": np.eye(3), "p": [1.0, 2.0, 3.0], "V": np.zeros(6)},
+        {
+            "R": _optional_rotation_bads(),
+            "p": _optional_array_bads((3,)),
+            "V": _optional_array_bads((6,)),
+        },
+    ),
     ("State.R=", lambda R: setattr(State(), "R", R), {"R": np.eye(3)}, {"R": _rotation_bads()}),
-    ("State.p=", lambda p: setattr(State(), "p", p), {"p": np.zeros(3)}, {"p": _required_array_bads((3,))}),
-    ("State.V=", lambda V: setattr(State(), "V", V), {"V": np.zeros(6)}, {"V": _required_array_bads((6,))}),
-    ("Vehicle", Vehicle,
-     {"M": 100 * np.eye(6), "D_linear": np.ones(6), "D_quadratic": np.ones(6), "W": 10.0, "B": 10.0,
-      "r_g": np.zeros(3), "r_b": np.zeros(3)},
-     {"M": _required_array_bads((6, 6)) + [("not SPD", -np.eye(6), "positive definite"),
-                                           ("not symmetric", np.eye(6) + np.triu(np.ones((6, 6)), 1), "symmetric")],
-      "D_linear": _required_array_bads((6,)) + [("negative", -np.ones(6), "dissipative")],
-      "D_quadratic": _required_array_bads((6,)) + [("negative", -np.ones(6), ">= 0")],
-      "W": _real_bads() + [("negative", -1.0, ">= 0")],
-      "B": _real_bads() + [("negative", -1.0, ">= 0")],
-      "r_g": _required_array_bads((3,)), "r_b": _required_array_bads((3,))}),
+    (
+        "State.p=",
+        lambda p: setattr(State(), "p", p),
+        {"p": np.zeros(3)},
+        {"p": _required_array_bads((3,))},
+    ),
+    (
+        "State.V=",
+        lambda V: setattr(State(), "V", V),
+        {"V": np.zeros(6)},
+        {"V": _required_array_bads((6,))},
+    ),
+    (
+        "Vehicle",
+        Vehicle,
+        {
+            "M": 100 * np.eye(6),
+            "D_linear": np.ones(6),
+            "D_quadratic": np.ones(6),
+            "W": 10.0,
+            "B": 10.0,
+            "r_g": np.zeros(3),
+            "r_b": np.zeros(3),
+        },
+        {
+            "M": _required_array_bads((6, 6))
+            + [
+                ("not SPD", -np.eye(6), "positive definite"),
+                ("not symmetric", np.eye(6) + np.triu(np.ones((6, 6)), 1), "symmetric"),
+            ],
+            "D_linear": _required_array_bads((6,)) + [("negative", -np.ones(6), "dissipative")],
+            "D_quadratic": _required_array_bads((6,)) + [("negative", -np.ones(6), ">= 0")],
+            "W": _real_bads() + [("negative", -1.0, ">= 0")],
+            "B": _real_bads() + [("negative", -1.0, ">= 0")],
+            "r_g": _required_array_bads((3,)),
+            "r_b": _required_array_bads((3,)),
+        },
+    ),
     ("Vehicle.coriolis", ODIN.coriolis, {"V": np.zeros(6)}, {"V": _required_array_bads((6,))}),
     ("Vehicle.damping", ODIN.damping, {"V": np.zeros(6)}, {"V": _required_array_bads((6,))}),
     ("Vehicle.restoring", ODIN.restoring, {"R": np.eye(3)}, {"R": _rotation_bads()}),
-    ("Vehicle.acceleration", ODIN.acceleration, {"R": np.eye(3), "V": np.zeros(6), "u": np.zeros(6), "d": None},
-     {"R": _rotation_bads(), "V": _required_array_bads((6,)), "u": _required_array_bads((6,)),
-      "d": _optional_array_bads((6,))}),
-    ("rk4_step", lambda u, dt, d: rk4_step(ODIN, STATE, u, dt, d), {"u": np.zeros(6), "dt": 1e-3, "d": None},
-     {"u": _required_array_bads((6,)), "dt": _positive_bads(), "d": _optional_array_bads((6,))}),
-    ("Reference", Reference,
-     {"R": np.eye(3), "p": np.zeros(3), "v": None, "w": None, "v_dot": None, "w_dot": None},
-     {"R": _rotation_bads(), "p": _required_array_bads((3,)), "v": _optional_array_bads((3,)),
-      "w": _optional_array_bads((3,)), "v_dot": _optional_array_bads((3,)), "w_dot": _optional_array_bads((3,))}),
-    ("Helix", Helix, {"radius": 2.0, "rate": 0.1, "climb": 0.05},
-     {"radius": _positive_bads(), "rate": _real_bads(), "climb": _real_bads()}),
+    (
+        "Vehicle.acceleration",
+        ODIN.acceleration,
+        {"R": np.eye(3), "V": np.zeros(6), "u": np.zeros(6), "d": None},
+        {
+            "R": _rotation_bads(),
+            "V": _required_array_bads((6,)),
+            "u": _required_array_bads((6,)),
+            "d": _optional_array_bads((6,)),
+        },
+    ),
+    (
+        "rk4_step",
+        lambda u, dt, d: rk4_step(ODIN, STATE, u, dt, d),
+        {"u": np.zeros(6), "dt": 1e-3, "d": None},
+        {"u": _required_array_bads((6,)), "dt": _positive_bads(), "d": _optional_array_bads((6,))},
+    ),
+    (
+        "Reference",
+        Reference,
+        {"R": np.eye(3), "p": np.zeros(3), "v": None, "w": None, "v_dot": None, "w_dot": None},
+        {
+            "R": _rotation_bads(),
+            "p": _required_array_bads((3,)),
+            "v": _optional_array_bads((3,)),
+            "w": _optional_array_bads((3,)),
+            "v_dot": _optional_array_bads((3,)),
+            "w_dot": _optional_array_bads((3,)),
+        },
+    ),
+    (
+        "Helix",
+        Helix,
+        {"radius": 2.0, "rate": 0.1, "climb": 0.05},
+        {"radius": _positive_bads(), "rate": _real_bads(), "climb": _real_bads()},
+    ),
     ("Helix.at", lambda t: Helix().at(t), {"t": 1.0}, {"t": _real_bads()}),
-    ("PitchLoop", PitchLoop, {"rate": 0.1, "climb": 0.05}, {"rate": _real_bads(), "climb": _real_bads()}),
+    (
+        "PitchLoop",
+        PitchLoop,
+        {"rate": 0.1, "climb": 0.05},
+        {"rate": _real_bads(), "climb": _real_bads()},
+    ),
     ("PitchLoop.at", lambda t: PitchLoop().at(t), {"t": 1.0}, {"t": _real_bads()}),
-    ("VirtualVelocity", VirtualVelocity, {"k1": 1.0, "k2": 1.0},
-     {"k1": _positive_bads(), "k2": _positive_bads()}),
-    ("HierarchicalAdaptive", HierarchicalAdaptive,
-     {"k1": 4.0, "k2": 1.4, "f": 1.0, "delta": 0.1, "theta0": 1.0, "leakage": 0.0, "theta_max": INF},
-     {"k1": _positive_bads(), "k2": _positive_bads(), "f": _gain_bads(5), "delta": _gain_bads(5),
-      "theta0": _gain_bads(5, ">= 0"), "leakage": _gain_bads(5, ">= 0"),
-      "theta_max": _gain_bads(5, "> 0", allow_inf=True) + [("below theta0", 0.5, ">= theta0")]}),
-    ("HierarchicalRise", HierarchicalRise, {"k1": 1.0, "k2": 0.7, "k": 200.0, "beta0": 20.0},
-     {"k1": _positive_bads(), "k2": _positive_bads(),
-      "k": _real_bads() + [("one", 1.0, "> 1")], "beta0": _real_bads() + [("one", 1.0, "> 1")]}),
-    ("EulerAdaptive", EulerAdaptive,
-     {"sigma": 1.0, "f": 1.0, "delta": 0.1, "theta0": 1.0, "leakage": 0.0, "theta_max": INF},
-     {"sigma": _positive_bads(), "f": _gain_bads(4), "delta": _gain_bads(4), "theta0": _gain_bads(4, ">= 0"),
-      "leakage": _gain_bads(4, ">= 0"),
-      "theta_max": _gain_bads(4, "> 0", allow_inf=True) + [("below theta0", 0.5, ">= theta0")]}),
-    ("EulerRise", EulerRise, {"alpha1": 1.0, "alpha2": 1.0, "ks": 200.0, "beta": 20.0},
-     {"alpha1": _positive_bads(), "alpha2": _positive_bads(), "ks": _positive_bads(),
-      "beta": _real_bads() + [("negative", -1.0, ">= 0")]}),
-    *[(f"{cls.__name__}.step", _controller_step(cls), {"t": 0.5, "dt": 1e-3},
-       {"t": _real_bads(), "dt": _positive_bads()})
-      for cls in (HierarchicalAdaptive, HierarchicalRise, EulerAdaptive, EulerRise)],
-    ("simulate",
-     lambda duration, dt, control_period, record_every: simulate(
-         ODIN, HierarchicalRise(), Helix(), duration, dt=dt, control_period=control_period,
-         record_every=record_every),
-     {"duration": 0.01, "dt": 1e-3, "control_period": None, "record_every": 1},
-     {"duration": [b for b in _real_bads() if b[0] != "huge int"] + [("negative", -1.0, ">= 0")],
-      "dt": [b for b in _positive_bads() if b[0] != "huge int"],
-      "control_period": [("nan", NAN, "finite"), ("zero", 0.0, "> 0"), ("str", "1", "real number"),
-                         ("not a multiple", 1.5e-3, "integer multiple")],
-      "record_every": [("zero", 0, ">= 1"), ("float", 1.5, "integer"), ("bool", True, "integer"),
-                       ("str", "1", "integer")]}),
+    (
+        "VirtualVelocity",
+        VirtualVelocity,
+        {"k1": 1.0, "k2": 1.0},
+        {"k1": _positive_bads(), "k2": _positive_bads()},
+    ),
+    (
+        "HierarchicalAdaptive",
+        HierarchicalAdaptive,
+        {
+            "k1": 4.0,
+            "k2": 1.4,
+            "f": 1.0,
+            "delta": 0.1,
+            "theta0": 1.0,
+            "leakage": 0.0,
+            "theta_max": INF,
+        },
+        {
+            "k1": _positive_bads(),
+            "k2": _positive_bads(),
+            "f": _gain_bads(5),
+            "delta": _gain_bads(5),
+            "theta0": _gain_bads(5, ">= 0"),
+            "leakage": _gain_bads(5, ">= 0"),
+            "theta_max": _gain_bads(5, "> 0", allow_inf=True)
+            + [("below theta0", 0.5, ">= theta0")],
+        },
+    ),
+    (
+        "HierarchicalRise",
+        HierarchicalRise,
+        {"k1": 1.0, "k2": 0.7, "k": 200.0, "beta0": 20.0},
+        {
+            "k1": _positive_bads(),
+            "k2": _positive_bads(),
+            "k": _real_bads() + [("one", 1.0, "> 1")],
+            "beta0": _real_bads() + [("one", 1.0, "> 1")],
+        },
+    ),
+    (
+        "EulerAdaptive",
+        EulerAdaptive,
+        {"sigma": 1.0, "f": 1.0, "delta": 0.1, "theta0": 1.0, "leakage": 0.0, "theta_max": INF},
+        {
+            "sigma": _positive_bads(),
+            "f": _gain_bads(4),
+            "delta": _gain_bads(4),
+            "theta0": _gain_bads(4, ">= 0"),
+            "leakage": _gain_bads(4, ">= 0"),
+            "theta_max": _gain_bads(4, "> 0", allow_inf=True)
+            + [("below theta0", 0.5, ">= theta0")],
+        },
+    ),
+    (
+        "EulerRise",
+        EulerRise,
+        {"alpha1": 1.0, "alpha2": 1.0, "ks": 200.0, "beta": 20.0},
+        {
+            "alpha1": _positive_bads(),
+            "alpha2": _positive_bads(),
+            "ks": _positive_bads(),
+            "beta": _real_bads() + [("negative", -1.0, ">= 0")],
+        },
+    ),
+    *[
+        (
+            f"{cls.__name__}.step",
+            _controller_step(cls),
+            {"t": 0.5, "dt": 1e-3},
+            {"t": _real_bads(), "dt": _positive_bads()},
+        )
+        for cls in (HierarchicalAdaptive, HierarchicalRise, EulerAdaptive, EulerRise)
+    ],
+    (
+        "simulate",
+        lambda duration, dt, control_period, record_every: simulate(
+            ODIN,
+            HierarchicalRise(),
+            Helix(),
+            duration,
+            dt=dt,
+            control_period=control_period,
+            record_every=record_every,
+        ),
+        {"duration": 0.01, "dt": 1e-3, "control_period": None, "record_every": 1},
+        {
+            "duration": [b for b in _real_bads() if b[0] != "huge int"]
+            + [("negative", -1.0, ">= 0")],
+            "dt": [b for b in _positive_bads() if b[0] != "huge int"],
+            "control_period": [
+                ("nan", NAN, "finite"),
+                ("zero", 0.0, "> 0"),
+                ("str", "1", "real number"),
+                ("not a multiple", 1.5e-3, "integer multiple"),
+            ],
+            "record_every": [
+                ("zero", 0, ">= 1"),
+                ("float", 1.5, "integer"),
+                ("bool", True, "integer"),
+                ("str", "1", "integer"),
+            ],
+        },
+    ),
 ]
 
 # Arguments whose message comes from the C++ gains check ("k1 must be finite and > 0").
@@ -206,7 +369,11 @@ def _cases():
     for name, call, valid, bads in API:
         for arg, values in bads.items():
             for label, value, fragment in values:
-                if arg in _CHECKED_IN_CPP and fragment in ("finite", "> 0", "> 1", ">= 0") and label != "huge int":
+                if (
+                    arg in _CHECKED_IN_CPP
+                    and fragment in ("finite", "> 0", "> 1", ">= 0")
+                    and label != "huge int"
+                ):
                     fragment = "finite and"  # "k1 must be finite and > 0"
                 yield pytest.param(call, valid, arg, value, fragment, id=f"{name}-{arg}-{label}")
 
@@ -224,7 +391,9 @@ def test_bad_argument_raises_value_error_naming_it(call, valid, arg, value, frag
 
 @pytest.mark.parametrize("name, call, valid", [pytest.param(n, c, v, id=n) for n, c, v, _ in API])
 def test_valid_arguments_of_the_table_are_accepted(name, call, valid):
-    call(**valid)  # the table's "valid" column really is valid: every bad case differs in one argument
+    call(
+        **valid
+    )  # the table's "valid" column really is valid: every bad case differs in one argument
 
 
 def test_the_table_covers_the_public_api():
@@ -232,9 +401,21 @@ def test_the_table_covers_the_public_api():
     for fn in so3.__all__:
         if fn != "ROTATION_TOLERANCE":
             assert f"so3.{fn}" in names
-    for cls in ("Pose", "State", "Vehicle", "Reference", "Helix", "PitchLoop", "VirtualVelocity",
-                "HierarchicalAdaptive", "HierarchicalRise", "EulerAdaptive", "EulerRise", "rk4_step",
-                "simulate"):
+    for cls in (
+        "Pose",
+        "State",
+        "Vehicle",
+        "Reference",
+        "Helix",
+        "PitchLoop",
+        "VirtualVelocity",
+        "HierarchicalAdaptive",
+        "HierarchicalRise",
+        "EulerAdaptive",
+        "EulerRise",
+        "rk4_step",
+        "simulate",
+    ):
         assert cls in names
     assert sum(len(v) for entry in API for v in entry[3].values()) > 500
 
@@ -250,18 +431,26 @@ def test_wrong_python_class_is_a_type_error():
 
 # --- What is accepted: integer and float32 input, rotations within tolerance (projected) --------
 
+
 def test_integer_and_float32_arrays_and_numpy_scalars_are_accepted():
     assert np.array_equal(so3.hat(np.array([1, 2, 3])), so3.hat([1.0, 2.0, 3.0]))
-    assert np.allclose(State(R=np.eye(3, dtype=np.int32), p=np.zeros(3, dtype=np.float32)).R, np.eye(3))
+    assert np.allclose(
+        State(R=np.eye(3, dtype=np.int32), p=np.zeros(3, dtype=np.float32)).R, np.eye(3)
+    )
     assert so3.rot_x(np.float32(0.5))[1, 1] == pytest.approx(math.cos(0.5), rel=1e-7)
     assert Helix(radius=np.int64(3)).radius == 3.0
     assert HierarchicalAdaptive(f=np.arange(1, 6)).f.tolist() == [1, 2, 3, 4, 5]
 
 
-@pytest.mark.parametrize("make", [
-    lambda R: State(R=R).R, lambda R: Pose(R=R).R, lambda R: Reference(R, np.zeros(3)).R,
-    lambda R: so3.exp(so3.log(R)),
-])
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda R: State(R=R).R,
+        lambda R: Pose(R=R).R,
+        lambda R: Reference(R, np.zeros(3)).R,
+        lambda R: so3.exp(so3.log(R)),
+    ],
+)
 def test_rotation_within_tolerance_is_projected_and_beyond_it_rejected(make, rng):
     R = so3.exp(rng.normal(size=3))
     direction = rng.normal(size=(3, 3))
@@ -284,6 +473,7 @@ def test_rotation_within_tolerance_is_projected_and_beyond_it_rejected(make, rng
 
 
 # --- Results that would overflow are errors, never silent NaN ---------------------------------
+
 
 def test_overflowing_results_raise_instead_of_returning_nan():
     with pytest.raises(ValueError, match="acceleration is not finite"):
@@ -309,7 +499,9 @@ def test_exp_is_a_rotation_for_every_finite_vector():
         assert np.linalg.norm(R.T @ R - np.eye(3)) < 1e-12 and np.linalg.det(R) > 0
     # Periodic along the axis: the reduction modulo 2 pi agrees with the direct formula.
     axis = np.array([0.6, 0.0, 0.8])
-    assert np.allclose(so3.exp(1e6 * axis), so3.exp(math.remainder(1e6, 2 * math.pi) * axis), atol=1e-9)
+    assert np.allclose(
+        so3.exp(1e6 * axis), so3.exp(math.remainder(1e6, 2 * math.pi) * axis), atol=1e-9
+    )
     assert np.allclose(so3.exp(1e6 * axis), so3.exp((1e6 - 2 * math.pi) * axis), atol=1e-9)
     with pytest.raises(ValueError, match="w is too long"):
         so3.exp([1.7e308, 1.7e308, 1.7e308])
@@ -322,13 +514,17 @@ def test_project_is_scale_invariant():
 
 # --- Controller faults reach Python as ValueError and leave the state unchanged ---------------
 
+
 @pytest.mark.parametrize("cls", [HierarchicalAdaptive, HierarchicalRise, EulerAdaptive, EulerRise])
 def test_step_overflow_is_an_error_and_keeps_the_internal_state(cls):
     c = cls()
     for k in range(3):
         c.step(k * 1e-3, STATE, REF, 1e-3)
-    before = {n: np.copy(getattr(c, n)) for n in ("theta", "integral", "sign_integral", "e0", "e2_0")
-              if hasattr(c, n)}
+    before = {
+        n: np.copy(getattr(c, n))
+        for n in ("theta", "integral", "sign_integral", "e0", "e2_0")
+        if hasattr(c, n)
+    }
     with pytest.raises(ValueError, match="would overflow.*state was left unchanged"):
         c.step(0.003, STATE, REF, 1.7e308)
     for name, value in before.items():
@@ -354,7 +550,9 @@ def test_hierarchical_controllers_are_smooth_through_the_pitch_singularity(cls, 
     def u(s):
         c = cls(theta0=1.0) if cls is HierarchicalAdaptive else cls()
         c.step(0.0, State(R=so3.from_euler_zyx(0.3, pitch, 0.1), p=[1, 0, 0]), ref, 1e-3)  # e(0)
-        return c.step(1e-3, State(R=so3.from_euler_zyx(0.3, pitch + s, 0.1), p=[1, 0, 0]), ref, 1e-3)
+        return c.step(
+            1e-3, State(R=so3.from_euler_zyx(0.3, pitch + s, 0.1), p=[1, 0, 0]), ref, 1e-3
+        )
 
     u0 = u(0.0)
     slope = np.linalg.norm(u(1e-3) - u(-1e-3)) / 2e-3 + 1.0
@@ -404,7 +602,9 @@ def test_large_position_error_keeps_v_r_bounded(distance, rng):
         ref = Helix().at(rng.uniform(0, 100))
         direction = rng.normal(size=3)
         direction /= np.linalg.norm(direction)
-        x = State(R=so3.exp(rng.normal(size=3)), p=ref.p + distance * direction, V=rng.normal(size=6))
+        x = State(
+            R=so3.exp(rng.normal(size=3)), p=ref.p + distance * direction, V=rng.normal(size=6)
+        )
         V_r, V_r_dot = VV.evaluate(x, ref)
         assert np.linalg.norm(V_r[:3]) <= (K1 + np.linalg.norm(ref.v)) * (1 + 1e-12)
         assert np.all(np.isfinite(V_r_dot))
@@ -436,6 +636,7 @@ def test_to_euler_zyx_is_a_valid_decomposition_just_short_of_ninety_degrees():
 
 
 # --- Simulation: zero length, extreme steps, memory -------------------------------------------
+
 
 @pytest.mark.parametrize("duration", [0.0, 0.4e-3])
 def test_zero_length_run_records_the_initial_state(duration):
@@ -473,6 +674,7 @@ def test_simulate_rejects_a_python_trajectory_returning_no_reference():
 
 
 # --- The adaptive law's options from Python ---------------------------------------------------
+
 
 @pytest.mark.parametrize("cls, n", [(HierarchicalAdaptive, 5), (EulerAdaptive, 4)])
 def test_leakage_and_theta_max_options(cls, n):

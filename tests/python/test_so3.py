@@ -2,9 +2,8 @@
 
 import numpy as np
 import pytest
-from conftest import random_rotation
-
 from auvtrack import Pose, so3
+from conftest import random_rotation
 
 
 def test_exp_log_round_trip_all_angles(rng):
@@ -17,7 +16,9 @@ def test_exp_log_round_trip_all_angles(rng):
         assert np.linalg.norm(so3.log(R) - w) < 1e-12
 
 
-@pytest.mark.parametrize("angle", [0.0, 1e-300, 1e-12, 1e-8, np.pi - 1e-4, np.pi - 1e-8, np.pi - 1e-12])
+@pytest.mark.parametrize(
+    "angle", [0.0, 1e-300, 1e-12, 1e-8, np.pi - 1e-4, np.pi - 1e-8, np.pi - 1e-12]
+)
 def test_log_and_angle_near_zero_and_pi(rng, angle):
     axis = rng.normal(size=3)
     axis /= np.linalg.norm(axis)

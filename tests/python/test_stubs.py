@@ -13,7 +13,8 @@ def test_stubs_match_the_compiled_module():
     pytest.importorskip("pybind11_stubgen")
     result = subprocess.run(
         [sys.executable, str(ROOT / "tools" / "generate_stubs.py"), "--check"],
-        capture_output=True, text=True,
+        capture_output=True,
+        text=True,
     )
     assert result.returncode == 0, result.stdout + result.stderr
 

@@ -2,10 +2,9 @@
 
 import pickle
 
+import auvtrack
 import numpy as np
 import pytest
-
-import auvtrack
 from auvtrack import thrusters as thr
 
 
@@ -22,7 +21,9 @@ def test_allocation_from_geometry_has_force_and_moment_columns():
     assert B.shape == (6, 8)
     for i in range(8):
         np.testing.assert_allclose(B[:3, i], d[i] / np.linalg.norm(d[i]), atol=1e-15)
-        np.testing.assert_allclose(B[3:, i], np.cross(r[i], d[i] / np.linalg.norm(d[i])), atol=1e-15)
+        np.testing.assert_allclose(
+            B[3:, i], np.cross(r[i], d[i] / np.linalg.norm(d[i])), atol=1e-15
+        )
     np.testing.assert_allclose(B[5, :4], 0.356, atol=1e-12)  # yaw lever arm of the horizontal ones
     with pytest.raises(ValueError, match="directions must be non-zero"):
         thr.allocation_from_geometry(r, np.zeros_like(d))
@@ -67,15 +68,18 @@ def test_scaling_keeps_the_wrench_direction_and_clipping_does_not(rng):
     assert min(cosines) < 0.999  # clipping turned the wrench
 
 
-@pytest.mark.parametrize("kwargs, fragment", [
-    (dict(allocation=np.zeros((6, 8))), "rank 6"),
-    (dict(allocation=np.eye(6)[:, :5]), "5 thrusters"),
-    (dict(allocation=np.eye(6), f_max=-1.0), "f_min <= 0 <= f_max"),
-    (dict(allocation=np.eye(6), f_max=np.nan), "NaN"),
-    (dict(allocation=np.eye(6), saturation="squash"), "saturation must be"),
-    (dict(allocation=np.eye(6), time_constant=-0.1), "time_constant"),
-    (dict(allocation=np.eye(6), f_max=np.ones(5)), "f_max must have shape"),
-])
+@pytest.mark.parametrize(
+    "kwargs, fragment",
+    [
+        (dict(allocation=np.zeros((6, 8))), "rank 6"),
+        (dict(allocation=np.eye(6)[:, :5]), "5 thrusters"),
+        (dict(allocation=np.eye(6), f_max=-1.0), "f_min <= 0 <= f_max"),
+        (dict(allocation=np.eye(6), f_max=np.nan), "NaN"),
+        (dict(allocation=np.eye(6), saturation="squash"), "saturation must be"),
+        (dict(allocation=np.eye(6), time_constant=-0.1), "time_constant"),
+        (dict(allocation=np.eye(6), f_max=np.ones(5)), "f_max must have shape"),
+    ],
+)
 def test_make_thrusters_rejects_bad_settings(kwargs, fragment):
     with pytest.raises(ValueError, match=fragment):
         thr.make_thrusters(**kwargs)
@@ -92,8 +96,13 @@ def test_direct_thrusters_pass_the_wrench_through():
 
 
 def test_thrusters_pickle():
-    t = thr.make_thrusters(thr.allocation_from_geometry(*odin_like()), f_max=40.0, f_min=-30.0, saturation="clip",
-                           time_constant=0.1)
+    t = thr.make_thrusters(
+        thr.allocation_from_geometry(*odin_like()),
+        f_max=40.0,
+        f_min=-30.0,
+        saturation="clip",
+        time_constant=0.1,
+    )
     t2 = pickle.loads(pickle.dumps(t))
     np.testing.assert_array_equal(t2.allocation, t.allocation)
     np.testing.assert_array_equal(t2.f_max, t.f_max)
@@ -103,8 +112,10 @@ def test_thrusters_pickle():
 def test_shipped_vehicles_have_their_thrusters():
     odin = auvtrack.Vehicle.odin()
     assert odin.thrusters.count == 8
-    np.testing.assert_allclose(odin.thrusters.allocation[5, :4], 0.356, atol=1e-4)      # yaw arm
-    np.testing.assert_allclose(np.abs(odin.thrusters.allocation[3, 4:]), 0.2517, atol=1e-4)  # roll arm
+    np.testing.assert_allclose(odin.thrusters.allocation[5, :4], 0.356, atol=1e-4)  # yaw arm
+    np.testing.assert_allclose(
+        np.abs(odin.thrusters.allocation[3, 4:]), 0.2517, atol=1e-4
+    )  # roll arm
     np.testing.assert_array_equal(odin.thrusters.f_max, 100.0)
     rov = auvtrack.Vehicle.bluerov2_heavy()
     B = rov.thrusters.allocation
@@ -120,31 +131,56 @@ def test_shipped_vehicles_have_their_thrusters():
 
 
 def _vehicle_file(tmp_path, thrusters_toml):
-    text = (auvtrack.vehicles.DATA_DIR / "fossen1994.toml").read_text() + "\n[thrusters]\n" + thrusters_toml
+    text = (
+        (auvtrack.vehicles.DATA_DIR / "fossen1994.toml").read_text()
+        + "\n[thrusters]\n"
+        + thrusters_toml
+    )
     path = tmp_path / "v.toml"
     path.write_text(text)
     return path
 
 
-@pytest.mark.parametrize("section, fragment", [
-    ("positions = [[0, 0, 0]]\n", "missing key 'directions'"),
-    ("allocation = [[1, 0], [0, 1]]\n", "allocation must be 6 rows"),
-    ("positions = [[0,0,0]]\ndirections = [[1,0,0]]\nallocation = [[1]]\n", "either 'positions'"),
-    ("allocation = [[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],[0,0,0,0,1,0],[0,0,0,0,0,1]]\n"
-     "f_max = [1, 2]\n", r"\[thrusters\].f_max"),
-    ("allocation = [[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],[0,0,0,0,1,0],[0,0,0,0,0,1]]\n"
-     "spin = 3\n", "unknown key"),
-    ("allocation = [[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],[0,0,0,0,1,0],[0,0,0,0,0,1]]\n"
-     "saturation = 'soft'\n", "saturation must be"),
-])
+@pytest.mark.parametrize(
+    "section, fragment",
+    [
+        ("positions = [[0, 0, 0]]\n", "missing key 'directions'"),
+        ("allocation = [[1, 0], [0, 1]]\n", "allocation must be 6 rows"),
+        (
+            "positions = [[0,0,0]]\ndirections = [[1,0,0]]\nallocation = [[1]]\n",
+            "either 'positions'",
+        ),
+        (
+            "allocation = "
+            "[[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],[0,0,0,0,1,0],[0,0,0,0,0,1]]\n"
+            "f_max = [1, 2]\n",
+            r"\[thrusters\].f_max",
+        ),
+        (
+            "allocation = "
+            "[[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],[0,0,0,0,1,0],[0,0,0,0,0,1]]\n"
+            "spin = 3\n",
+            "unknown key",
+        ),
+        (
+            "allocation = "
+            "[[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],[0,0,0,0,1,0],[0,0,0,0,0,1]]\n"
+            "saturation = 'soft'\n",
+            "saturation must be",
+        ),
+    ],
+)
 def test_vehicle_file_thruster_section_errors_name_the_key(tmp_path, section, fragment):
     with pytest.raises(ValueError, match=fragment):
         auvtrack.Vehicle.from_file(_vehicle_file(tmp_path, section))
 
 
 def test_vehicle_file_with_an_allocation_matrix(tmp_path):
-    path = _vehicle_file(tmp_path, "allocation = [[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],"
-                                   "[0,0,0,0,1,0],[0,0,0,0,0,1]]\nf_max = 50\nf_min = -50\ntime_constant = 0.1\n")
+    path = _vehicle_file(
+        tmp_path,
+        "allocation = [[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],"
+        "[0,0,0,0,1,0],[0,0,0,0,0,1]]\nf_max = 50\nf_min = -50\ntime_constant = 0.1\n",
+    )
     v = auvtrack.Vehicle.from_file(path)
     assert isinstance(v.thrusters, thr.Thrusters6)
     assert v.thrusters.time_constant == 0.1

@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-
 from auvtrack import so3
 from auvtrack.trajectories import Helix, PitchLoop, Reference, Trajectory
 

@@ -4,7 +4,6 @@ import shutil
 
 import numpy as np
 import pytest
-
 from auvtrack import Vehicle
 from auvtrack.vehicles import DATA_DIR
 
@@ -26,12 +25,14 @@ def test_builtin_vehicles_match_their_sources():
     assert odin.W == odin.B == pytest.approx(125 * 9.81)
     fossen = Vehicle.fossen1994()
     assert np.allclose(np.diag(fossen.M), [215, 265, 265, 40, 80, 80])
-    assert fossen.W == pytest.approx(185 * 9.8) and fossen.B == pytest.approx(185 * 9.8)
+    assert pytest.approx(185 * 9.8) == fossen.W and pytest.approx(185 * 9.8) == fossen.B
     rov = Vehicle.bluerov2_heavy()
-    assert np.allclose(np.diag(rov.M), [13.5 + 6.3567, 13.5 + 7.1206, 13.5 + 18.6863,
-                                        0.26 + 0.1858, 0.23 + 0.1348, 0.37 + 0.2215])
-    assert rov.W == pytest.approx(13.5 * 9.81)
-    assert rov.B == pytest.approx(1000 * 9.81 * 0.0134)
+    assert np.allclose(
+        np.diag(rov.M),
+        [13.5 + 6.3567, 13.5 + 7.1206, 13.5 + 18.6863, 0.26 + 0.1858, 0.23 + 0.1348, 0.37 + 0.2215],
+    )
+    assert pytest.approx(13.5 * 9.81) == rov.W
+    assert pytest.approx(1000 * 9.81 * 0.0134) == rov.B
     assert np.allclose(rov.r_b, [0, 0, -0.01])
 
 
@@ -41,7 +42,7 @@ def test_copy_edit_and_load(tmp_path):
     path.write_text(path.read_text().replace("mass = 125.0", "mass = 130.0"))
     v = Vehicle.from_file(path)
     assert v.M[0, 0] == pytest.approx(130 + 64)
-    assert v.W == pytest.approx(130 * 9.81)
+    assert pytest.approx(130 * 9.81) == v.W
 
 
 @pytest.mark.parametrize(
@@ -49,14 +50,16 @@ def test_copy_edit_and_load(tmp_path):
     [
         (("[damping]", "[dampinx]"), r"unknown key\(s\) \['dampinx'\]"),
         (("quadratic = ", "quadratik = "), r"unknown key\(s\) \['quadratik'\] in \[damping\]"),
-        (("linear = [35.0, 35.0, 35.0, 20.0, 20.0, 20.0]", "linear = [35.0, 35.0]"),
-         r"\[damping\]\.linear must have shape \(6,\) or \(6, 6\), got \(2,\)"),
+        (
+            ("linear = [35.0, 35.0, 35.0, 20.0, 20.0, 20.0]", "linear = [35.0, 35.0]"),
+            r"\[damping\]\.linear must have shape \(6,\) or \(6, 6\), got \(2,\)",
+        ),
         (("linear = [35.0,", "linear = [-35.0,"), "D_linear must be dissipative"),
         (("mass = 125.0", "mass = -125.0"), "M must be positive definite"),
         (("neutral = true", "buoyancy = nan"), "must be finite"),
         (("neutral = true", "neutral = false"), "neutral must be true"),
         (("neutral = true", "buoyancy = 1.0\nneutral = true"), "exactly one of"),
-        (("gravity = 9.81", "gravity = \"g\""), r"gravity must be numbers|must be finite"),
+        (("gravity = 9.81", 'gravity = "g"'), r"gravity must be numbers|must be finite"),
         (("name = ", "name = = "), "not valid TOML"),
     ],
 )
@@ -103,7 +106,9 @@ def test_model_matrices_and_acceleration(rng):
     C = v.coriolis(V)
     assert np.allclose(C, -C.T)
     assert abs(V @ C @ V) < 1e-9
-    assert np.allclose(v.damping(V), np.diag([35, 35, 35, 20, 20, 20]) + np.diag(GOOD["D_quadratic"] * np.abs(V)))
+    assert np.allclose(
+        v.damping(V), np.diag([35, 35, 35, 20, 20, 20]) + np.diag(GOOD["D_quadratic"] * np.abs(V))
+    )
     a = v.acceleration(np.eye(3), V, np.zeros(6), d=np.ones(6))
     assert np.allclose(v.M @ a, -(C @ V) - v.damping(V) @ V - v.restoring(np.eye(3)) - np.ones(6))
     with pytest.raises(ValueError, match=r"u must have shape \(6,\)"):

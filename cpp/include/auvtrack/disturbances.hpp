@@ -73,7 +73,8 @@ class GaussMarkov {
   /// nullptr when valid, otherwise what is wrong.
   [[nodiscard]] const char* check() const noexcept {
     if (!mean_.allFinite()) return "the mean must be finite";
-    if (!sigma_.allFinite() || (sigma_.array() < S(0)).any()) return "sigma must be finite and >= 0";
+    if (!sigma_.allFinite() || (sigma_.array() < S(0)).any())
+      return "sigma must be finite and >= 0";
     if ((sigma_.array() > S(0)).any() && !(T_ > S(0) && std::isfinite(T_)))
       return "time_constant must be finite and > 0 when sigma > 0";
     return nullptr;
@@ -123,7 +124,8 @@ struct CurrentParameters {
   /// nullptr when valid, otherwise what is wrong.
   [[nodiscard]] const char* check() const noexcept {
     if (!mean.allFinite()) return "current mean must be finite";
-    if (!sigma.allFinite() || (sigma.array() < S(0)).any()) return "current sigma must be finite and >= 0";
+    if (!sigma.allFinite() || (sigma.array() < S(0)).any())
+      return "current sigma must be finite and >= 0";
     if ((sigma.array() > S(0)).any() && !(time_constant > S(0) && std::isfinite(time_constant)))
       return "current time_constant must be finite and > 0 when sigma > 0";
     return nullptr;
@@ -148,9 +150,11 @@ struct WrenchDisturbanceParameters {
 
   /// nullptr when valid, otherwise what is wrong.
   [[nodiscard]] const char* check() const noexcept {
-    if (!constant.allFinite() || !amplitude.allFinite() || !frequency.allFinite() || !phase.allFinite())
+    if (!constant.allFinite() || !amplitude.allFinite() || !frequency.allFinite() ||
+        !phase.allFinite())
       return "disturbance constant, amplitude, frequency and phase must be finite";
-    if (!sigma.allFinite() || (sigma.array() < S(0)).any()) return "disturbance sigma must be finite and >= 0";
+    if (!sigma.allFinite() || (sigma.array() < S(0)).any())
+      return "disturbance sigma must be finite and >= 0";
     if ((sigma.array() > S(0)).any() && !(time_constant > S(0) && std::isfinite(time_constant)))
       return "disturbance time_constant must be finite and > 0 when sigma > 0";
     return nullptr;
@@ -182,7 +186,8 @@ struct SensorNoise {
   /// nullptr when valid, otherwise what is wrong.
   [[nodiscard]] const char* check() const noexcept {
     for (S s : {position, attitude, linear_velocity, angular_velocity})
-      if (!std::isfinite(s) || s < S(0)) return "sensor noise standard deviations must be finite and >= 0";
+      if (!std::isfinite(s) || s < S(0))
+        return "sensor noise standard deviations must be finite and >= 0";
     return nullptr;
   }
   /// Whether any standard deviation is positive.
@@ -218,13 +223,15 @@ struct ParameterScaling {
 
   /// nullptr when valid, otherwise what is wrong.
   [[nodiscard]] const char* check() const noexcept {
-    if (!inertia.allFinite() || !(inertia.array() > S(0)).all()) return "inertia factors must be finite and > 0";
+    if (!inertia.allFinite() || !(inertia.array() > S(0)).all())
+      return "inertia factors must be finite and > 0";
     if (!damping_linear.allFinite() || !(damping_linear.array() > S(0)).all())
       return "damping_linear factors must be finite and > 0";
     if (!damping_quadratic.allFinite() || !(damping_quadratic.array() > S(0)).all())
       return "damping_quadratic factors must be finite and > 0";
     if (!(weight > S(0)) || !std::isfinite(weight)) return "weight factor must be finite and > 0";
-    if (!(buoyancy > S(0)) || !std::isfinite(buoyancy)) return "buoyancy factor must be finite and > 0";
+    if (!(buoyancy > S(0)) || !std::isfinite(buoyancy))
+      return "buoyancy factor must be finite and > 0";
     return nullptr;
   }
 

@@ -17,7 +17,7 @@ namespace auvtrack {
 /// Gains of Controller 1; the defaults are the paper's (Section 5.1).
 template <typename S>
 struct EulerAdaptiveGains {
-  S sigma = S(1);               ///< sliding-surface slope, 1/s
+  S sigma = S(1);  ///< sliding-surface slope, 1/s
   /// f_i = 1, delta_i = 0.1, theta_i(0) = 0; no leakage, no bound (the paper's eq. 22)
   AdaptiveLawGains<S, 4> law;
 

@@ -53,7 +53,7 @@ template <typename S>
   const S sec2 = S(1) / (ct * ct);
   Matrix3<S> Td;
   Td << S(0), cf * df * tt + sf * dt * sec2, -sf * df * tt + cf * dt * sec2,  //
-      S(0), -sf * df, -cf * df,                                                //
+      S(0), -sf * df, -cf * df,                                               //
       S(0), cf * df / ct + sf * st * dt * sec2, -sf * df / ct + cf * st * dt * sec2;
   return Td;
 }

@@ -16,8 +16,8 @@ namespace auvtrack {
 /// Gains of Controller 2; the defaults are the paper's (Section 5.1).
 template <typename S>
 struct EulerRiseGains {
-  S alpha1 = S(1);   ///< 1/s
-  S alpha2 = S(1);   ///< 1/s
+  S alpha1 = S(1);  ///< 1/s
+  S alpha2 = S(1);  ///< 1/s
   S ks = S(200);
   S beta = S(20);
 

@@ -14,26 +14,31 @@
 namespace auvtrack {
 
 enum class Fault : std::uint8_t {
-  none = 0,               ///< the step completed normally
-  non_finite_input = 1,   ///< the state, the reference or t contained NaN or Inf
-  invalid_period = 2,     ///< dt was not a finite positive number
-  non_finite_output = 3,  ///< the computed u was not finite (e.g. the inputs were too large)
-  invalid_rotation = 4,   ///< R is not a rotation matrix (FixedRateController's input check)
+  none = 0,                   ///< the step completed normally
+  non_finite_input = 1,       ///< the state, the reference or t contained NaN or Inf
+  invalid_period = 2,         ///< dt was not a finite positive number
+  non_finite_output = 3,      ///< the computed u was not finite (e.g. the inputs were too large)
+  invalid_rotation = 4,       ///< R is not a rotation matrix (FixedRateController's input check)
   invalid_configuration = 5,  ///< output limits or rotation tolerance invalid (FixedRateController)
-  state_overflow = 6,     ///< advancing the internal state over dt would overflow (dt or the
-                          ///< error too large); the state was left as it was
-  euler_singularity = 7,  ///< Euler baselines only: |cos(pitch)| of the state or the reference
-                          ///< is below sqrt(epsilon), where the ZYX representation is singular
+  state_overflow = 6,         ///< advancing the internal state over dt would overflow (dt or the
+                              ///< error too large); the state was left as it was
+  euler_singularity = 7,      ///< Euler baselines only: |cos(pitch)| of the state or the reference
+                              ///< is below sqrt(epsilon), where the ZYX representation is singular
 };
 
 /// A short, static, human-readable description of a fault code.
 [[nodiscard]] inline const char* describe(Fault fault) noexcept {
   switch (fault) {
-    case Fault::none: return "none";
-    case Fault::non_finite_input: return "non-finite input (state, reference or time)";
-    case Fault::invalid_period: return "control period dt is not finite and positive";
-    case Fault::non_finite_output: return "computed control input is not finite";
-    case Fault::invalid_rotation: return "R is not a rotation matrix (det <= 0 or not orthonormal)";
+    case Fault::none:
+      return "none";
+    case Fault::non_finite_input:
+      return "non-finite input (state, reference or time)";
+    case Fault::invalid_period:
+      return "control period dt is not finite and positive";
+    case Fault::non_finite_output:
+      return "computed control input is not finite";
+    case Fault::invalid_rotation:
+      return "R is not a rotation matrix (det <= 0 or not orthonormal)";
     case Fault::invalid_configuration:
       return "invalid configuration (output limits must be > 0, rotation tolerance >= 0)";
     case Fault::state_overflow:

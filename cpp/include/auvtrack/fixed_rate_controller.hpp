@@ -50,10 +50,10 @@ struct FixedRateConfig {
 
 /// What the last update() did, plus running counters for telemetry.
 struct FixedRateStatus {
-  Fault fault = Fault::none;    ///< the fault of the last update (u was 0 when not none)
-  std::uint8_t saturated = 0;   ///< bit i set: u_i was clipped to +-output_limit_i
-  std::uint32_t updates = 0;    ///< update() calls since construction or reset() (wraps)
-  std::uint32_t faults = 0;     ///< of which faulted (wraps)
+  Fault fault = Fault::none;   ///< the fault of the last update (u was 0 when not none)
+  std::uint8_t saturated = 0;  ///< bit i set: u_i was clipped to +-output_limit_i
+  std::uint32_t updates = 0;   ///< update() calls since construction or reset() (wraps)
+  std::uint32_t faults = 0;    ///< of which faulted (wraps)
 
   /// Whether the last update completed without a fault.
   [[nodiscard]] bool ok() const noexcept { return fault == Fault::none; }
@@ -112,7 +112,9 @@ class FixedRateController {
   /// every update() return 0 with a fault (check config.check() before, where you can report).
   FixedRateController(const Traj& trajectory, const Controller& controller,
                       const Config& config) noexcept
-      : trajectory_(trajectory), controller_(controller), config_(config),
+      : trajectory_(trajectory),
+        controller_(controller),
+        config_(config),
         config_fault_(configuration_fault(config)) {
     reset();
   }

@@ -13,8 +13,8 @@ namespace auvtrack {
 /// Gains of Controller 1+; the defaults are the paper's (Section 5.1).
 template <typename S>
 struct HierarchicalAdaptiveGains {
-  S k1 = S(4);                      ///< eq. (12), m/s
-  S k2 = S(1.4142135623730951);     ///< eq. (13), sqrt(2), 1/s
+  S k1 = S(4);                   ///< eq. (12), m/s
+  S k2 = S(1.4142135623730951);  ///< eq. (13), sqrt(2), 1/s
   /// f_i = 1, delta_i = 0.1, theta_i(0) = 0; no leakage, no bound (the paper's eq. 22)
   AdaptiveLawGains<S, 5> law;
   Feedforward feedforward = Feedforward::paper;

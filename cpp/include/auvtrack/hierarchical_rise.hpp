@@ -15,10 +15,10 @@ namespace auvtrack {
 /// Gains of Controller 2+; the defaults are the paper's (Section 5.1).
 template <typename S>
 struct HierarchicalRiseGains {
-  S k1 = S(1);                      ///< eq. (12), m/s
-  S k2 = S(0.70710678118654752);    ///< eq. (13), sqrt(2) / 2, 1/s
-  S k = S(200);                     ///< eq. (28), > 1
-  S beta0 = S(20);                  ///< eq. (29), > 1
+  S k1 = S(1);                    ///< eq. (12), m/s
+  S k2 = S(0.70710678118654752);  ///< eq. (13), sqrt(2) / 2, 1/s
+  S k = S(200);                   ///< eq. (28), > 1
+  S beta0 = S(20);                ///< eq. (29), > 1
   Feedforward feedforward = Feedforward::paper;
 
   /// nullptr when valid, otherwise what is wrong.

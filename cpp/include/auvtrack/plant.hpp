@@ -41,15 +41,16 @@ class Plant {
   [[nodiscard]] const Vehicle<S>& vehicle() const noexcept { return *vehicle_; }
 
   /// The body-frame velocity relative to the water, nu_r = V - (R^T v_c, 0).
-  [[nodiscard]] Vector6<S> relative_velocity(const Matrix3<S>& R, const Vector6<S>& V) const noexcept {
+  [[nodiscard]] Vector6<S> relative_velocity(const Matrix3<S>& R,
+                                             const Vector6<S>& V) const noexcept {
     Vector6<S> nu_r = V;
     nu_r.template head<3>() -= R.transpose() * current_;
     return nu_r;
   }
 
   /// V' = M^-1 (tau - C(nu_r) nu_r - D(nu_r) nu_r - g(R) - d) + (-w x (R^T v_c), 0).
-  [[nodiscard]] Vector6<S> acceleration(const Matrix3<S>& R, const Vector6<S>& V, const Vector6<S>& tau,
-                                        const Vector6<S>& d) const noexcept {
+  [[nodiscard]] Vector6<S> acceleration(const Matrix3<S>& R, const Vector6<S>& V,
+                                        const Vector6<S>& tau, const Vector6<S>& d) const noexcept {
     const Vector3<S> vc_body = R.transpose() * current_;
     Vector6<S> nu_r = V;
     nu_r.template head<3>() -= vc_body;
@@ -63,7 +64,8 @@ class Plant {
   /// The same arithmetic as rk4_step(), so with no current and a constant forcing a plant step
   /// equals an rk4_step of the vehicle bit for bit.
   template <class ForcingFn>
-  [[nodiscard]] QuaternionState<S> step(const QuaternionState<S>& x, S dt, ForcingFn&& forcing) const noexcept {
+  [[nodiscard]] QuaternionState<S> step(const QuaternionState<S>& x, S dt,
+                                        ForcingFn&& forcing) const noexcept {
     return rk4_step_with<S>(x, dt, [&](S s, const Matrix3<S>& R, const Vector6<S>& V) {
       const Forcing<S> f = forcing(s);
       return acceleration(R, V, f.tau, f.d);
@@ -74,7 +76,8 @@ class Plant {
   /// QuaternionState instead).
   template <class ForcingFn>
   [[nodiscard]] State<S> step(const State<S>& state, S dt, ForcingFn&& forcing) const noexcept {
-    const QuaternionState<S> x = step(QuaternionState<S>::from(state), dt, std::forward<ForcingFn>(forcing));
+    const QuaternionState<S> x =
+        step(QuaternionState<S>::from(state), dt, std::forward<ForcingFn>(forcing));
     State<S> next;
     next.R = Eigen::Quaternion<S>(x.q).toRotationMatrix();
     next.p = x.p;

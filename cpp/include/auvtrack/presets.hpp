@@ -7,9 +7,9 @@
 /// (auvtrack.vehicles.parameters_from_mapping) applies to the TOML file of the same name:
 ///   M = diag(m, m, m, inertia) + diag(added mass)   (r_g = 0 in all three sets),
 ///   W = m g,  B = W (neutral) or rho g volume.
-/// So in double precision every entry equals the Python value bit for bit; tests/cpp/test_presets.cpp
-/// parses the TOML files and checks that. All values are SI units, body frame at the centre of
-/// gravity; the TOML files' comments give the sources and derivations.
+/// So in double precision every entry equals the Python value bit for bit;
+/// tests/cpp/test_presets.cpp parses the TOML files and checks that. All values are SI units, body
+/// frame at the centre of gravity; the TOML files' comments give the sources and derivations.
 
 #include "auvtrack/vehicle.hpp"
 

@@ -79,7 +79,8 @@ EIGEN_ALWAYS_INLINE StateRate<S> state_rate(Acceleration& acceleration, S s, con
   rate.q[1] = S(0.5) * ((w * w1 + z * w0) - x * w2);
   rate.q[2] = S(0.5) * ((w * w2 + x * w1) - y * w0);
   rate.q[3] = S(0.5) * ((-x * w0 - y * w1) - z * w2);
-  for (int i = 0; i < 3; ++i) rate.p[i] = R(i, 0) * V[0] + R(i, 1) * V[1] + R(i, 2) * V[2];  // eq. (1): p' = R v
+  for (int i = 0; i < 3; ++i)
+    rate.p[i] = R(i, 0) * V[0] + R(i, 1) * V[1] + R(i, 2) * V[2];  // eq. (1): p' = R v
   rate.V = acceleration(s, R, V);  // eq. (3) or a variant of it (plant.hpp)
   return rate;
 }
@@ -87,7 +88,7 @@ EIGEN_ALWAYS_INLINE StateRate<S> state_rate(Acceleration& acceleration, S s, con
 /// y + h k, coefficient by coefficient.
 template <typename S, int N>
 [[nodiscard]] inline Eigen::Matrix<S, N, 1> advance(const Eigen::Matrix<S, N, 1>& y, S h,
-                                                   const Eigen::Matrix<S, N, 1>& k) noexcept {
+                                                    const Eigen::Matrix<S, N, 1>& k) noexcept {
   Eigen::Matrix<S, N, 1> r;
   for (int i = 0; i < N; ++i) r[i] = y[i] + h * k[i];
   return r;
@@ -96,10 +97,10 @@ template <typename S, int N>
 /// The RK4 combination y + w6 (k1 + 2 k2 + 2 k3 + k4), coefficient by coefficient.
 template <typename S, int N>
 [[nodiscard]] inline Eigen::Matrix<S, N, 1> combine(const Eigen::Matrix<S, N, 1>& y, S w6,
-                                                   const Eigen::Matrix<S, N, 1>& k1,
-                                                   const Eigen::Matrix<S, N, 1>& k2,
-                                                   const Eigen::Matrix<S, N, 1>& k3,
-                                                   const Eigen::Matrix<S, N, 1>& k4) noexcept {
+                                                    const Eigen::Matrix<S, N, 1>& k1,
+                                                    const Eigen::Matrix<S, N, 1>& k2,
+                                                    const Eigen::Matrix<S, N, 1>& k3,
+                                                    const Eigen::Matrix<S, N, 1>& k4) noexcept {
   Eigen::Matrix<S, N, 1> r;
   for (int i = 0; i < N; ++i) r[i] = y[i] + w6 * (((k1[i] + S(2) * k2[i]) + S(2) * k3[i]) + k4[i]);
   return r;
@@ -112,7 +113,8 @@ template <typename S, int N>
 /// (called 4 times, at s = 0, dt/2, dt/2, dt). rk4_step() and the plant of plant.hpp (currents,
 /// thruster lag) are this step with their own accelerations, so they share its arithmetic.
 template <typename S, class Acceleration>
-[[nodiscard]] inline QuaternionState<S> rk4_step_with(const QuaternionState<S>& x, detail::identity_t<S> dt,
+[[nodiscard]] inline QuaternionState<S> rk4_step_with(const QuaternionState<S>& x,
+                                                      detail::identity_t<S> dt,
                                                       Acceleration&& acceleration) noexcept {
   using detail::advance;
   using detail::combine;
@@ -125,9 +127,12 @@ template <typename S, class Acceleration>
   // p does not enter the rates (the dynamics are invariant under translation), so only the
   // stage values of q and V are formed.
   const detail::StateRate<S> k1 = state_rate<S>(acceleration, S(0), q0, V0);
-  const detail::StateRate<S> k2 = state_rate<S>(acceleration, h2, advance(q0, h2, k1.q), advance(V0, h2, k1.V));
-  const detail::StateRate<S> k3 = state_rate<S>(acceleration, h2, advance(q0, h2, k2.q), advance(V0, h2, k2.V));
-  const detail::StateRate<S> k4 = state_rate<S>(acceleration, h, advance(q0, h, k3.q), advance(V0, h, k3.V));
+  const detail::StateRate<S> k2 =
+      state_rate<S>(acceleration, h2, advance(q0, h2, k1.q), advance(V0, h2, k1.V));
+  const detail::StateRate<S> k3 =
+      state_rate<S>(acceleration, h2, advance(q0, h2, k2.q), advance(V0, h2, k2.V));
+  const detail::StateRate<S> k4 =
+      state_rate<S>(acceleration, h, advance(q0, h, k3.q), advance(V0, h, k3.V));
 
   const S w6 = h / S(6);
   QuaternionState<S> next;
@@ -144,11 +149,14 @@ namespace detail {
 
 /// One RK4 step of the vehicle under a held wrench, with its shortcuts fixed at compile time.
 template <typename S, bool Diagonal, bool Restoring>
-[[nodiscard]] inline QuaternionState<S> rk4_step_as(const Vehicle<S>& vehicle, const QuaternionState<S>& x,
-                                                    const Vector6<S>& u, S dt, const Vector6<S>& d) noexcept {
-  return rk4_step_with<S>(x, dt, [&](S, const Matrix3<S>& R, const Vector6<S>& V) AUVTRACK_INLINE_LAMBDA {
-    return vehicle.template acceleration_as<Diagonal, Restoring>(R, V, u, d);
-  });
+[[nodiscard]] inline QuaternionState<S> rk4_step_as(const Vehicle<S>& vehicle,
+                                                    const QuaternionState<S>& x,
+                                                    const Vector6<S>& u, S dt,
+                                                    const Vector6<S>& d) noexcept {
+  return rk4_step_with<S>(
+      x, dt, [&](S, const Matrix3<S>& R, const Vector6<S>& V) AUVTRACK_INLINE_LAMBDA {
+        return vehicle.template acceleration_as<Diagonal, Restoring>(R, V, u, d);
+      });
 }
 
 }  // namespace detail
@@ -157,10 +165,10 @@ template <typename S, bool Diagonal, bool Restoring>
 /// disturbance d); q stays a unit quaternion. Precondition: dt > 0, finite inputs and |q| = 1;
 /// with non-finite inputs the result is non-finite (it never throws or aborts).
 template <typename S>
-[[nodiscard]] inline QuaternionState<S> rk4_step(const Vehicle<S>& vehicle, const QuaternionState<S>& x,
-                                                 const detail::identity_t<Vector6<S>>& u,
-                                                 detail::identity_t<S> dt,
-                                                 const detail::identity_t<Vector6<S>>& d = Vector6<S>::Zero()) noexcept {
+[[nodiscard]] inline QuaternionState<S> rk4_step(
+    const Vehicle<S>& vehicle, const QuaternionState<S>& x, const detail::identity_t<Vector6<S>>& u,
+    detail::identity_t<S> dt,
+    const detail::identity_t<Vector6<S>>& d = Vector6<S>::Zero()) noexcept {
   // The vehicle's shortcuts (see vehicle.hpp) are chosen once per step, not once per stage.
   using detail::rk4_step_as;
   if (vehicle.diagonal()) {
@@ -175,10 +183,10 @@ template <typename S>
 /// Precondition: dt > 0 and finite inputs; with non-finite inputs the result is non-finite (it
 /// never throws or aborts), which a caller can test with State::finite().
 template <typename S>
-[[nodiscard]] inline State<S> rk4_step(const Vehicle<S>& vehicle, const State<S>& state,
-                                       const detail::identity_t<Vector6<S>>& u,
-                                       detail::identity_t<S> dt,
-                                       const detail::identity_t<Vector6<S>>& d = Vector6<S>::Zero()) noexcept {
+[[nodiscard]] inline State<S> rk4_step(
+    const Vehicle<S>& vehicle, const State<S>& state, const detail::identity_t<Vector6<S>>& u,
+    detail::identity_t<S> dt,
+    const detail::identity_t<Vector6<S>>& d = Vector6<S>::Zero()) noexcept {
   const QuaternionState<S> x = rk4_step(vehicle, QuaternionState<S>::from(state), u, dt, d);
   State<S> next;
   next.R = Eigen::Quaternion<S>(x.q).toRotationMatrix();

@@ -31,9 +31,9 @@ namespace auvtrack {
 /// The conditions of a scenario besides the vehicle, the thrusters and the trajectory.
 template <typename S>
 struct ScenarioConditions {
-  CurrentParameters<S> current;             ///< ocean current (world frame)
-  WrenchDisturbanceParameters<S> wrench;    ///< d(t) of eq. (3), body frame
-  SensorNoise<S> noise;                     ///< what the controller sees
+  CurrentParameters<S> current;           ///< ocean current (world frame)
+  WrenchDisturbanceParameters<S> wrench;  ///< d(t) of eq. (3), body frame
+  SensorNoise<S> noise;                   ///< what the controller sees
 
   /// nullptr when valid, otherwise what is wrong.
   [[nodiscard]] const char* check() const noexcept {
@@ -46,31 +46,31 @@ struct ScenarioConditions {
 /// One recorded instant of a scenario run.
 template <typename S, int N>
 struct ScenarioSample {
-  S t;                                  ///< s
-  const State<S>& state;                ///< true state at t
-  const State<S>& measured;             ///< what the controller last measured
-  const Reference<S>& reference;        ///< reference at t
-  const Vector6<S>& u_command;          ///< the controller's wrench (held), body frame
-  const Vector6<S>& u_applied;          ///< B f(t): the thrusters' wrench at t
+  S t;                                      ///< s
+  const State<S>& state;                    ///< true state at t
+  const State<S>& measured;                 ///< what the controller last measured
+  const Reference<S>& reference;            ///< reference at t
+  const Vector6<S>& u_command;              ///< the controller's wrench (held), body frame
+  const Vector6<S>& u_applied;              ///< B f(t): the thrusters' wrench at t
   const Eigen::Matrix<S, N, 1>& f_command;  ///< B^+ u_command (before the limits), N
   const Eigen::Matrix<S, N, 1>& f_applied;  ///< the thruster forces at t, N
-  bool limited;                         ///< whether the held command was saturated
-  const Vector3<S>& current;            ///< world-frame current at t, m/s
-  const Vector6<S>& disturbance;        ///< d(t), body frame
-  S position_error;                     ///< |p - p_d|, m
-  S rotation_error;                     ///< angle of R_d^T R, rad
+  bool limited;                             ///< whether the held command was saturated
+  const Vector3<S>& current;                ///< world-frame current at t, m/s
+  const Vector6<S>& disturbance;            ///< d(t), body frame
+  S position_error;                         ///< |p - p_d|, m
+  S rotation_error;                         ///< angle of R_d^T R, rad
 };
 
 /// How a scenario run ended, with its actuator statistics.
 template <typename S>
 struct ScenarioOutcome {
-  std::int64_t samples = 0;       ///< samples recorded
-  bool diverged = false;          ///< stopped early (see simulate.hpp)
-  S diverged_at = S(0);           ///< s, meaningful when diverged
-  Fault fault = Fault::none;      ///< the controller's fault if that stopped the run
-  S saturated_time = S(0);        ///< time during which the held command was saturated, s
-  S peak_thrust = S(0);           ///< max_t max_i |f_i(t)| of the applied forces, N
-  S peak_command = S(0);          ///< max_t max_i |(B^+ u_c)_i| before the limits, N
+  std::int64_t samples = 0;   ///< samples recorded
+  bool diverged = false;      ///< stopped early (see simulate.hpp)
+  S diverged_at = S(0);       ///< s, meaningful when diverged
+  Fault fault = Fault::none;  ///< the controller's fault if that stopped the run
+  S saturated_time = S(0);    ///< time during which the held command was saturated, s
+  S peak_thrust = S(0);       ///< max_t max_i |f_i(t)| of the applied forces, N
+  S peak_command = S(0);      ///< max_t max_i |(B^+ u_c)_i| before the limits, N
 };
 
 /// Runs a scenario from `initial` for options.duration seconds (see the file comment for the
@@ -131,8 +131,18 @@ ScenarioOutcome<S> run_scenario(const Vehicle<S>& plant_vehicle, Controller& con
     if (k % options.record_every == 0) {
       const Vector6<S> u_applied = actuators.wrench(f_applied);
       const Vector6<S> d = conditions.wrench.deterministic(t) + wrench_random;
-      const ScenarioSample<S, N> sample{t, state, measured, ref, u_command, u_applied, f_command,
-                                        f_applied, limited, plant.current(), d, position_error,
+      const ScenarioSample<S, N> sample{t,
+                                        state,
+                                        measured,
+                                        ref,
+                                        u_command,
+                                        u_applied,
+                                        f_command,
+                                        f_applied,
+                                        limited,
+                                        plant.current(),
+                                        d,
+                                        position_error,
                                         so3::angle_between<S>(ref.R, state.R)};
       record(outcome.samples, sample);
       ++outcome.samples;

@@ -22,9 +22,7 @@ struct Pose {
   }
 
   /// The inverse pose (R^T, -R^T p).
-  [[nodiscard]] Pose inverse() const noexcept {
-    return Pose{R.transpose(), -(R.transpose() * p)};
-  }
+  [[nodiscard]] Pose inverse() const noexcept { return Pose{R.transpose(), -(R.transpose() * p)}; }
 
   /// Maps a point from body to world coordinates: R x + p.
   [[nodiscard]] Vector3<S> act(const Vector3<S>& x) const noexcept { return R * x + p; }

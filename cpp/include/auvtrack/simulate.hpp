@@ -16,12 +16,12 @@ namespace auvtrack {
 /// How to run a closed-loop simulation.
 template <typename S>
 struct SimulationOptions {
-  S duration = S(0);                  ///< s, >= 0
-  S dt = S(1e-3);                     ///< integration step, s, > 0
-  std::int64_t control_every = 1;     ///< the controller runs every control_every steps (>= 1)
-  std::int64_t record_every = 1;      ///< every record_every-th step is recorded (>= 1)
-  S max_speed = S(1e3);               ///< |V| above this counts as divergence
-  S max_position_error = S(1e4);      ///< |p - p_d| above this (m) counts as divergence
+  S duration = S(0);               ///< s, >= 0
+  S dt = S(1e-3);                  ///< integration step, s, > 0
+  std::int64_t control_every = 1;  ///< the controller runs every control_every steps (>= 1)
+  std::int64_t record_every = 1;   ///< every record_every-th step is recorded (>= 1)
+  S max_speed = S(1e3);            ///< |V| above this counts as divergence
+  S max_position_error = S(1e4);   ///< |p - p_d| above this (m) counts as divergence
 
   /// Number of integration steps, round(duration / dt).
   [[nodiscard]] std::int64_t steps() const noexcept {
@@ -35,7 +35,8 @@ namespace detail {
 /// The divergence test of the closed loops (simulate() and scenario_loop.hpp): a non-finite
 /// state, |V| > options.max_speed or |p - p_d| > options.max_position_error.
 template <typename S, class Options>
-[[nodiscard]] inline bool diverged(const State<S>& state, S position_error, const Options& options) noexcept {
+[[nodiscard]] inline bool diverged(const State<S>& state, S position_error,
+                                   const Options& options) noexcept {
   return !state.finite() || !(state.V.norm() <= options.max_speed) ||
          !(position_error <= options.max_position_error);
 }
@@ -48,17 +49,17 @@ struct Sample {
   const State<S>& state;
   const Reference<S>& reference;
   const Vector6<S>& u;
-  S position_error;   ///< |p - p_d|, m
-  S rotation_error;   ///< angle of R_d^T R, rad
+  S position_error;  ///< |p - p_d|, m
+  S rotation_error;  ///< angle of R_d^T R, rad
 };
 
 /// How a simulation ended.
 template <typename S>
 struct SimulationOutcome {
-  std::int64_t samples = 0;  ///< samples recorded
-  bool diverged = false;     ///< stopped early on a non-finite or absurd value
-  S diverged_at = S(0);      ///< time of the divergence, s (meaningful when diverged)
-  Fault fault = Fault::none; ///< the controller's fault if that is what stopped the run
+  std::int64_t samples = 0;   ///< samples recorded
+  bool diverged = false;      ///< stopped early on a non-finite or absurd value
+  S diverged_at = S(0);       ///< time of the divergence, s (meaningful when diverged)
+  Fault fault = Fault::none;  ///< the controller's fault if that is what stopped the run
 };
 
 /// Runs the closed loop from `initial` for options.duration seconds. At step k (t = k dt) it
@@ -73,9 +74,9 @@ struct SimulationOutcome {
 /// calling rk4_step() on the State at every step up to rounding (that call would convert R back
 /// into a quaternion first).
 template <typename S, class Controller, class Traj, class Recorder>
-SimulationOutcome<S> simulate(const Vehicle<S>& vehicle, Controller& controller, const Traj& trajectory,
-                              const State<S>& initial, const SimulationOptions<S>& options,
-                              Recorder&& record) {
+SimulationOutcome<S> simulate(const Vehicle<S>& vehicle, Controller& controller,
+                              const Traj& trajectory, const State<S>& initial,
+                              const SimulationOptions<S>& options, Recorder&& record) {
   SimulationOutcome<S> outcome;
   const std::int64_t n = options.steps();
   const S control_dt = options.dt * static_cast<S>(options.control_every);
@@ -106,7 +107,8 @@ SimulationOutcome<S> simulate(const Vehicle<S>& vehicle, Controller& controller,
     }
     --until_control;
     if (until_record == 0) {
-      const Sample<S> sample{t, state, ref, u, position_error, so3::angle_between<S>(ref.R, state.R)};
+      const Sample<S> sample{t, state,          ref,
+                             u, position_error, so3::angle_between<S>(ref.R, state.R)};
       record(outcome.samples, sample);
       ++outcome.samples;
       until_record = options.record_every;

@@ -1,7 +1,7 @@
 #pragma once
 /// @file so3.hpp
-/// Operations on the rotation group SO(3): the skew operator s() of eq. (2) and its inverse (eq. 6),
-/// the exponential and logarithm maps, rotation angles (eq. 4, 46), projection of a nearly
+/// Operations on the rotation group SO(3): the skew operator s() of eq. (2) and its inverse (eq.
+/// 6), the exponential and logarithm maps, rotation angles (eq. 4, 46), projection of a nearly
 /// orthogonal matrix onto SO(3), and ZYX Euler angles (for the Euler-angle baselines only).
 ///
 /// Conventions: R maps body coordinates to world (NED) coordinates; rotation vectors are
@@ -157,7 +157,8 @@ template <typename S>
 template <typename S>
 [[nodiscard]] inline Vector3<S> to_euler_zyx(const Matrix3<S>& R) noexcept {
   // |cos pitch| = |(R00, R10)|; the entries of a rotation are at most 1 in magnitude, so the
-  // plain square root cannot overflow and std::hypot's scaling (several times slower) is not needed.
+  // plain square root cannot overflow and std::hypot's scaling (several times slower) is not
+  // needed.
   const S cos_pitch = std::sqrt(R(0, 0) * R(0, 0) + R(1, 0) * R(1, 0));
   if (cos_pitch <= std::numeric_limits<S>::epsilon()) {
     return Vector3<S>(S(0), std::atan2(-R(2, 0), cos_pitch), std::atan2(-R(0, 1), R(1, 1)));

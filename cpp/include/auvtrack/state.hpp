@@ -15,7 +15,9 @@ struct State {
   Vector6<S> V = Vector6<S>::Zero();
 
   /// Whether every entry is finite.
-  [[nodiscard]] bool finite() const noexcept { return R.allFinite() && p.allFinite() && V.allFinite(); }
+  [[nodiscard]] bool finite() const noexcept {
+    return R.allFinite() && p.allFinite() && V.allFinite();
+  }
 };
 
 using Stated = State<double>;

@@ -30,8 +30,8 @@ namespace auvtrack {
 
 /// How commanded thruster forces are brought within their limits.
 enum class Saturation : std::uint8_t {
-  none = 0,   ///< limits ignored: the command is applied as allocated
-  clip = 1,   ///< each force clamped to [f_min_i, f_max_i] on its own (the wrench direction changes)
+  none = 0,  ///< limits ignored: the command is applied as allocated
+  clip = 1,  ///< each force clamped to [f_min_i, f_max_i] on its own (the wrench direction changes)
   scale = 2,  ///< all forces scaled by the largest alpha in (0, 1] that respects every limit
               ///< (the wrench direction is kept: B (alpha f) = alpha u)
 };
@@ -133,14 +133,21 @@ class Thrusters {
     VectorN out = f;
     if (params_.saturation == Saturation::clip) {
       for (int i = 0; i < N; ++i) {
-        if (f[i] > params_.f_max[i]) { out[i] = params_.f_max[i]; changed = true; }
-        else if (f[i] < params_.f_min[i]) { out[i] = params_.f_min[i]; changed = true; }
+        if (f[i] > params_.f_max[i]) {
+          out[i] = params_.f_max[i];
+          changed = true;
+        } else if (f[i] < params_.f_min[i]) {
+          out[i] = params_.f_min[i];
+          changed = true;
+        }
       }
     } else if (params_.saturation == Saturation::scale) {
       S alpha = S(1);
       for (int i = 0; i < N; ++i) {
-        if (f[i] > params_.f_max[i]) alpha = std::fmin(alpha, params_.f_max[i] / f[i]);
-        else if (f[i] < params_.f_min[i]) alpha = std::fmin(alpha, params_.f_min[i] / f[i]);
+        if (f[i] > params_.f_max[i])
+          alpha = std::fmin(alpha, params_.f_max[i] / f[i]);
+        else if (f[i] < params_.f_min[i])
+          alpha = std::fmin(alpha, params_.f_min[i] / f[i]);
       }
       if (alpha < S(1)) {
         out = alpha * f;

@@ -15,20 +15,31 @@
 
 namespace auvtrack {
 
-template <typename S> using Vector3 = Eigen::Matrix<S, 3, 1>;
-template <typename S> using Vector4 = Eigen::Matrix<S, 4, 1>;
-template <typename S> using Vector5 = Eigen::Matrix<S, 5, 1>;
-template <typename S> using Vector6 = Eigen::Matrix<S, 6, 1>;
-template <typename S> using Matrix3 = Eigen::Matrix<S, 3, 3>;
-template <typename S> using Matrix6 = Eigen::Matrix<S, 6, 6>;
+template <typename S>
+using Vector3 = Eigen::Matrix<S, 3, 1>;
+template <typename S>
+using Vector4 = Eigen::Matrix<S, 4, 1>;
+template <typename S>
+using Vector5 = Eigen::Matrix<S, 5, 1>;
+template <typename S>
+using Vector6 = Eigen::Matrix<S, 6, 1>;
+template <typename S>
+using Matrix3 = Eigen::Matrix<S, 3, 3>;
+template <typename S>
+using Matrix6 = Eigen::Matrix<S, 6, 6>;
 
 /// pi in the scalar type S.
-template <typename S> inline constexpr S kPi = S(3.14159265358979323846264338327950288);
+template <typename S>
+inline constexpr S kPi = S(3.14159265358979323846264338327950288);
 
 namespace detail {
 /// Blocks template argument deduction, so Eigen expressions and literals convert implicitly.
-template <typename T> struct identity { using type = T; };
-template <typename T> using identity_t = typename identity<T>::type;
+template <typename T>
+struct identity {
+  using type = T;
+};
+template <typename T>
+using identity_t = typename identity<T>::type;
 }  // namespace detail
 
 /// Whether every coefficient of an Eigen expression is finite (no NaN, no Inf).

@@ -22,13 +22,13 @@ namespace auvtrack {
 /// The constant parameters of a vehicle. All in SI units, body frame at the centre of gravity.
 template <typename S>
 struct VehicleParameters {
-  Matrix6<S> M = Matrix6<S>::Identity();  ///< inertia incl. added mass, M = M_RB + M_A (SPD)
-  Matrix6<S> D_linear = Matrix6<S>::Zero();      ///< linear damping D_l (dissipative)
-  Vector6<S> D_quadratic = Vector6<S>::Zero();   ///< quadratic damping diagonal D_q >= 0
-  S W = S(0);                                    ///< weight m g, N
-  S B = S(0);                                    ///< buoyancy rho g volume, N
-  Vector3<S> r_g = Vector3<S>::Zero();           ///< centre of gravity in body frame, m
-  Vector3<S> r_b = Vector3<S>::Zero();           ///< centre of buoyancy in body frame, m
+  Matrix6<S> M = Matrix6<S>::Identity();        ///< inertia incl. added mass, M = M_RB + M_A (SPD)
+  Matrix6<S> D_linear = Matrix6<S>::Zero();     ///< linear damping D_l (dissipative)
+  Vector6<S> D_quadratic = Vector6<S>::Zero();  ///< quadratic damping diagonal D_q >= 0
+  S W = S(0);                                   ///< weight m g, N
+  S B = S(0);                                   ///< buoyancy rho g volume, N
+  Vector3<S> r_g = Vector3<S>::Zero();          ///< centre of gravity in body frame, m
+  Vector3<S> r_b = Vector3<S>::Zero();          ///< centre of buoyancy in body frame, m
 
   /// Checks the parameters. Returns nullptr when they are valid, otherwise a message that names
   /// the offending field and what is allowed. Valid means: every value finite; M symmetric
@@ -46,7 +46,7 @@ struct VehicleParameters {
     if (Eigen::LLT<Matrix6<S>>(M).info() != Eigen::Success || !(scale > S(0)))
       return "M must be positive definite";
     const Eigen::SelfAdjointEigenSolver<Matrix6<S>> dl(D_linear + D_linear.transpose(),
-                                                        Eigen::EigenvaluesOnly);
+                                                       Eigen::EigenvaluesOnly);
     const S dl_scale = D_linear.cwiseAbs().maxCoeff();
     if (dl.eigenvalues().minCoeff() < -S(1e-9) * dl_scale)
       return "D_linear must be dissipative (D_linear + D_linear^T positive semidefinite; "
@@ -66,7 +66,8 @@ struct VehicleParameters {
 /// - diagonal(): M, M^-1 and D_linear are all exactly diagonal (body frame at the centre of
 ///   gravity, decoupled added mass and damping). The force functions then multiply by the
 ///   diagonals instead of the full 6x6 matrices. For finite inputs that gives the same numbers
-///   (the skipped terms are exact zeros); for non-finite inputs the result is non-finite either way.
+///   (the skipped terms are exact zeros); for non-finite inputs the result is non-finite either
+///   way.
 /// - restoring_free(): G(R) is identically zero (W = B and W r_g = B r_b, e.g. a neutrally
 ///   buoyant vehicle whose centres of gravity and buoyancy coincide). acceleration() then leaves
 ///   it out, so R does not enter the result at all.
@@ -80,7 +81,8 @@ class Vehicle {
         M_inv_(Eigen::LLT<Matrix6<S>>(parameters.M).solve(Matrix6<S>::Identity())),
         net_weight_(parameters.W - parameters.B),
         restoring_arm_(parameters.W * parameters.r_g - parameters.B * parameters.r_b),
-        diagonal_(is_diagonal(parameters.M) && is_diagonal(M_inv_) && is_diagonal(parameters.D_linear)),
+        diagonal_(is_diagonal(parameters.M) && is_diagonal(M_inv_) &&
+                  is_diagonal(parameters.D_linear)),
         restoring_zero_(net_weight_ == S(0) && (restoring_arm_.array() == S(0)).all()) {}
 
   /// The parameters the model was built from.
@@ -127,7 +129,8 @@ class Vehicle {
   /// body frame (NED world frame). No Euler angles are involved.
   [[nodiscard]] Vector6<S> restoring(const Matrix3<S>& R) const noexcept {
     const S k0 = R(2, 0), k1 = R(2, 1), k2 = R(2, 2);  // k = R^T e_z
-    const S r0 = restoring_arm_[0], r1 = restoring_arm_[1], r2 = restoring_arm_[2];  // W r_g - B r_b
+    const S r0 = restoring_arm_[0], r1 = restoring_arm_[1],
+            r2 = restoring_arm_[2];  // W r_g - B r_b
     Vector6<S> g;
     g[0] = -net_weight_ * k0;  // net_weight_ = W - B
     g[1] = -net_weight_ * k1;
@@ -143,17 +146,21 @@ class Vehicle {
                                         const Vector6<S>& u,
                                         const Vector6<S>& d = Vector6<S>::Zero()) const noexcept {
     if (diagonal_) {
-      return restoring_zero_ ? acceleration_as<true, false>(R, V, u, d) : acceleration_as<true, true>(R, V, u, d);
+      return restoring_zero_ ? acceleration_as<true, false>(R, V, u, d)
+                             : acceleration_as<true, true>(R, V, u, d);
     }
-    return restoring_zero_ ? acceleration_as<false, false>(R, V, u, d) : acceleration_as<false, true>(R, V, u, d);
+    return restoring_zero_ ? acceleration_as<false, false>(R, V, u, d)
+                           : acceleration_as<false, true>(R, V, u, d);
   }
 
   /// acceleration() with its shortcuts chosen at compile time, for integrators that choose once
   /// per step rather than once per evaluation (see rk4.hpp). Preconditions: Diagonal only if
   /// diagonal(), and Restoring == false only if restoring_free(); <false, true> is always valid.
   template <bool Diagonal, bool Restoring>
-  [[nodiscard]] EIGEN_ALWAYS_INLINE Vector6<S> acceleration_as(const Matrix3<S>& R, const Vector6<S>& V, const Vector6<S>& u,
-                                           const Vector6<S>& d) const noexcept {
+  [[nodiscard]] EIGEN_ALWAYS_INLINE Vector6<S> acceleration_as(const Matrix3<S>& R,
+                                                               const Vector6<S>& V,
+                                                               const Vector6<S>& u,
+                                                               const Vector6<S>& d) const noexcept {
     const Vector6<S> c = coriolis_force_as<Diagonal>(V), damp = damping_force_as<Diagonal>(V);
     Vector6<S> net;
     for (int i = 0; i < 6; ++i) net[i] = u[i] - c[i] - damp[i];
@@ -172,7 +179,8 @@ class Vehicle {
   // registers. Sums are taken in the order of the matrix expressions they replace.
 
   template <bool Diagonal>
-  [[nodiscard]] EIGEN_ALWAYS_INLINE Vector6<S> coriolis_force_as(const Vector6<S>& V) const noexcept {
+  [[nodiscard]] EIGEN_ALWAYS_INLINE Vector6<S> coriolis_force_as(
+      const Vector6<S>& V) const noexcept {
     const Vector6<S> mv = times<Diagonal>(params_.M, V);  // (a, b)
     const S v0 = V[0], v1 = V[1], v2 = V[2], w0 = V[3], w1 = V[4], w2 = V[5];
     const S a0 = mv[0], a1 = mv[1], a2 = mv[2], b0 = mv[3], b1 = mv[4], b2 = mv[5];
@@ -187,7 +195,8 @@ class Vehicle {
   }
 
   template <bool Diagonal>
-  [[nodiscard]] EIGEN_ALWAYS_INLINE Vector6<S> damping_force_as(const Vector6<S>& V) const noexcept {
+  [[nodiscard]] EIGEN_ALWAYS_INLINE Vector6<S> damping_force_as(
+      const Vector6<S>& V) const noexcept {
     Vector6<S> f = times<Diagonal>(params_.D_linear, V);
     for (int i = 0; i < 6; ++i) f[i] += params_.D_quadratic[i] * std::abs(V[i]) * V[i];
     return f;
@@ -195,7 +204,8 @@ class Vehicle {
 
   /// A x, using only the diagonal of A when Diagonal (precondition: A is then diagonal).
   template <bool Diagonal>
-  [[nodiscard]] EIGEN_ALWAYS_INLINE static Vector6<S> times(const Matrix6<S>& A, const Vector6<S>& x) noexcept {
+  [[nodiscard]] EIGEN_ALWAYS_INLINE static Vector6<S> times(const Matrix6<S>& A,
+                                                            const Vector6<S>& x) noexcept {
     Vector6<S> y;
     if constexpr (Diagonal) {
       for (int i = 0; i < 6; ++i) y[i] = A(i, i) * x[i];

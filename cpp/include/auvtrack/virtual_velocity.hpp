@@ -148,7 +148,8 @@ class VirtualVelocity {
     out.V_r_dot.template head<3>() = v_r_dot;
     out.V_r_dot.template tail<3>() = -S(2) * k2_ * rho_dot + w_ff_dot;
     out.position_error = n;
-    out.rotation_error = so3::angle<S>(E);  // = 2 atan2(|q_v|, q_w), off the quaternion's critical path
+    out.rotation_error =
+        so3::angle<S>(E);  // = 2 atan2(|q_v|, q_w), off the quaternion's critical path
     return out;
   }
 

@@ -52,8 +52,10 @@ class Waypoints final : public Trajectory<S> {
   /// (|R^T R - I|_F > 1e-6 or det R <= 0; closer matrices are projected onto SO(3)).
   const char* add(S t, const Vector3<S>& p, const Matrix3<S>& R) noexcept {
     if (count_ >= MaxN) return "too many waypoints for this Waypoints<S, MaxN> (MaxN reached)";
-    if (!std::isfinite(t) || !p.allFinite() || !R.allFinite()) return "waypoint values must be finite";
-    if (count_ > 0 && !(t > times_[count_ - 1])) return "waypoint times must be strictly increasing";
+    if (!std::isfinite(t) || !p.allFinite() || !R.allFinite())
+      return "waypoint values must be finite";
+    if (count_ > 0 && !(t > times_[count_ - 1]))
+      return "waypoint times must be strictly increasing";
     if (!(so3::orthogonality_error<S>(R) <= S(1e-6))) return "waypoint R must be a rotation matrix";
     const Matrix3<S> Rp = so3::project<S>(R);
     times_[count_] = t;
@@ -90,8 +92,10 @@ class Waypoints final : public Trajectory<S> {
     int lo = 0, hi = count_ - 1;
     while (hi - lo > 1) {
       const int mid = (lo + hi) / 2;
-      if (times_[mid] <= t) lo = mid;
-      else hi = mid;
+      if (times_[mid] <= t)
+        lo = mid;
+      else
+        hi = mid;
     }
     const int i = lo;
     const S T = times_[i + 1] - times_[i];
@@ -120,7 +124,8 @@ class Waypoints final : public Trajectory<S> {
   S times_[MaxN] = {};
   Eigen::Matrix<S, 3, MaxN> positions_ = Eigen::Matrix<S, 3, MaxN>::Zero();
   Eigen::Matrix<S, 3, 3 * MaxN> rotations_ = Eigen::Matrix<S, 3, 3 * MaxN>::Zero();
-  Eigen::Matrix<S, 3, MaxN> axes_ = Eigen::Matrix<S, 3, MaxN>::Zero();  ///< phi_i = log(R_i^T R_{i+1})
+  Eigen::Matrix<S, 3, MaxN> axes_ =
+      Eigen::Matrix<S, 3, MaxN>::Zero();  ///< phi_i = log(R_i^T R_{i+1})
 };
 
 /// The default capacity used by the Python binding.
