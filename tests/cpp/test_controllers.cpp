@@ -1,7 +1,19 @@
 // The four controllers in closed loop (paper Section 5) and their fault handling.
 #include <gtest/gtest.h>
 
-#include "test_util.hpp"
+#include "auvtrack/euler_adaptive.hpp"
+#include "auvtrack/euler_rise.hpp"
+#include "auvtrack/fault.hpp"
+#include "auvtrack/helix.hpp"
+#include "auvtrack/hierarchical_adaptive.hpp"
+#include "auvtrack/hierarchical_rise.hpp"
+#include "auvtrack/pitch_loop.hpp"
+#include "auvtrack/presets.hpp"
+#include "auvtrack/reference.hpp"
+#include "auvtrack/simulate.hpp"
+#include "auvtrack/state.hpp"
+#include "auvtrack/types.hpp"
+#include "auvtrack/vehicle.hpp"
 
 namespace auvtrack {
 namespace {
@@ -13,7 +25,7 @@ struct RunSummary {
 
 template <class Controller, class Traj>
 RunSummary run(Controller controller, const Traj& traj, double duration) {
-  const Vehicled vehicle(test::odin_parameters<double>());
+  const Vehicled vehicle(odin_surrogate<double>());
   Stated x0;
   x0.p << 5, 0, 0;  // eq. (47)
   SimulationOptions<double> options;
@@ -60,7 +72,7 @@ TEST(Controllers, AllFourTrackTheHelix) {
 }
 
 TEST(Controllers, FloatControllersTrackTheHelix) {
-  const Vehiclef vehicle(test::odin_parameters<float>());
+  const Vehiclef vehicle(odin_surrogate<float>());
   Statef x0;
   x0.p << 5, 0, 0;
   SimulationOptions<float> options;

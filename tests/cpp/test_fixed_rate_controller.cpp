@@ -7,6 +7,17 @@
 #include <cstring>
 #include <limits>
 
+#include "auvtrack/fault.hpp"
+#include "auvtrack/fixed_rate_controller.hpp"
+#include "auvtrack/helix.hpp"
+#include "auvtrack/hierarchical_adaptive.hpp"
+#include "auvtrack/hierarchical_rise.hpp"
+#include "auvtrack/pitch_loop.hpp"
+#include "auvtrack/presets.hpp"
+#include "auvtrack/rk4.hpp"
+#include "auvtrack/state.hpp"
+#include "auvtrack/types.hpp"
+#include "auvtrack/vehicle.hpp"
 #include "test_util.hpp"
 
 namespace auvtrack {

@@ -8,7 +8,21 @@
 #include <cstdlib>
 #include <new>
 
-#include "test_util.hpp"
+#include "auvtrack/euler_adaptive.hpp"
+#include "auvtrack/euler_rise.hpp"
+#include "auvtrack/fixed_rate_controller.hpp"
+#include "auvtrack/helix.hpp"
+#include "auvtrack/hierarchical_adaptive.hpp"
+#include "auvtrack/hierarchical_rise.hpp"
+#include "auvtrack/pitch_loop.hpp"
+#include "auvtrack/presets.hpp"
+#include "auvtrack/reference.hpp"
+#include "auvtrack/rk4.hpp"
+#include "auvtrack/simulate.hpp"
+#include "auvtrack/state.hpp"
+#include "auvtrack/types.hpp"
+#include "auvtrack/vehicle.hpp"
+#include "auvtrack/virtual_velocity.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -40,7 +54,7 @@ namespace {
 /// Runs n closed-loop steps (reference, kinematic level, controller, RK4) of every controller.
 template <class Controller>
 double closed_loop_steps(int n) {
-  const Vehicled vehicle(test::odin_parameters<double>());
+  const Vehicled vehicle(odin_surrogate<double>());
   const PitchLoop<double> traj;
   const VirtualVelocity<double> vv(1.0, 0.7);
   Controller controller;
@@ -93,7 +107,7 @@ TEST(NoHeap, EulerRise) {
 }
 
 TEST(NoHeap, SimulateWithAFixedRecorder) {
-  const Vehicled vehicle(test::odin_parameters<double>());
+  const Vehicled vehicle(odin_surrogate<double>());
   HierarchicalRise<double> controller;
   Stated x0;
   SimulationOptions<double> options;

@@ -11,6 +11,20 @@
 #include <random>
 #include <vector>
 
+#include "auvtrack/disturbances.hpp"
+#include "auvtrack/helix.hpp"
+#include "auvtrack/hierarchical_rise.hpp"
+#include "auvtrack/pitch_loop.hpp"
+#include "auvtrack/plant.hpp"
+#include "auvtrack/presets.hpp"
+#include "auvtrack/rk4.hpp"
+#include "auvtrack/scenario_loop.hpp"
+#include "auvtrack/simulate.hpp"
+#include "auvtrack/so3.hpp"
+#include "auvtrack/state.hpp"
+#include "auvtrack/thrusters.hpp"
+#include "auvtrack/types.hpp"
+#include "auvtrack/vehicle.hpp"
 #include "test_util.hpp"
 
 namespace {
@@ -49,7 +63,7 @@ Thrusters<S, 6> direct_thrusters() {
 
 TEST(Plant, GenericRk4MatchesRk4StepWithoutCurrent) {
   test::Random<double> rng;
-  const Vehicled vehicle(test::odin_parameters<double>());
+  const Vehicled vehicle(odin_surrogate<double>());
   const Plant<double> plant(vehicle);
   for (int i = 0; i < 20; ++i) {
     Stated x;
@@ -73,7 +87,7 @@ TEST(Plant, GenericRk4MatchesRk4StepWithoutCurrent) {
 TEST(Plant, Rk4WithTimeVaryingForcingIsFourthOrder) {
   // One degree of freedom at a time: V' = M^-1 (tau(s) - ...) with tau(s) = cos(3 s); the error
   // of one step against a fine reference falls like dt^5.
-  const Vehicled vehicle(test::odin_parameters<double>());
+  const Vehicled vehicle(odin_surrogate<double>());
   const Plant<double> plant(vehicle);
   Stated x0;
   x0.V << 0.3, -0.1, 0.2, 0.1, 0.05, -0.2;
@@ -97,7 +111,7 @@ TEST(Plant, Rk4WithTimeVaryingForcingIsFourthOrder) {
 
 TEST(Plant, VehicleAtRestInTheWaterDriftsWithTheCurrent) {
   // nu_r = 0 and neutral buoyancy: no force acts, so the vehicle moves with the water, V = R^T v_c.
-  const Vehicled vehicle(test::odin_parameters<double>());
+  const Vehicled vehicle(odin_surrogate<double>());
   Plant<double> plant(vehicle);
   const Vector3<double> v_c(0.4, -0.3, 0.1);
   plant.set_current(v_c);
@@ -114,7 +128,7 @@ TEST(Plant, VehicleAtRestInTheWaterDriftsWithTheCurrent) {
 TEST(Plant, RelativeVelocitySatisfiesFossensModel) {
   // Along a rotating motion in a current, nu_r = V - (R^T v_c, 0) must satisfy
   // M nu_r' + C(nu_r) nu_r + D(nu_r) nu_r + g(R) + d = tau (checked by central differences).
-  const Vehicled vehicle(test::odin_parameters<double>());
+  const Vehicled vehicle(odin_surrogate<double>());
   Plant<double> plant(vehicle);
   const Vector3<double> v_c(0.5, 0.2, -0.1);
   plant.set_current(v_c);
@@ -247,7 +261,7 @@ TEST(Disturbances, WrenchDisturbanceIsConstantPlusSinusoid) {
 
 TEST(Disturbances, ParameterScalingScalesDiagonalsAndKeepsValidity) {
   test::Random<double> rng;
-  VehicleParameters<double> p = test::odin_parameters<double>();
+  VehicleParameters<double> p = odin_surrogate<double>();
   Matrix6<double> A;
   for (int i = 0; i < 36; ++i) A.data()[i] = rng.uniform(-1, 1);
   p.M = A * A.transpose() + 10 * Matrix6<double>::Identity();  // a full SPD M
@@ -279,7 +293,7 @@ struct Trace {
 };
 
 TEST(ScenarioLoop, WithoutDisturbancesItIsTheClosedLoopOfSimulate) {
-  const Vehicled vehicle(test::odin_parameters<double>());
+  const Vehicled vehicle(odin_surrogate<double>());
   const Helix<double> helix;
   Stated x0;
   x0.p << 5, 0, 0;
@@ -342,7 +356,7 @@ TEST(ScenarioLoop, FloatScenarioRuns) {
 template <class Recorder>
 ScenarioOutcome<double> busy_run(std::uint64_t seed, const ParameterScaling<double>& mismatch,
                                  Recorder&& rec, double limit = 30.0) {
-  const VehicleParameters<double> nominal = test::odin_parameters<double>();
+  const VehicleParameters<double> nominal = odin_surrogate<double>();
   const Vehicled plant(mismatch.apply(nominal));
   Eigen::Matrix<double, 3, 8> r, d;
   for (int i = 0; i < 4; ++i) {

@@ -8,6 +8,24 @@
 #include <limits>
 #include <vector>
 
+#include "auvtrack/adaptive_law.hpp"
+#include "auvtrack/euler_adaptive.hpp"
+#include "auvtrack/euler_kinematics.hpp"
+#include "auvtrack/euler_rise.hpp"
+#include "auvtrack/fault.hpp"
+#include "auvtrack/helix.hpp"
+#include "auvtrack/hierarchical_adaptive.hpp"
+#include "auvtrack/hierarchical_rise.hpp"
+#include "auvtrack/pitch_loop.hpp"
+#include "auvtrack/presets.hpp"
+#include "auvtrack/reference.hpp"
+#include "auvtrack/rk4.hpp"
+#include "auvtrack/simulate.hpp"
+#include "auvtrack/so3.hpp"
+#include "auvtrack/state.hpp"
+#include "auvtrack/types.hpp"
+#include "auvtrack/vehicle.hpp"
+#include "auvtrack/virtual_velocity.hpp"
 #include "test_util.hpp"
 
 namespace auvtrack {
@@ -533,7 +551,7 @@ TEST(AdaptiveLaw, LeakageConvergesToItsFixedPointAndBoundClamps) {
 // holds it, for both adaptive controllers.
 template <class C>
 void expect_leakage_bounds_theta_in_closed_loop() {
-  const Vehicled vehicle(test::odin_parameters<double>());
+  const Vehicled vehicle(odin_surrogate<double>());
   State<double> x = offset_state<double>();
   const Reference<double> ref = Helix<double>().at(0);
   typename C::Gains paper, leaky;
@@ -568,7 +586,7 @@ TYPED_TEST_SUITE(SimulationRobustness, Scalars);
 
 TYPED_TEST(SimulationRobustness, ZeroLengthRunRecordsTheInitialState) {
   using S = TypeParam;
-  const Vehicle<S> vehicle(test::odin_parameters<S>());
+  const Vehicle<S> vehicle(odin_surrogate<S>());
   State<S> x0;
   x0.p << S(5), S(0), S(0);
   for (const S duration : {S(0), S(0.4e-3)}) {  // round(duration / dt) = 0 steps
@@ -593,7 +611,7 @@ TYPED_TEST(SimulationRobustness, ZeroLengthRunRecordsTheInitialState) {
 // non-finite is ever recorded. Very small steps are exact no-ops to rounding.
 TYPED_TEST(SimulationRobustness, ExtremeStepsAreHandled) {
   using S = TypeParam;
-  const Vehicle<S> vehicle(test::odin_parameters<S>());
+  const Vehicle<S> vehicle(odin_surrogate<S>());
   State<S> x0;
   x0.p << S(5), S(0), S(0);
   for (const S dt : {S(0.05), S(0.5), S(2), S(10), S(100)}) {

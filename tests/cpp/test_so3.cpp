@@ -1,6 +1,10 @@
 // SO(3): exp/log round trips and rotation angles near 0 and near pi, for float and double.
 #include <gtest/gtest.h>
 
+#include "auvtrack/euler_kinematics.hpp"
+#include "auvtrack/se3.hpp"
+#include "auvtrack/so3.hpp"
+#include "auvtrack/types.hpp"
 #include "test_util.hpp"
 
 namespace auvtrack {

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <limits>
 
+#include "auvtrack/thrusters.hpp"
+#include "auvtrack/types.hpp"
 #include "test_util.hpp"
 
 namespace auvtrack {

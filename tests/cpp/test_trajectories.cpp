@@ -1,7 +1,13 @@
 // Trajectories (eqs. 48, 49): analytic velocities and accelerations against finite differences.
 #include <gtest/gtest.h>
 
-#include "test_util.hpp"
+#include "auvtrack/euler_kinematics.hpp"
+#include "auvtrack/helix.hpp"
+#include "auvtrack/pitch_loop.hpp"
+#include "auvtrack/reference.hpp"
+#include "auvtrack/so3.hpp"
+#include "auvtrack/trajectory.hpp"
+#include "auvtrack/types.hpp"
 
 namespace auvtrack {
 namespace {

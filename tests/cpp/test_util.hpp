@@ -1,8 +1,10 @@
 #pragma once
-// Shared helpers of the C++ tests: a seeded generator of random rotations, vectors and states.
+// Shared helpers of the C++ tests: a seeded generator of random rotations and vectors.
+// It includes only what it needs, so that a test rebuilds only when a header it uses changes.
 #include <random>
 
-#include "auvtrack/auvtrack.hpp"
+#include "auvtrack/so3.hpp"
+#include "auvtrack/types.hpp"
 
 namespace auvtrack::test {
 
@@ -26,12 +28,5 @@ struct Random {
     return so3::exp<S>(Vector3<S>(uniform(S(0), max_angle) * axis));
   }
 };
-
-/// The ODIN surrogate's parameters (docs/vehicles.md), as in
-/// python/auvtrack/data/vehicles/odin.toml.
-template <typename S>
-VehicleParameters<S> odin_parameters() {
-  return odin_surrogate<S>();  // presets.hpp, checked against the TOML file by test_presets
-}
 
 }  // namespace auvtrack::test

@@ -4,6 +4,12 @@
 #include <cstdio>
 #include <cstring>
 
+#include "auvtrack/presets.hpp"
+#include "auvtrack/rk4.hpp"
+#include "auvtrack/so3.hpp"
+#include "auvtrack/state.hpp"
+#include "auvtrack/types.hpp"
+#include "auvtrack/vehicle.hpp"
 #include "test_util.hpp"
 
 namespace auvtrack {
@@ -11,7 +17,7 @@ namespace {
 
 TEST(Vehicle, CoriolisIsSkewSoItDoesNoWork) {
   test::Random<double> rng;
-  VehicleParameters<double> p = test::odin_parameters<double>();
+  VehicleParameters<double> p = odin_surrogate<double>();
   // A full SPD M, so the off-diagonal blocks of m2c are exercised.
   Matrix6<double> A;
   for (int i = 0; i < 36; ++i) A.data()[i] = rng.uniform(-1, 1);
@@ -29,7 +35,7 @@ TEST(Vehicle, CoriolisIsSkewSoItDoesNoWork) {
 }
 
 TEST(Vehicle, RestoringUsesGravityDirectionInBody) {
-  VehicleParameters<double> p = test::odin_parameters<double>();
+  VehicleParameters<double> p = odin_surrogate<double>();
   p.W = 1000;
   p.B = 900;
   p.r_b = Vector3<double>(0, 0, -0.1);  // buoyancy above gravity: righting moment
@@ -45,7 +51,7 @@ TEST(Vehicle, RestoringUsesGravityDirectionInBody) {
 
 TEST(Vehicle, AccelerationSolvesEquationThree) {
   test::Random<double> rng;
-  const Vehicled vehicle(test::odin_parameters<double>());
+  const Vehicled vehicle(odin_surrogate<double>());
   for (int i = 0; i < 50; ++i) {
     const Matrix3<double> R = rng.rotation();
     const Vector6<double> V = rng.vector6(2), u = rng.vector6(100), d = rng.vector6(10);
@@ -62,7 +68,7 @@ TEST(Vehicle, CheckRejectsBadParameters) {
     ASSERT_NE(e, nullptr) << fragment;
     EXPECT_NE(std::strstr(e, fragment), nullptr) << e;
   };
-  VehicleParameters<double> p = test::odin_parameters<double>();
+  VehicleParameters<double> p = odin_surrogate<double>();
   EXPECT_EQ(p.check(), nullptr);
   auto q = p;
   q.M(0, 0) = std::nan("");
@@ -86,7 +92,7 @@ TEST(Vehicle, CheckRejectsBadParameters) {
 
 /// Error of one run of `steps` RK4 steps against a reference run with a much finer step.
 double rk4_error(double dt, double duration) {
-  const Vehicled vehicle(test::odin_parameters<double>());
+  const Vehicled vehicle(odin_surrogate<double>());
   Stated x0;
   x0.V << 0.5, -0.2, 0.1, 0.4, -0.3, 0.6;
   const Vector6<double> u = (Vector6<double>() << 20, 5, -10, 1, 2, -1).finished();
@@ -111,7 +117,7 @@ TEST(Rk4, FourthOrderConvergence) {
 }
 
 TEST(Rk4, RotationStaysOrthonormalOverLongFastRotation) {
-  VehicleParameters<double> p = test::odin_parameters<double>();
+  VehicleParameters<double> p = odin_surrogate<double>();
   p.D_linear.setZero();
   p.D_quadratic.setZero();
   const Vehicled vehicle(p);
@@ -125,7 +131,7 @@ TEST(Rk4, RotationStaysOrthonormalOverLongFastRotation) {
 }
 
 TEST(Rk4, FloatStaysOrthonormalToo) {
-  const Vehiclef vehicle(test::odin_parameters<float>());
+  const Vehiclef vehicle(odin_surrogate<float>());
   Statef x;
   x.V << 0, 0, 0, 3.0f, -2.0f, 5.0f;
   for (int k = 0; k < 100000; ++k) x = rk4_step(vehicle, x, Vector6<float>::Zero(), 1e-3f);

@@ -1,6 +1,18 @@
 // The kinematic level (eqs. 12, 13, 19): sign, bounds, singular points and the analytic V_r'.
 #include <gtest/gtest.h>
 
+#include "auvtrack/helix.hpp"
+#include "auvtrack/hierarchical_rise.hpp"
+#include "auvtrack/pitch_loop.hpp"
+#include "auvtrack/presets.hpp"
+#include "auvtrack/reference.hpp"
+#include "auvtrack/rk4.hpp"
+#include "auvtrack/so3.hpp"
+#include "auvtrack/state.hpp"
+#include "auvtrack/trajectory.hpp"
+#include "auvtrack/types.hpp"
+#include "auvtrack/vehicle.hpp"
+#include "auvtrack/virtual_velocity.hpp"
 #include "test_util.hpp"
 
 namespace auvtrack {
@@ -106,7 +118,7 @@ TEST(VirtualVelocity, FiniteAtZeroPositionErrorAndAtPi) {
 
 /// V_r' against central finite differences of V_r along a closed-loop motion.
 void check_derivative_along_motion(const Trajectory<double>& traj, Feedforward ff) {
-  const Vehicled vehicle(test::odin_parameters<double>());
+  const Vehicled vehicle(odin_surrogate<double>());
   const VirtualVelocity<double> vv(1.0, 0.7, ff);
   HierarchicalRise<double> controller;
   Stated x;
@@ -143,7 +155,7 @@ TEST(VirtualVelocity, DerivativeMatchesFiniteDifferencesPitchLoop) {
 TEST(VirtualVelocity, DerivativeNearZeroPositionError) {
   // Around e_p ~ 1e-4 (the series branch) the analytic derivative must still match.
   const VirtualVelocity<double> vv(4, std::sqrt(2.0));
-  const Vehicled vehicle(test::odin_parameters<double>());
+  const Vehicled vehicle(odin_surrogate<double>());
   Reference<double> ref;
   Stated x;
   x.p = Vector3<double>(2e-4, -1e-4, 5e-5);

@@ -4,7 +4,15 @@
 
 #include <cstring>
 
-#include "test_util.hpp"
+#include "auvtrack/hierarchical_rise.hpp"
+#include "auvtrack/presets.hpp"
+#include "auvtrack/reference.hpp"
+#include "auvtrack/simulate.hpp"
+#include "auvtrack/so3.hpp"
+#include "auvtrack/state.hpp"
+#include "auvtrack/types.hpp"
+#include "auvtrack/vehicle.hpp"
+#include "auvtrack/waypoints.hpp"
 
 namespace auvtrack {
 namespace {
@@ -92,7 +100,7 @@ TEST(Waypoints, FloatWaypointsAndTrackingByController2Plus) {
   EXPECT_LE((wf.at(5.0f).p - Vector3<float>(1, 1, 0)).norm(), 1e-6f);
 
   const Waypoints<double, 8> w = square();
-  const Vehicled vehicle(test::odin_parameters<double>());
+  const Vehicled vehicle(odin_surrogate<double>());
   HierarchicalRise<double> controller;
   SimulationOptions<double> opt;
   opt.duration = 45.0;
