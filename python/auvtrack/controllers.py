@@ -8,9 +8,17 @@
 All share ``step(t, state, reference, dt) -> u``, ``reset()`` and read-only internal state.
 """
 
+from __future__ import annotations
+
+from typing import Union
+
 from ._core.controllers import EulerAdaptive, EulerRise, HierarchicalAdaptive, HierarchicalRise
 
-ALL = {
+Controller = Union[HierarchicalAdaptive, HierarchicalRise, EulerAdaptive, EulerRise]
+"""Any of the four controller classes (for annotations)."""
+
+ALL: dict[str, type[Controller]] = {
+
     "1+": HierarchicalAdaptive,
     "2+": HierarchicalRise,
     "1": EulerAdaptive,

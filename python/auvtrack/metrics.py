@@ -22,9 +22,11 @@ step, so the sample mean is the time average over the covered interval.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple, Optional
+from collections.abc import Sequence
+from typing import Any, NamedTuple, Optional
 
 import numpy as np
+import numpy.typing as npt
 
 __all__ = [
     "ErrorPair",
@@ -53,7 +55,9 @@ class ErrorPair(NamedTuple):
     rotation: float
 
 
-def _arrays(result, need_u: bool = False, need_errors: bool = False):
+def _arrays(
+    result: Any, need_u: bool = False, need_errors: bool = False
+) -> dict[str, npt.NDArray[np.float64]]:
     """Fetch and check the arrays of ``result``; raise ValueError naming ``result``."""
     try:
         t = np.asarray(result.t, dtype=float)
@@ -88,7 +92,7 @@ def _arrays(result, need_u: bool = False, need_errors: bool = False):
     return out
 
 
-def _check_window(window) -> Optional[tuple[float, float]]:
+def _check_window(window: Sequence[float] | None) -> Optional[tuple[float, float]]:
     if window is None:
         return None
     try:
@@ -105,7 +109,7 @@ def _check_window(window) -> Optional[tuple[float, float]]:
     return t0, t1
 
 
-def window_mask(t, window=None) -> np.ndarray:
+def window_mask(t: npt.ArrayLike, window: Sequence[float] | None = None) -> np.ndarray:
     """Select the samples of a time vector that lie in a closed window.
 
     Parameters
@@ -137,7 +141,9 @@ def window_mask(t, window=None) -> np.ndarray:
     return mask
 
 
-def input_amplitudes(result, window=None) -> tuple[np.ndarray, np.ndarray]:
+def input_amplitudes(
+    result: Any, window: Sequence[float] | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Maximal and average amplitudes of the six input components.
 
     These are the statistics of the paper's Tables 1-4: ``max_t |u_i(t)|`` and
@@ -180,7 +186,7 @@ def input_amplitudes(result, window=None) -> tuple[np.ndarray, np.ndarray]:
     return absu.max(axis=0), absu.mean(axis=0)
 
 
-def rms_errors(result, window=None) -> ErrorPair:
+def rms_errors(result: Any, window: Sequence[float] | None = None) -> ErrorPair:
     """Root-mean-square position and rotation errors.
 
     Parameters
@@ -208,7 +214,7 @@ def rms_errors(result, window=None) -> ErrorPair:
     )
 
 
-def max_errors(result, window=None) -> ErrorPair:
+def max_errors(result: Any, window: Sequence[float] | None = None) -> ErrorPair:
     """Largest position and rotation errors.
 
     Parameters
@@ -235,7 +241,7 @@ def max_errors(result, window=None) -> ErrorPair:
     )
 
 
-def final_errors(result, last: float = 1.0) -> ErrorPair:
+def final_errors(result: Any, last: float = 1.0) -> ErrorPair:
     """Position and rotation errors at the end of a run.
 
     The errors are averaged over the last ``last`` seconds of the recorded samples, i.e. over
@@ -274,7 +280,7 @@ def final_errors(result, last: float = 1.0) -> ErrorPair:
     )
 
 
-def settling_time(result, threshold: float, which: str = "position") -> Optional[float]:
+def settling_time(result: Any, threshold: float, which: str = "position") -> Optional[float]:
     """Time after which an error stays below a threshold.
 
     Returns the first sample time ``t_k`` such that the error is ``< threshold`` at every
@@ -324,7 +330,7 @@ def settling_time(result, threshold: float, which: str = "position") -> Optional
     return float(t[idx[-1] + 1])
 
 
-def control_energy(result, window=None) -> float:
+def control_energy(result: Any, window: Sequence[float] | None = None) -> float:
     """Integral of the squared input norm over time.
 
     ``E = integral |u(t)|^2 dt`` evaluated with the trapezoidal rule on the recorded samples

@@ -11,7 +11,7 @@ from typing import Optional
 import numpy as np
 
 from . import _core
-from .controllers import ALL
+from .controllers import ALL, Controller
 from .trajectories import Trajectory
 
 __all__ = ["SimulationResult", "paper_initial_state", "simulate"]
@@ -82,7 +82,7 @@ def _physical_memory() -> Optional[int]:
         return None
 
 
-def _positive(value, name: str, allow_zero: bool = False) -> float:
+def _positive(value: object, name: str, allow_zero: bool = False) -> float:
     # A real number: Python or numpy ints and floats (or 0-d arrays of them); never bool or str.
     if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
         value = value[()]
@@ -100,8 +100,9 @@ def _positive(value, name: str, allow_zero: bool = False) -> float:
 
 def simulate(
     vehicle: _core.Vehicle,
-    controller,
+    controller: Controller,
     trajectory: Trajectory,
+
     duration: float,
     dt: float = 1e-3,
     initial: Optional[_core.State] = None,

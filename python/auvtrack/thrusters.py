@@ -16,6 +16,7 @@ from __future__ import annotations
 from typing import Optional, Union
 
 import numpy as np
+import numpy.typing as npt
 
 from ._core.thrusters import Thrusters6, Thrusters8
 
@@ -33,11 +34,11 @@ __all__ = [
 Thrusters = Union[Thrusters6, Thrusters8]
 """Either thruster class."""
 
-SUPPORTED_COUNTS = {6: Thrusters6, 8: Thrusters8}
+SUPPORTED_COUNTS: dict[int, type[Thrusters]] = {6: Thrusters6, 8: Thrusters8}
 """Thruster counts the Python binding is compiled for (C++ users can pick any N >= 6)."""
 
 
-def allocation_from_geometry(positions, directions) -> np.ndarray:
+def allocation_from_geometry(positions: npt.ArrayLike, directions: npt.ArrayLike) -> np.ndarray:
     """The allocation matrix B (6, N) of thrusters at ``positions`` pushing along ``directions``.
 
     Parameters
@@ -75,9 +76,9 @@ def allocation_from_geometry(positions, directions) -> np.ndarray:
 
 
 def make_thrusters(
-    allocation,
-    f_min=-np.inf,
-    f_max=np.inf,
+    allocation: npt.ArrayLike,
+    f_min: npt.ArrayLike = -np.inf,
+    f_max: npt.ArrayLike = np.inf,
     saturation: str = "scale",
     time_constant: float = 0.0,
 ) -> Thrusters:
@@ -113,7 +114,7 @@ def make_thrusters(
     return cls(B, _limit(f_min), _limit(f_max), saturation, float(time_constant))
 
 
-def _limit(x):
+def _limit(x: npt.ArrayLike) -> float | npt.NDArray[np.float64]:
     a = np.asarray(x, dtype=float)
     return float(a) if a.ndim == 0 else a
 
@@ -134,8 +135,13 @@ def direct(limit: Optional[float] = None, saturation: str = "scale") -> Thruster
 
 
 def with_limits(
-    thrusters: Thrusters, f_min=None, f_max=None, saturation=None, time_constant=None
+    thrusters: Thrusters,
+    f_min: npt.ArrayLike | None = None,
+    f_max: npt.ArrayLike | None = None,
+    saturation: str | None = None,
+    time_constant: float | None = None,
 ) -> Thrusters:
+
     """A copy of ``thrusters`` with some settings replaced (None keeps the current one)."""
     return make_thrusters(
         thrusters.allocation,

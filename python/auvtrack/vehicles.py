@@ -10,11 +10,15 @@ from __future__ import annotations
 import sys
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Optional, Union
+from typing import TYPE_CHECKING, Any, Optional, Union
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _core
+
+if TYPE_CHECKING:
+    from .thrusters import Thrusters
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -280,7 +284,7 @@ def parameters_from_mapping(data: Mapping[str, Any], where: str = "vehicle") -> 
     return dict(M=M, D_linear=D_linear, D_quadratic=D_quadratic, W=W, B=B, r_g=r_g, r_b=r_b)
 
 
-def _thrusters_or_none(info):
+def _thrusters_or_none(info: Optional[dict]) -> Thrusters | None:
     if info is None:
         return None
     from .thrusters import make_thrusters
@@ -300,16 +304,17 @@ class Vehicle(_core.Vehicle):
 
     def __init__(
         self,
-        M,
-        D_linear,
-        D_quadratic,
-        W,
-        B,
-        r_g,
-        r_b,
+        M: npt.ArrayLike,
+        D_linear: npt.ArrayLike,
+        D_quadratic: npt.ArrayLike,
+        W: float,
+        B: float,
+        r_g: npt.ArrayLike,
+        r_b: npt.ArrayLike,
         name: str = "custom vehicle",
         thruster_info: Optional[dict] = None,
-    ):
+    ) -> None:
+
         super().__init__(
             M=M, D_linear=D_linear, D_quadratic=D_quadratic, W=W, B=B, r_g=r_g, r_b=r_b
         )
