@@ -17,7 +17,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Optional
 
 __all__ = ["main", "build_parser"]
@@ -27,8 +27,8 @@ def _version() -> str:
     try:
         from importlib.metadata import PackageNotFoundError, version
     except ImportError:  # pragma: no cover
-        version = None
-    if version is not None:
+        pass
+    else:
         try:
             return version("auvtrack")
         except PackageNotFoundError:
@@ -155,7 +155,7 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _count(minimum: int):
+def _count(minimum: int) -> Callable[[str], int]:
     def parse(text: str) -> int:
         try:
             value = int(text)
@@ -168,7 +168,7 @@ def _count(minimum: int):
     return parse
 
 
-def _simulate(args) -> int:
+def _simulate(args: argparse.Namespace) -> int:
     from . import scenario
 
     try:
@@ -201,7 +201,8 @@ def _simulate(args) -> int:
     return 0
 
 
-def _montecarlo(args) -> int:
+def _montecarlo(args: argparse.Namespace) -> int:
+
     import concurrent.futures as cf
 
     from . import montecarlo, scenario

@@ -69,6 +69,7 @@ class _Distribution:
 
     def __init__(self, spec: Any, where: str, positive: bool = False, nonneg: bool = False):
         self.shared = False
+        self.args: tuple[float, ...]
         if isinstance(spec, (int, float)) and not isinstance(spec, bool):
             self.kind, self.args = "fixed", (float(spec),)
         elif isinstance(spec, Mapping):
@@ -112,12 +113,14 @@ class _Distribution:
                 f"{where}: a normal distribution can go negative; use a number or "
                 "{uniform = [a, b]} for this quantity"
             )
-        if positive and not low > 0:
-            raise ValueError(
-                f"{where} must be > 0 (factors of the nominal parameters), got {spec!r}"
-            )
-        if nonneg and not low >= 0:
-            raise ValueError(f"{where} must be >= 0, got {spec!r}")
+        if positive or nonneg:
+            assert low is not None  # a normal distribution was rejected just above
+            if positive and not low > 0:
+                raise ValueError(
+                    f"{where} must be > 0 (factors of the nominal parameters), got {spec!r}"
+                )
+            if nonneg and not low >= 0:
+                raise ValueError(f"{where} must be >= 0, got {spec!r}")
 
     def draw(self, rng: np.random.Generator, n: int) -> np.ndarray:
         m = 1 if self.shared else n
@@ -267,7 +270,15 @@ def sample(
     return specs
 
 
-def _sample_initial(d, rng, data, sampled, R0, p0, V0) -> None:
+def _sample_initial(
+    d: Mapping[str, Any],
+    rng: np.random.Generator,
+    data: dict[str, Any],
+    sampled: dict[str, float],
+    R0: np.ndarray,
+    p0: np.ndarray,
+    V0: np.ndarray,
+) -> None:
     if not d:
         return
     init = data.setdefault("initial", {})
@@ -290,7 +301,9 @@ def _sample_initial(d, rng, data, sampled, R0, p0, V0) -> None:
     init["position"], init["R"], init["velocity"] = p.tolist(), R.tolist(), V.tolist()
 
 
-def _sample_mismatch(d, rng, data, sampled) -> None:
+def _sample_mismatch(
+    d: Mapping[str, Any], rng: np.random.Generator, data: dict[str, Any], sampled: dict[str, float]
+) -> None:
     if not d:
         return
     mm = data.setdefault("mismatch", {})
@@ -305,7 +318,9 @@ def _sample_mismatch(d, rng, data, sampled) -> None:
         )
 
 
-def _sample_current(d, rng, data, sampled) -> None:
+def _sample_current(
+    d: Mapping[str, Any], rng: np.random.Generator, data: dict[str, Any], sampled: dict[str, float]
+) -> None:
     if not d:
         return
     cur = data.setdefault("current", {})
@@ -331,7 +346,9 @@ def _sample_current(d, rng, data, sampled) -> None:
         sampled.update({f"current_sigma_{a}": float(x) for a, x in zip("xyz", sigma)})
 
 
-def _sample_noise(d, rng, data, sampled) -> None:
+def _sample_noise(
+    d: Mapping[str, Any], rng: np.random.Generator, data: dict[str, Any], sampled: dict[str, float]
+) -> None:
     if not d:
         return
     noise = data.setdefault("noise", {})
@@ -535,8 +552,11 @@ def run(
     specs = sample(sc, runs=runs, seed=seed)
     cfg_seed = _parse(sc.montecarlo or {}, sc.source)["seed"] if seed is None else seed
     own = executor is None
-    if own:
-        executor = cf.ThreadPoolExecutor(max_workers=max_workers or os.cpu_count() or 2)
+    pool = (
+        cf.ThreadPoolExecutor(max_workers=max_workers or os.cpu_count() or 2)
+        if executor is None
+        else executor
+    )
     bar = None
     callback = progress if callable(progress) else None
     if progress is True:
@@ -545,7 +565,7 @@ def run(
         bar = tqdm(total=len(specs), desc=sc.name[:40], unit="run", leave=False)
     rows: list[dict[str, Any]] = []
     try:
-        futures = [executor.submit(run_one, s) for s in specs]
+        futures = [pool.submit(run_one, s) for s in specs]
         for fut in cf.as_completed(futures):
             rows.append(fut.result())
             if bar is not None:
@@ -556,7 +576,8 @@ def run(
         if bar is not None:
             bar.close()
         if own:
-            executor.shutdown(wait=True)
+            pool.shutdown(wait=True)
+
     rows.sort(key=lambda r: r["index"])
     t = rows[0]["_t"]
     pos = np.vstack([r.pop("_position_error") for r in rows])
