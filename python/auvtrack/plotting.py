@@ -19,7 +19,8 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Mapping, Sequence
-from typing import Callable, Optional
+from typing import TYPE_CHECKING, Any, Callable, Optional, Union, cast
+
 
 import matplotlib
 
@@ -27,6 +28,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+_Runs = Union[Mapping[str, Any], Sequence[tuple[str, Any]]]
+"""Legend label to run: a mapping or a sequence of (label, result) pairs."""
 
 __all__ = [
     "FIGSIZE",
@@ -105,7 +113,7 @@ def style_for(label: str, index: int = 0) -> dict[str, str]:
     return {"color": _CYCLE[index % len(_CYCLE)], "linestyle": "-"}
 
 
-def _check_runs(runs) -> Sequence[tuple[str, object]]:
+def _check_runs(runs: _Runs) -> Sequence[tuple[str, Any]]:
     if isinstance(runs, Mapping):
         items = list(runs.items())
     else:
@@ -121,7 +129,7 @@ def _check_runs(runs) -> Sequence[tuple[str, object]]:
     return items
 
 
-def _check_t_max(t_max) -> Optional[float]:
+def _check_t_max(t_max: Optional[float]) -> Optional[float]:
     if t_max is None:
         return None
     try:
@@ -133,7 +141,7 @@ def _check_t_max(t_max) -> Optional[float]:
     return value
 
 
-def _divergence(res) -> Optional[float]:
+def _divergence(res: Any) -> Optional[float]:
     if not bool(getattr(res, "diverged", False)):
         return None
     at = getattr(res, "diverged_at", None)
@@ -144,23 +152,23 @@ def _divergence(res) -> Optional[float]:
 
 
 def _series_axes(
-    ax,
-    runs,
-    values: Callable[[object], np.ndarray],
+    ax: Axes,
+    runs: Sequence[tuple[str, Any]],
+    values: Callable[[Any], np.ndarray],
     t_max: Optional[float],
     ylabel: str,
     logy: bool = False,
 ) -> None:
     """Draw one time series per run on ``ax``, marking divergences."""
-    finite_tops = []
-    finite_lows = []
-    diverged_tops = []
+    finite_tops: list[float] = []
+    finite_lows: list[float] = []
+    diverged_tops: list[float] = []
     for i, (label, res) in enumerate(runs):
         t = np.asarray(res.t, dtype=float)
         y = np.asarray(values(res), dtype=float)
         mask = np.ones(t.shape, dtype=bool) if t_max is None else t <= t_max + 1e-9
         t, y = t[mask], y[mask]
-        st = style_for(label, i)
+        st: dict[str, Any] = style_for(label, i)
         div = _divergence(res)
         ax.plot(t, y, label=label, linewidth=1.4, **st)
         if t.size and np.any(np.isfinite(y)):
@@ -204,15 +212,22 @@ def _series_axes(
         ax.set_xlim(0.0, t_max)
 
 
-def _new_axes(ax, figsize=FIGSIZE):
+def _new_axes(ax: Optional[Axes], figsize: tuple[float, float] = FIGSIZE) -> tuple[Figure, Axes]:
     if ax is None:
         fig, ax = plt.subplots(figsize=figsize, dpi=DPI)
     else:
-        fig = ax.figure
+        # The functions below call Figure methods (tight_layout): the axes are a figure's own.
+        fig = cast("Figure", ax.figure)
     return fig, ax
 
 
-def plot_position_error(runs, t_max=None, title=None, ax=None, logy=False):
+def plot_position_error(
+    runs: _Runs,
+    t_max: Optional[float] = None,
+    title: Optional[str] = None,
+    ax: Optional[Axes] = None,
+    logy: bool = False,
+) -> Figure:
     """Position error ``|p - p_d|`` against time (paper Figs. 1 and 4).
 
     Parameters
@@ -250,7 +265,13 @@ def plot_position_error(runs, t_max=None, title=None, ax=None, logy=False):
     return fig
 
 
-def plot_rotation_error(runs, t_max=None, title=None, ax=None, logy=False):
+def plot_rotation_error(
+    runs: _Runs,
+    t_max: Optional[float] = None,
+    title: Optional[str] = None,
+    ax: Optional[Axes] = None,
+    logy: bool = False,
+) -> Figure:
     """Rotation angle between desired and actual attitude against time (Figs. 2 and 5).
 
     Parameters
@@ -288,7 +309,13 @@ def plot_rotation_error(runs, t_max=None, title=None, ax=None, logy=False):
     return fig
 
 
-def plot_error_panels(runs, t_max=None, title=None, logy=False, mark_times=()):
+def plot_error_panels(
+    runs: _Runs,
+    t_max: Optional[float] = None,
+    title: Optional[str] = None,
+    logy: bool = False,
+    mark_times: Sequence[tuple[float, Optional[str]]] = (),
+) -> Figure:
     """Position error and rotation angle in two stacked panels (paper Figs. 3 and 6).
 
     Parameters
@@ -365,7 +392,13 @@ def plot_error_panels(runs, t_max=None, title=None, logy=False, mark_times=()):
     return fig
 
 
-def plot_input(runs, component, t_max=None, title=None, ax=None):
+def plot_input(
+    runs: _Runs,
+    component: int,
+    t_max: Optional[float] = None,
+    title: Optional[str] = None,
+    ax: Optional[Axes] = None,
+) -> Figure:
     """One input component ``u_i`` against time (paper Figs. A.1-A.4).
 
     Parameters
@@ -413,7 +446,7 @@ def plot_input(runs, component, t_max=None, title=None, ax=None):
     return fig
 
 
-def plot_path_3d(runs, title=None, t_max=None):
+def plot_path_3d(runs: _Runs, title: Optional[str] = None, t_max: Optional[float] = None) -> Figure:
     """Actual and desired paths in 3-D, NED coordinates with depth drawn downwards.
 
     The desired path ``p_d`` is taken from the longest run. The display axes are east (y),
@@ -443,7 +476,7 @@ def plot_path_3d(runs, title=None, t_max=None):
     items = _check_runs(runs)
     t_max = _check_t_max(t_max)
 
-    def sel(res, name):
+    def sel(res: Any, name: str) -> np.ndarray:
         t = np.asarray(res.t, dtype=float)
         a = np.asarray(getattr(res, name), dtype=float).reshape(-1, 3)
         return a if t_max is None else a[t <= t_max + 1e-9]
@@ -550,7 +583,7 @@ def plot_path_3d(runs, title=None, t_max=None):
     return fig
 
 
-def save_figure(fig, path) -> str:
+def save_figure(fig: Figure, path: Union[str, os.PathLike[str]]) -> str:
     """Save a figure as PNG and release it.
 
     Parameters
@@ -579,7 +612,9 @@ _TRAJ_NAME = {
 }
 
 
-def paper_figures(results, out_dir) -> dict[str, str]:
+def paper_figures(
+    results: Mapping[tuple[str, str], Any], out_dir: Union[str, os.PathLike[str]]
+) -> dict[str, str]:
     """Draw and save the paper's Figs. 1-6 and A.1-A.4, the 3-D paths and a pitch-loop overview.
 
     Parameters
@@ -608,7 +643,7 @@ def paper_figures(results, out_dir) -> dict[str, str]:
     if not os.path.isdir(out_dir):
         raise ValueError(f"out_dir {out_dir!r} is not a directory")
 
-    def runs(traj, *ctrs):
+    def runs(traj: str, *ctrs: str) -> dict[str, Any]:
         return {f"Ctr {c}": results[(c, traj)] for c in ctrs}
 
     marks = [
@@ -660,7 +695,7 @@ def paper_figures(results, out_dir) -> dict[str, str]:
             mark_times=marks,
         ),
     }
-    written = {}
+    written: dict[str, str] = {}
     for key, fig in figs.items():
         written[key] = save_figure(fig, os.path.join(out_dir, FIGURE_FILES[key]))
     return written

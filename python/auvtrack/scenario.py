@@ -35,6 +35,7 @@ import numpy as np
 from . import _core, metrics, so3
 from . import thrusters as thr
 from .controllers import ALL as CONTROLLERS
+from .controllers import Controller
 from .trajectories import Helix, PitchLoop, Trajectory, Waypoints
 from .vehicles import DATA_DIR, Vehicle, thrusters_from_mapping
 
@@ -112,7 +113,14 @@ class _Where:
         return f"{self.source}: [{section}]" + (f".{key}" if key else "")
 
 
-def _num(value: Any, where: str, *, positive=False, nonneg=False, integer=False) -> float:
+def _num(
+    value: Any,
+    where: str,
+    *,
+    positive: bool = False,
+    nonneg: bool = False,
+    integer: bool = False,
+) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ValueError(f"{where} must be a number, got {value!r}")
     x = float(value)
@@ -128,7 +136,13 @@ def _num(value: Any, where: str, *, positive=False, nonneg=False, integer=False)
 
 
 def _vec(
-    value: Any, n: int, where: str, *, scalar_ok=False, nonneg=False, positive=False
+    value: Any,
+    n: int,
+    where: str,
+    *,
+    scalar_ok: bool = False,
+    nonneg: bool = False,
+    positive: bool = False,
 ) -> np.ndarray:
     if scalar_ok and isinstance(value, (int, float)) and not isinstance(value, bool):
         value = [value] * n
@@ -197,17 +211,17 @@ class Scenario:
     data: dict
     base_dir: str
     vehicle: Vehicle
-    plant: Any
-    thrusters: Any
+    plant: _core.Vehicle
+    thrusters: thr.Thrusters
     has_thrusters: bool
     trajectory: Trajectory
     controller_key: str
     controller_gains: dict
-    initial: Any
-    current: Any
-    disturbance: Any
-    noise: Any
-    mismatch: Any
+    initial: _core.State
+    current: _core.scenario.Current
+    disturbance: _core.scenario.WrenchDisturbance
+    noise: _core.scenario.SensorNoise
+    mismatch: _core.scenario.ParameterScaling
     duration: float
     dt: float
     control_period: float
@@ -218,7 +232,7 @@ class Scenario:
     montecarlo: Optional[dict] = None
     peak_limit: Optional[float] = None
 
-    def make_controller(self):
+    def make_controller(self) -> Controller:
         """A fresh controller of the scenario's type and gains."""
         return _make_controller(self.controller_key, self.controller_gains, _Where(self.source))
 
@@ -373,7 +387,9 @@ def _vehicle(t: Mapping, base_dir: str, where: _Where) -> Vehicle:
         raise ValueError(f"{where('vehicle', 'file')}: {e}") from None
 
 
-def _thrusters(t: Mapping, present: bool, vehicle: Vehicle, where: _Where):
+def _thrusters(
+    t: Mapping, present: bool, vehicle: Vehicle, where: _Where
+) -> tuple[thr.Thrusters, bool, Optional[float]]:
     """(thrusters, has_thrusters, peak_fraction or None)."""
     if not present:
         return thr.direct(), False, None
@@ -494,7 +510,7 @@ def _trajectory(t: Mapping, where: _Where) -> Trajectory:
         raise ValueError(f"{w}: {e}") from None
 
 
-def _controller_spec(t: Mapping, where: _Where):
+def _controller_spec(t: Mapping, where: _Where) -> tuple[str, dict[str, Any]]:
     key = t.get("type")
     if key not in CONTROLLERS:
         raise ValueError(
@@ -507,12 +523,13 @@ def _controller_spec(t: Mapping, where: _Where):
     return key, dict(gains)
 
 
-def _make_controller(key: str, gains: Mapping, where: _Where):
+def _make_controller(key: str, gains: Mapping, where: _Where) -> Controller:
     cls = CONTROLLERS[key]
     try:
         return cls(**gains)
     except TypeError:
         doc = (cls.__init__.__doc__ or "").strip().splitlines()
+
         signature = doc[0] if doc else cls.__name__
         raise ValueError(
             f"{where('controller', 'gains')}: {sorted(gains)} not all accepted by {cls.__name__}; "
@@ -522,7 +539,7 @@ def _make_controller(key: str, gains: Mapping, where: _Where):
         raise ValueError(f"{where('controller', 'gains')}: {e}") from None
 
 
-def _initial(t: Mapping, where: _Where):
+def _initial(t: Mapping, where: _Where) -> _core.State:
     p = _vec(t.get("position", [5.0, 0.0, 0.0]), 3, where("initial", "position"))
     if "rpy_deg" in t and "R" in t:
         raise ValueError(f"{where('initial')}: give 'rpy_deg' or 'R', not both")
@@ -544,7 +561,7 @@ def _initial(t: Mapping, where: _Where):
         raise ValueError(f"{where('initial')}: {e}") from None
 
 
-def _current(t: Mapping, where: _Where):
+def _current(t: Mapping, where: _Where) -> _core.scenario.Current:
     mean = _vec(t.get("mean", [0.0, 0.0, 0.0]), 3, where("current", "mean"))
     sigma = _vec(t.get("sigma", 0.0), 3, where("current", "sigma"), scalar_ok=True, nonneg=True)
     tc = _num(t.get("time_constant", 0.0), where("current", "time_constant"), nonneg=True)
@@ -553,8 +570,8 @@ def _current(t: Mapping, where: _Where):
     return _core.scenario.Current(mean=mean, sigma=sigma, time_constant=tc)
 
 
-def _disturbance(t: Mapping, where: _Where):
-    kw = {
+def _disturbance(t: Mapping, where: _Where) -> _core.scenario.WrenchDisturbance:
+    kw: dict[str, Any] = {
         k: _vec(t.get(k, 0.0), 6, where("disturbance", k), scalar_ok=True)
         for k in ("constant", "amplitude", "frequency", "phase")
     }
@@ -569,7 +586,7 @@ def _disturbance(t: Mapping, where: _Where):
     return _core.scenario.WrenchDisturbance(**kw)
 
 
-def _noise(t: Mapping, where: _Where):
+def _noise(t: Mapping, where: _Where) -> _core.scenario.SensorNoise:
     kw = {
         k: _num(t.get(k, 0.0), where("noise", k), nonneg=True)
         for k in ("position", "attitude", "linear_velocity", "angular_velocity")
@@ -577,7 +594,7 @@ def _noise(t: Mapping, where: _Where):
     return _core.scenario.SensorNoise(**kw)
 
 
-def _mismatch(t: Mapping, where: _Where):
+def _mismatch(t: Mapping, where: _Where) -> _core.scenario.ParameterScaling:
     kw: dict[str, Any] = {
         k: _vec(t.get(k, 1.0), 6, where("mismatch", k), scalar_ok=True, positive=True)
         for k in ("inertia", "damping_linear", "damping_quadratic")
@@ -698,7 +715,8 @@ class ScenarioResult:
     peak_command: float
     dt: float
     control_period: float
-    u: np.ndarray = field(repr=False, default=None)  # type: ignore[assignment]
+    # None only until __post_init__, which sets it to u_applied.
+    u: np.ndarray = field(repr=False, default=None)  # type: ignore[arg-type]
 
     ARRAYS = (
         "t",
@@ -720,7 +738,7 @@ class ScenarioResult:
         "rotation_error",
     )
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         object.__setattr__(self, "u", self.u_applied)
 
     def save_npz(self, path: Union[str, os.PathLike]) -> str:
@@ -735,25 +753,23 @@ class ScenarioResult:
             dt=self.dt,
             control_period=self.control_period,
         )
-        np.savez_compressed(
-            path,
-            **{k: getattr(self, k) for k in self.ARRAYS},
-            **{k: np.asarray(v) for k, v in scalars.items()},
-        )
+        arrays: dict[str, Any] = {k: getattr(self, k) for k in self.ARRAYS}
+        arrays.update({k: np.asarray(v) for k, v in scalars.items()})
+        np.savez_compressed(path, **arrays)
         return os.fspath(path)
 
 
 def _run_raw(
     sc: Scenario,
     *,
-    plant=None,
-    thrusters=None,
-    current=None,
-    disturbance=None,
-    noise=None,
-    initial=None,
-    record_every=None,
-    seed=None,
+    plant: Optional[_core.Vehicle] = None,
+    thrusters: Optional[thr.Thrusters] = None,
+    current: Optional[_core.scenario.Current] = None,
+    disturbance: Optional[_core.scenario.WrenchDisturbance] = None,
+    noise: Optional[_core.scenario.SensorNoise] = None,
+    initial: Optional[_core.State] = None,
+    record_every: Optional[int] = None,
+    seed: Optional[int] = None,
 ) -> dict:
     controller = sc.make_controller()
     return _core.scenario._run_scenario(
@@ -885,7 +901,8 @@ def summarize(result: ScenarioResult, sc: Scenario) -> dict[str, Any]:
     }
 
 
-def _json_default(x):
+def _json_default(x: object) -> Any:
+
     if isinstance(x, (np.floating, np.integer)):
         return x.item()
     if isinstance(x, np.ndarray):
