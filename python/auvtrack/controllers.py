@@ -18,7 +18,6 @@ Controller = Union[HierarchicalAdaptive, HierarchicalRise, EulerAdaptive, EulerR
 """Any of the four controller classes (for annotations)."""
 
 ALL: dict[str, type[Controller]] = {
-
     "1+": HierarchicalAdaptive,
     "2+": HierarchicalRise,
     "1": EulerAdaptive,

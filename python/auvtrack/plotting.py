@@ -21,7 +21,6 @@ import os
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any, Callable, Optional, Union, cast
 
-
 import matplotlib
 
 matplotlib.use("Agg")

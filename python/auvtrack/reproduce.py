@@ -21,12 +21,18 @@ import datetime as _dt
 import math
 import os
 import time
-from typing import Callable, Optional
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Optional, Union
 
 import numpy as np
 
 from . import metrics
 from . import paper_values as pv
+
+if TYPE_CHECKING:
+    from .controllers import Controller
+    from .trajectories import Trajectory
+    from .vehicles import Vehicle
 
 __all__ = [
     "RUNS",
@@ -113,7 +119,7 @@ _TRAJECTORY_TEXT = {
 }
 
 
-def make_controller(key: str):
+def make_controller(key: str) -> Controller:
     """Create one of the four controllers with the paper's gains (Section 5.1).
 
     Parameters
@@ -139,7 +145,7 @@ def make_controller(key: str):
     return cls(**pv.PAPER_GAINS[key])
 
 
-def make_trajectory(name: str):
+def make_trajectory(name: str) -> Trajectory:
     """Create one of the paper's desired trajectories.
 
     Parameters
@@ -164,7 +170,7 @@ def make_trajectory(name: str):
     return getattr(trajectories, _TRAJECTORY_CLASSES[name])()
 
 
-def classify(result) -> str:
+def classify(result: Any) -> str:
     """Outcome of a run: ``"diverged"``, ``"converged"`` or ``"not converged"``.
 
     Parameters
@@ -199,7 +205,7 @@ def _ratio(auv: float, paper: float) -> float:
     return auv / paper if paper != 0.0 else float("nan")
 
 
-def table_rows(results) -> list[dict[str, object]]:
+def table_rows(results: Mapping[tuple[str, str], Any]) -> list[dict[str, object]]:
     """Tables 1-4 side by side with the values of a set of runs.
 
     Parameters
@@ -249,7 +255,7 @@ def table_rows(results) -> list[dict[str, object]]:
 # --------------------------------------------------------------------------- formatting
 
 
-def _g(x, digits=4) -> str:
+def _g(x: Optional[float], digits: int = 4) -> str:
     if x is None:
         return "—"
     x = float(x)
@@ -262,12 +268,12 @@ def _g(x, digits=4) -> str:
     return f"{x:.{digits}g}"
 
 
-def _vec(v) -> str:
+def _vec(v: Any) -> str:
     a = np.asarray(v, dtype=float).ravel()
     return "(" + ", ".join(_g(x) for x in a) + ")"
 
 
-def _mat(m) -> str:
+def _mat(m: Any) -> str:
     a = np.asarray(m, dtype=float)
     if a.ndim == 2 and a.shape[0] == a.shape[1] and np.allclose(a, np.diag(np.diag(a))):
         return "diag" + _vec(np.diag(a))
@@ -276,7 +282,7 @@ def _mat(m) -> str:
     return "[" + "; ".join(_vec(r) for r in a) + "]"
 
 
-def _vehicle_lines(vehicle) -> list[str]:
+def _vehicle_lines(vehicle: Vehicle) -> list[str]:
     lines = []
     name = getattr(vehicle, "name", None)
     lines.append(
@@ -307,7 +313,7 @@ def _vehicle_lines(vehicle) -> list[str]:
     return lines
 
 
-def _gains_text(controller, key) -> str:
+def _gains_text(controller: Controller, key: str) -> str:
     """Gains as configured in the controller object (paper values where not exposed)."""
     parts = []
     names = list(pv.PAPER_GAINS[key]) + (["feedforward"] if key in ("1+", "2+") else [])
@@ -328,7 +334,7 @@ def _gains_text(controller, key) -> str:
     return ", ".join(parts)
 
 
-def _outcome_text(result, ascii_only: bool = False) -> str:
+def _outcome_text(result: Any, ascii_only: bool = False) -> str:
     cls = classify(result)
     if cls == "diverged":
         at = result.diverged_at
@@ -342,7 +348,9 @@ def _outcome_text(result, ascii_only: bool = False) -> str:
     return f"{cls} (final {pos} = {_g(fe.position, 3)} m, {rot} = {_g(fe.rotation, 3)} rad)"
 
 
-def _table_markdown(number, rows, results) -> list[str]:
+def _table_markdown(
+    number: int, rows: list[dict[str, Any]], results: Mapping[tuple[str, str], Any]
+) -> list[str]:
     tab = pv.TABLES[number]
     ctrs = tab.controllers
     stat = "max |u_i|" if tab.statistic == "max" else "mean |u_i|"
@@ -379,7 +387,7 @@ def _table_markdown(number, rows, results) -> list[str]:
     return out
 
 
-def _table_remarks(number, rows) -> list[str]:
+def _table_remarks(number: int, rows: list[dict[str, Any]]) -> list[str]:
     tab = pv.TABLES[number]
     mine = [r for r in rows if r["table"] == number]
     out = []
@@ -418,7 +426,8 @@ def _table_remarks(number, rows) -> list[str]:
                 + f"; auvtrack agrees (largest such value {_g(largest)})."
             )
     base, hier = tab.controllers
-    agree, disagree = [], []
+    agree: list[str] = []
+    disagree: list[str] = []
     for i in range(1, 7):
         rb = next(r for r in mine if r["controller"] == base and r["input"] == f"u{i}")
         rh = next(r for r in mine if r["controller"] == hier and r["input"] == f"u{i}")
@@ -438,7 +447,7 @@ def _table_remarks(number, rows) -> list[str]:
     return out
 
 
-def _run_table(entries, trajectory) -> list[str]:
+def _run_table(entries: list[dict[str, Any]], trajectory: str) -> list[str]:
     out = [
         "| controller | duration (s) | outcome | diverged at (s) | final ‖p - p_d‖ (m) | "
         f"final Δθ (rad) | RMS ‖p - p_d‖ (m) | RMS Δθ (rad) | settles below "
@@ -461,7 +470,7 @@ def _run_table(entries, trajectory) -> list[str]:
     return out
 
 
-def _helix_remarks(entry) -> list[str]:
+def _helix_remarks(entry: Mapping[tuple[str, str], Mapping[str, Any]]) -> list[str]:
     out = []
     for base, hier in (("1", "1+"), ("2", "2+")):
         b, h = entry[(base, "helix")], entry[(hier, "helix")]
@@ -492,7 +501,7 @@ def _helix_remarks(entry) -> list[str]:
     return out
 
 
-def _pitch_loop_lines(entry) -> list[str]:
+def _pitch_loop_lines(entry: Mapping[tuple[str, str], Mapping[str, Any]]) -> list[str]:
     out = [
         f"The pitch of the reference passes -90° (the ZYX Euler-angle singularity) at "
         f"t = 5π ≈ {pv.SINGULAR_TIME:.3f} s. A run that did not diverge is called converged if "
@@ -534,7 +543,7 @@ def _pitch_loop_lines(entry) -> list[str]:
     return out
 
 
-def _summarise(ctr, traj, duration, result, wall) -> dict[str, object]:
+def _summarise(ctr: str, traj: str, duration: float, result: Any, wall: float) -> dict[str, object]:
     fe = metrics.final_errors(result, FINAL_WINDOW)
     rms = metrics.rms_errors(result)
     t = np.asarray(result.t)
@@ -561,7 +570,7 @@ def _summarise(ctr, traj, duration, result, wall) -> dict[str, object]:
     }
 
 
-def _write_csv(path, rows) -> None:
+def _write_csv(path: Union[str, os.PathLike[str]], rows: Sequence[Mapping[str, Any]]) -> None:
     with open(path, "w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
         w.writerow(["table", "controller", "input", "statistic", "paper", "auvtrack", "ratio"])
@@ -579,7 +588,12 @@ def _write_csv(path, rows) -> None:
             )
 
 
-def _why_lines(vehicle, results, dt: float, control_period: Optional[float]) -> list[str]:
+def _why_lines(
+    vehicle: Vehicle,
+    results: Mapping[tuple[str, str], Any],
+    dt: float,
+    control_period: Optional[float],
+) -> list[str]:
     """Remarks on why the numbers differ from the paper, each backed by a number computed here.
 
     Two effects are quantified (steady-state inputs of the surrogate and the Sgn chatter of the
@@ -647,7 +661,7 @@ def _why_lines(vehicle, results, dt: float, control_period: Optional[float]) -> 
 
 
 def run_paper(
-    out_dir="results",
+    out_dir: Union[str, os.PathLike[str]] = "results",
     dt: float = 1e-3,
     progress: Optional[Callable[[str], None]] = print,
     control_period: Optional[float] = None,
@@ -714,9 +728,9 @@ def run_paper(
 
     t_start = time.perf_counter()
     vehicle = auvtrack.Vehicle.odin()
-    results = {}
-    entries = []
-    controllers_used = {}
+    results: dict[tuple[str, str], Any] = {}
+    entries: list[dict[str, Any]] = []
+    controllers_used: dict[str, Controller] = {}
     for k, (ctr, traj, duration) in enumerate(RUNS, start=1):
         controller = make_controller(ctr)
         controllers_used.setdefault(ctr, controller)

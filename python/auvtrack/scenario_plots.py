@@ -11,12 +11,19 @@ from __future__ import annotations
 import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Optional, Union
+from typing import TYPE_CHECKING, Optional, Union
 
 import numpy as np
 
 from . import plotting
 from .plotting import plt, save_figure
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure, SubFigure
+
+    from .montecarlo import MonteCarloResult
+    from .scenario import Scenario, ScenarioResult
 
 __all__ = [
     "compare_envelopes",
@@ -29,7 +36,9 @@ __all__ = [
 _AXES = ("surge X (N)", "sway Y (N)", "heave Z (N)", "roll K (N m)", "pitch M (N m)", "yaw N (N m)")
 
 
-def scenario_figures(result, scenario, out_dir: Union[str, Path]) -> list[str]:
+def scenario_figures(
+    result: ScenarioResult, scenario: Scenario, out_dir: Union[str, Path]
+) -> list[str]:
     """Draws and saves the figures of one scenario run; returns the files written."""
     out = Path(out_dir)
     label = f"Ctr {scenario.controller_key}"
@@ -72,7 +81,7 @@ def scenario_figures(result, scenario, out_dir: Union[str, Path]) -> list[str]:
 
 
 def histogram_axes(
-    ax, values: Sequence[float], xlabel: str, log: bool = False, bins: int = 30
+    ax: Axes, values: Sequence[float], xlabel: str, log: bool = False, bins: int = 30
 ) -> None:
     """A histogram of finite ``values`` on ``ax`` (log-spaced bins when ``log``)."""
     v = np.asarray([x for x in values if x is not None and np.isfinite(x)], dtype=float)
@@ -82,7 +91,8 @@ def histogram_axes(
         if log and np.all(v > 0):
             lo, hi = v.min(), v.max()
             edges = np.geomspace(lo, hi if hi > lo else lo * 1.01, bins + 1)
-            ax.hist(v, bins=edges, color="tab:blue", alpha=0.8)
+            # matplotlib's stub lists int | Sequence[float] | str for bins, not arrays
+            ax.hist(v, bins=edges, color="tab:blue", alpha=0.8)  # type: ignore[arg-type]
             ax.set_xscale("log")
         else:
             ax.hist(v, bins=bins, color="tab:blue", alpha=0.8)
@@ -92,7 +102,7 @@ def histogram_axes(
 
 
 def envelope_axes(
-    ax,
+    ax: Axes,
     t: np.ndarray,
     traces: np.ndarray,
     ylabel: str,
@@ -115,7 +125,9 @@ def envelope_axes(
     ax.grid(True, alpha=0.3)
 
 
-def montecarlo_figures(study, out_dir: Union[str, Path], prefix: str = "") -> list[str]:
+def montecarlo_figures(
+    study: MonteCarloResult, out_dir: Union[str, Path], prefix: str = ""
+) -> list[str]:
     """Histograms and error envelopes of a Monte-Carlo study; returns the files written.
 
     ``study`` is a :class:`auvtrack.montecarlo.MonteCarloResult`.
@@ -151,9 +163,13 @@ def montecarlo_figures(study, out_dir: Union[str, Path], prefix: str = "") -> li
 
 
 def compare_envelopes(
-    studies: Mapping[str, object], which: str = "position", title: str = "", ax=None
-):
+    studies: Mapping[str, MonteCarloResult],
+    which: str = "position",
+    title: str = "",
+    ax: Optional[Axes] = None,
+) -> Figure | SubFigure:
     """Overlays the median and 25-75 % band of several studies (label -> MonteCarloResult)."""
+    fig: Figure | SubFigure
     if ax is None:
         fig, ax = plt.subplots(figsize=plotting.FIGSIZE, dpi=plotting.DPI)
     else:

@@ -102,7 +102,6 @@ def simulate(
     vehicle: _core.Vehicle,
     controller: Controller,
     trajectory: Trajectory,
-
     duration: float,
     dt: float = 1e-3,
     initial: Optional[_core.State] = None,

@@ -141,7 +141,6 @@ def with_limits(
     saturation: str | None = None,
     time_constant: float | None = None,
 ) -> Thrusters:
-
     """A copy of ``thrusters`` with some settings replaced (None keeps the current one)."""
     return make_thrusters(
         thrusters.allocation,
