@@ -1,11 +1,24 @@
 cmake_minimum_required(VERSION 3.18)
-project(auvtrack VERSION 0.1.0 LANGUAGES CXX)
+# The version is written once, in version.hpp (pyproject.toml reads it from there too).
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include/auvtrack/version.hpp auvtrack_version_lines
+  REGEX "^#define AUVTRACK_VERSION_(MAJOR|MINOR|PATCH) [0-9]+$")
+foreach(line ${auvtrack_version_lines})
+  string(REGEX MATCH "(MAJOR|MINOR|PATCH) ([0-9]+)" _ "${line}")
+  set(auvtrack_version_${CMAKE_MATCH_1} ${CMAKE_MATCH_2})
+endforeach()
+project(auvtrack
+  VERSION ${auvtrack_version_MAJOR}.${auvtrack_version_MINOR}.${auvtrack_version_PATCH}
+  LANGUAGES CXX)
 
 # auvtrack is a header-only C++17 core (Eigen is its only dependency), plus optional
 # pybind11 bindings (built by scikit-build-core), GoogleTest tests and Google Benchmark benchmarks.
 option(AUVTRACK_BUILD_TESTS "Build the C++ tests (GoogleTest)" OFF)
 option(AUVTRACK_BUILD_BENCH "Build the microbenchmarks (Google Benchmark)" OFF)
 option(AUVTRACK_BUILD_PYTHON "Build the Python extension module _core" ${SKBUILD})
+# Warnings are errors in the project's own developer and CI builds (the Makefile turns this on),
+# never in a user's `pip install`, where a newer compiler's new warning must not break the build.
+option(AUVTRACK_WERROR "Treat compiler warnings as errors in the project's own targets" OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)  # build/*/compile_commands.json, for clang-tidy and editors
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -24,7 +37,8 @@ target_link_libraries(auvtrack INTERFACE Eigen3::Eigen)
 # Warnings for the project's own targets (not imposed on consumers).
 add_library(auvtrack_warnings INTERFACE)
 target_compile_options(auvtrack_warnings INTERFACE
-  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Werror>
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>
+  $<$<AND:$<BOOL:${AUVTRACK_WERROR}>,$<CXX_COMPILER_ID:GNU,Clang>>:-Werror>
   # GCC 12 reports a false -Warray-bounds inside Eigen's SSE packet loads for float 3-vectors.
   $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>)
 

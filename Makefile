@@ -1,21 +1,31 @@
 # auvtrack: two commands from a fresh Debian machine (as root) to a result.
 #   make reproduce   installs what is missing, builds, runs the paper reproduction (results/)
-#   make test        installs what is missing, runs the C++ tests (ctest) and the Python tests (pytest)
+#   make test        installs what is missing, runs every check CI runs (lint, C++ and Python
+#                    tests, sanitizers, the firmware path, every supported Python)
+# For development: make check (incremental build, fast tests, under a minute), make lint,
+# make dev (an editable install of the package); CONTRIBUTING.md has the details.
 SHELL := /bin/bash
 PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(PY) -m pip
-APT_PACKAGES := g++ cmake make libeigen3-dev libgtest-dev libbenchmark-dev
+APT_PACKAGES := g++ cmake make libeigen3-dev libgtest-dev libbenchmark-dev clang-format
 JOBS ?= 2
 CPP_BUILD := build/cpp
+PIP_FLAGS := --disable-pip-version-check -q --no-input
+# The project's own builds (tests, CI) treat warnings as errors; a user's `pip install .` does not.
+CMAKE_DEV_FLAGS := -DCMAKE_BUILD_TYPE=Release -DAUVTRACK_WERROR=ON
 
 .PHONY: reproduce test test-cpp test-python system-deps venv install stubs clean
 
 reproduce: install
 	$(VENV)/bin/auvtrack reproduce --out results
 
-test: test-cpp test-sanitizers test-python test-embedded
+# The full suite, as CI runs it. The firmware example is built once, by test-embedded, and the
+# Python tests of it run against that build (AUVTRACK_FIRMWARE_BUILD).
+test: lint test-cpp test-sanitizers test-embedded
+	$(MAKE) test-python FIRMWARE_BUILD=$(CURDIR)/$(EMBEDDED_BUILD)
+	$(MAKE) test-pythons
 
 system-deps:
 	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
@@ -28,21 +38,65 @@ system-deps:
 
 $(VENV)/.deps: requirements-dev.txt
 	$(PYTHON) -m venv $(VENV)
-	$(PIP) install --disable-pip-version-check -q --no-input -r requirements-dev.txt
+	$(PIP) install $(PIP_FLAGS) -r requirements-dev.txt
 	touch $@
 
 venv: $(VENV)/.deps
 
+# A regular (non-editable) install of the package into .venv; replaces an editable one.
 install: system-deps venv
-	$(PIP) install --disable-pip-version-check -q --no-input --no-build-isolation --no-deps .
+	$(PIP) install $(PIP_FLAGS) --no-build-isolation --no-deps \
+	  -Ccmake.define.AUVTRACK_WERROR=ON .
+	rm -f $(VENV)/.editable
 
 test-cpp: system-deps
-	cmake -S . -B $(CPP_BUILD) -G "Unix Makefiles" -DCMAKE_BUILD_TYPE=Release -DAUVTRACK_BUILD_TESTS=ON -DAUVTRACK_BUILD_PYTHON=OFF
+	cmake -S . -B $(CPP_BUILD) -G "Unix Makefiles" $(CMAKE_DEV_FLAGS) -DAUVTRACK_BUILD_TESTS=ON -DAUVTRACK_BUILD_PYTHON=OFF
 	cmake --build $(CPP_BUILD) -j $(JOBS)
 	ctest --test-dir $(CPP_BUILD) --output-on-failure
 
+FIRMWARE_BUILD ?=
 test-python: install
-	$(PY) -m pytest
+	AUVTRACK_FIRMWARE_BUILD=$(FIRMWARE_BUILD) $(PY) -m pytest
+
+# Every supported CPython (3.9-3.13, those under ~/.pyenv/versions), each with its oldest and
+# newest numpy: tools/test_pythons.sh.
+.PHONY: test-pythons
+test-pythons:
+	JOBS=$(JOBS) tools/test_pythons.sh
+
+# ruff (lint and format), clang-format and mypy, as configured in pyproject.toml and
+# .clang-format; `make format` rewrites what `make lint` would reject.
+CXX_SOURCES = $(shell git ls-files '*.cpp' '*.hpp')
+.PHONY: lint format
+lint: system-deps venv
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
+	clang-format --dry-run -Werror $(CXX_SOURCES)
+	$(VENV)/bin/mypy
+	@echo "lint: clean"
+
+format: system-deps venv
+	$(VENV)/bin/ruff check --fix .
+	$(VENV)/bin/ruff format .
+	clang-format -i $(CXX_SOURCES)
+
+# The developer loop: an editable install (Python files take effect at once; a changed C++ file
+# is rebuilt incrementally when auvtrack is next imported), the C++ tests built incrementally,
+# and the fast tests only (all of ctest, which takes seconds; pytest without the slow and embedded
+# marks). `make test` is the full suite.
+.PHONY: dev check
+dev: system-deps venv $(VENV)/.editable
+$(VENV)/.editable:
+	$(PIP) install $(PIP_FLAGS) --no-build-isolation --no-deps -e . \
+	  -Ceditable.rebuild=true -Cbuild-dir=build/editable -Ccmake.define.AUVTRACK_WERROR=ON
+	touch $@
+
+check: dev
+	cmake -S . -B $(CPP_BUILD) -G "Unix Makefiles" $(CMAKE_DEV_FLAGS) -DAUVTRACK_BUILD_TESTS=ON -DAUVTRACK_BUILD_PYTHON=OFF >/dev/null
+	cmake --build $(CPP_BUILD) -j $(JOBS)
+	ctest --test-dir $(CPP_BUILD) --output-on-failure -j $(JOBS)
+	$(PY) -c "import auvtrack"  # rebuilds the extension now if a C++ file changed
+	$(PY) -m pytest -q -m "not slow and not embedded"
 
 # The firmware path: auvtrack installed with cmake --install into a fresh prefix, the stand-alone
 # consumer examples/firmware_loop built against it and run, every public header compiled with

@@ -23,6 +23,7 @@ from auvtrack.controllers import HierarchicalAdaptive, HierarchicalRise
 from auvtrack.trajectories import Helix, PitchLoop
 
 ROOT = Path(__file__).resolve().parents[2]
+pytestmark = pytest.mark.embedded
 CONTROLLERS = {"1+": HierarchicalAdaptive, "2+": HierarchicalRise}
 TRAJECTORIES = {"helix": Helix, "pitch_loop": PitchLoop}
 
@@ -46,9 +47,29 @@ def _run(cmd: list[str]) -> str:
     return proc.stdout
 
 
+def _prebuilt() -> Path | None:
+    """The demo `make test-embedded` built (AUVTRACK_FIRMWARE_BUILD names its build directory).
+
+    `make test` builds the installed consumer once and points the tests at it; the same checks of
+    the installed layout are made on its prefix.
+    """
+    build = os.environ.get("AUVTRACK_FIRMWARE_BUILD")
+    if not build:
+        return None
+    root = Path(build)
+    prefix, exe = root / "prefix", root / "firmware_loop" / "firmware_loop"
+    assert (prefix / "include" / "auvtrack" / "fixed_rate_controller.hpp").is_file(), prefix
+    assert (prefix / "share" / "auvtrack" / "cmake" / "auvtrackConfigVersion.cmake").is_file()
+    assert exe.is_file(), f"AUVTRACK_FIRMWARE_BUILD={build} holds no firmware_loop/firmware_loop"
+    return exe
+
+
 @pytest.fixture(scope="module")
 def firmware_loop(tmp_path_factory) -> Path:
     """The host demo built against auvtrack installed into a temporary prefix."""
+    prebuilt = _prebuilt()
+    if prebuilt is not None:
+        return prebuilt
     tmp = tmp_path_factory.mktemp("firmware_loop")
     cmake = _cmake()
     lib_build, prefix, example_build = tmp / "auvtrack-build", tmp / "prefix", tmp / "example-build"

@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# Builds and tests auvtrack on every CPython from 3.9 to 3.13 that this machine has (pyenv keeps
+# them under ~/.pyenv/versions; a missing one is skipped with a printed line), each with the
+# oldest and the newest numpy that it supports. One wheel is built per Python (the extension does
+# not compile against numpy's headers, so one build serves both numpy versions); each
+# (Python, numpy) pair gets its own virtual environment under build/pythons/ and runs the fast
+# test suite (pytest -m "not slow and not embedded"; the full suite runs on the main Python in
+# `make test-python`). A summary table is printed at the end; any failure fails the script.
+#
+# Usage: tools/test_pythons.sh [VERSION ...]     (default: 3.9 3.10 3.11 3.12 3.13)
+# Environment: PYENV_VERSIONS (default ~/.pyenv/versions), JOBS (default 2).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+versions=("$@")
+[ ${#versions[@]} -gt 0 ] || versions=(3.9 3.10 3.11 3.12 3.13)
+pyenv_versions=${PYENV_VERSIONS:-$HOME/.pyenv/versions}
+work=build/pythons
+mkdir -p "$work/wheels"
+pip_flags=(--disable-pip-version-check -q --no-input)
+
+# The oldest numpy with wheels for each Python (and at least the package's own floor, 1.23).
+oldest_numpy() {
+  case "$1" in
+    3.9 | 3.10) echo 1.23.0 ;;
+    3.11) echo 1.23.2 ;;
+    3.12) echo 1.26.0 ;;
+    3.13) echo 2.1.0 ;;
+    *) echo "error: no oldest numpy known for Python $1" >&2; return 1 ;;
+  esac
+}
+
+summary=()
+status=0
+for version in "${versions[@]}"; do
+  # The newest installed patch release of this minor version.
+  python=$(ls -d "$pyenv_versions/$version".*/bin/python3 2>/dev/null | sort -V | tail -n 1 || true)
+  if [ -z "$python" ]; then
+    echo "skipped: CPython $version is not installed under $pyenv_versions"
+    summary+=("$(printf '%-8s %-10s %s' "$version" "-" "skipped (not installed)")")
+    continue
+  fi
+  full=$("$python" -c 'import platform; print(platform.python_version())')
+  echo "== CPython $full ($python)"
+  builder="$work/py$version-build"
+  [ -x "$builder/bin/python" ] || "$python" -m venv "$builder"
+  "$builder/bin/python" -m pip install "${pip_flags[@]}" scikit-build-core==1.2.0 pybind11==3.1.0 ninja
+  rm -f "$work/wheels"/auvtrack-*-cp${version/./}-*.whl
+  CMAKE_BUILD_PARALLEL_LEVEL=${JOBS:-2} "$builder/bin/python" -m pip wheel "${pip_flags[@]}" \
+    --no-build-isolation --no-deps -w "$work/wheels" .
+  wheel=$(ls "$work/wheels"/auvtrack-*-cp${version/./}-*.whl)
+  for which in oldest newest; do
+    if [ "$which" = oldest ]; then spec="numpy==$(oldest_numpy "$version")"; else spec=numpy; fi
+    env="$work/py$version-numpy-$which"
+    rm -rf "$env"
+    "$python" -m venv "$env"
+    "$env/bin/python" -m pip install "${pip_flags[@]}" "$wheel" "$spec" pytest hypothesis
+    numpy=$("$env/bin/python" -c 'import numpy; print(numpy.__version__)')
+    # Run from an empty directory so that the installed package, not python/, is imported.
+    log="$env/pytest.log"
+    if (cd "$env" && "$env/bin/python" -m pytest -q -p no:cacheprovider -c "$root/pyproject.toml" \
+          --rootdir "$root" -m "not slow and not embedded" "$root/tests/python") >"$log" 2>&1; then
+      result=$(tail -n 1 "$log" | sed 's/^=* *//; s/ *=*$//')
+    else
+      result="FAILED: $(tail -n 1 "$log" | sed 's/^=* *//; s/ *=*$//') (see $log)"
+      status=1
+      tail -n 30 "$log"
+    fi
+    echo "   numpy $numpy: $result"
+    summary+=("$(printf '%-8s %-10s %s' "$full" "$numpy" "$result")")
+  done
+done
+echo
+echo "== make test-pythons: fast suite (not slow, not embedded) per Python and numpy"
+printf '%-8s %-10s %s\n' Python numpy result
+printf '%s\n' "${summary[@]}"
+exit $status
