@@ -388,6 +388,7 @@ class TestReferenceSelfCheck:
             assert_close(fd1, quantities[mid][4], rtol=1e-8, what="eta_d'")
             assert_close(fd2, quantities[mid][5], rtol=1e-7, what="eta_d''")
 
+    @pytest.mark.slow
     def test_closed_loop_tracking_improves(self):
         """A 6 s Controller 1+ run on trajectory 1 closes most of the initial error."""
         res = npref.simulate(

@@ -13,6 +13,8 @@ from auvtrack import Vehicle, simulate
 from auvtrack.controllers import HierarchicalAdaptive, HierarchicalRise
 from auvtrack.trajectories import Helix
 
+pytestmark = pytest.mark.slow  # hour-long closed-loop runs
+
 HOUR = 3600.0
 CHECKPOINTS = (600.0, 1800.0, HOUR)
 

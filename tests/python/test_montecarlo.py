@@ -101,6 +101,7 @@ def test_threads_and_processes_give_the_same_study(study_file):
     assert other.rows[0]["final_position_error"] != threads.rows[0]["final_position_error"]
 
 
+@pytest.mark.slow
 def test_progress_callback_and_outputs(study_file, tmp_path):
     sc = scenario.load(study_file)
     calls = []

@@ -148,6 +148,7 @@ def test_euler_angles_round_trip_away_from_the_singularity(roll, pitch, yaw):
 # --- The kinematic level: eq. (12), (13), (19) -----------------------------------------------
 
 
+@pytest.mark.slow
 @PROPERTIES
 @given(
     x=states(max_exponent=12),
@@ -188,6 +189,7 @@ def internal_state(c):
     return [np.asarray(getattr(c, n), dtype=float) for n in INTERNALS if hasattr(c, n)]
 
 
+@pytest.mark.slow
 @PROPERTIES
 @given(
     name=st.sampled_from(sorted(CONTROLLERS)),
@@ -213,6 +215,7 @@ def test_controller_outputs_are_finite_or_a_reported_fault(name, gains, xs, ref,
         assert all(np.all(np.isfinite(a)) for a in internal_state(c))
 
 
+@pytest.mark.slow
 @PROPERTIES
 @given(x=states(max_exponent=4), u=wide_vectors(6, 300), dt=finite(-6, -1).map(lambda e: 10.0**e))
 def test_rk4_step_stays_on_the_group_or_reports_overflow(x, u, dt):

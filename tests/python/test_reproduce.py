@@ -10,6 +10,8 @@ import pytest
 from auvtrack import cli, paper_values, plotting
 from auvtrack.reproduce import RUNS, run_paper
 
+pytestmark = pytest.mark.slow  # the module-scoped reproduction runs for many seconds
+
 DT = 0.01
 
 

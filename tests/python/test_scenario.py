@@ -210,6 +210,7 @@ def test_waypoints_scenario_and_python_trajectory():
     assert not r.diverged and r.position_error[-1] < 0.05
 
 
+@pytest.mark.slow
 def test_cli_simulate_writes_arrays_metrics_and_plots(tmp_path):
     out = tmp_path / "out"
     code = cli.main(
