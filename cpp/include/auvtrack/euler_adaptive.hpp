@@ -7,6 +7,12 @@
 ///   s = (eta_d' - sigma e) - eta',  e = eta - eta_d (angles wrapped),
 /// with the four regressors phi = (eta_r'', eta', 1, s), eta_r'' = eta_d'' - sigma (eta' - eta_d'),
 /// and u = J(Theta)^T tau_eta. It is singular at pitch = +-90 deg by construction.
+///
+/// Option (regressors = 5): the paper's Section 5.1 lists Controller 1's gains for i = 1..5.
+/// auvtrack's reading of the fifth regressor mirrors Controller 1+'s phi_5 = |e| |V| e_1:
+/// phi_5 = |s| |eta'| s_1, so that |phi_5| = |s| |eta'| (the velocity-squared term that covers
+/// quadratic damping). The fifth term uses the fourth term's gains (f_4, delta_4, theta0_4,
+/// leakage_4, theta_max_4); the paper gives one value for every i. The default (4) is unchanged.
 
 #include "auvtrack/adaptive_law.hpp"
 #include "auvtrack/euler_kinematics.hpp"
@@ -20,10 +26,14 @@ struct EulerAdaptiveGains {
   S sigma = S(1);  ///< sliding-surface slope, 1/s
   /// f_i = 1, delta_i = 0.1, theta_i(0) = 0; no leakage, no bound (the paper's eq. 22)
   AdaptiveLawGains<S, 4> law;
+  /// Number of regressors: 4 (default, phi = (eta_r'', eta', 1, s)) or 5 (adds |phi_5| =
+  /// |s| |eta'|, with the gains of term 4; see the file comment).
+  int regressors = 4;
 
   /// nullptr when valid, otherwise what is wrong.
   [[nodiscard]] const char* check() const noexcept {
     if (!(sigma > S(0)) || !std::isfinite(sigma)) return "sigma must be finite and > 0";
+    if (regressors != 4 && regressors != 5) return "regressors must be 4 or 5";
     return law.check();
   }
 };
@@ -35,13 +45,22 @@ template <typename S>
 class EulerAdaptive {
  public:
   using Gains = EulerAdaptiveGains<S>;
+  using Vector1 = Eigen::Matrix<S, 1, 1>;
 
   /// Precondition: gains.check() == nullptr.
-  explicit EulerAdaptive(const Gains& gains = Gains()) noexcept : gains_(gains) { reset(); }
+  explicit EulerAdaptive(const Gains& gains = Gains()) noexcept : gains_(gains) {
+    law5_.f[0] = gains_.law.f[3];
+    law5_.delta[0] = gains_.law.delta[3];
+    law5_.theta0[0] = gains_.law.theta0[3];
+    law5_.leakage[0] = gains_.law.leakage[3];
+    law5_.theta_max[0] = gains_.law.theta_max[3];
+    reset();
+  }
 
-  /// Restores theta to theta0 and clears the fault.
+  /// Restores theta (and theta_5) to theta0 and clears the fault.
   void reset() noexcept {
     theta_ = gains_.law.theta0;
+    theta5_ = law5_.theta0;
     fault_ = Fault::none;
   }
 
@@ -66,7 +85,11 @@ class EulerAdaptive {
     const S s_norm = s.norm();
     Vector4<S> norms;
     norms << eta_r_ddot.norm(), x.eta_dot.norm(), S(1), s_norm;
-    const Vector6<S> tau = detail::adaptive_control<S, 4>(theta_, norms, gains_.law.delta, s);
+    Vector6<S> tau = detail::adaptive_control<S, 4>(theta_, norms, gains_.law.delta, s);
+    const bool five = gains_.regressors == 5;
+    Vector1 norm5;
+    norm5[0] = s_norm * x.eta_dot.norm();  // |phi_5| = |s| |eta'|
+    if (five) tau += detail::adaptive_control<S, 1>(theta5_, norm5, law5_.delta, s);
     const Vector6<S> u = body_wrench<S>(state.R, x.T, tau);
     if (!u.allFinite()) {
       fault_ = Fault::non_finite_output;
@@ -74,11 +97,16 @@ class EulerAdaptive {
     }
     const Vector4<S> next = detail::adaptive_update<S, 4>(
         theta_, detail::adaptive_rate<S, 4>(gains_.law.f, norms, s_norm), gains_.law, dt);
-    if (!next.allFinite()) {
+    const Vector1 next5 =
+        five ? detail::adaptive_update<S, 1>(
+                   theta5_, detail::adaptive_rate<S, 1>(law5_.f, norm5, s_norm), law5_, dt)
+             : theta5_;
+    if (!next.allFinite() || !next5.allFinite()) {
       fault_ = Fault::state_overflow;
       return Vector6<S>::Zero();
     }
     theta_ = next;
+    theta5_ = next5;
     return u;
   }
 
@@ -86,12 +114,16 @@ class EulerAdaptive {
   [[nodiscard]] const Gains& gains() const noexcept { return gains_; }
   /// The adaptive gains theta_1..theta_4.
   [[nodiscard]] const Vector4<S>& theta() const noexcept { return theta_; }
+  /// The fifth adaptive gain theta_5 (stays at theta0_4 unless regressors == 5).
+  [[nodiscard]] S theta5() const noexcept { return theta5_[0]; }
   /// The fault of the last step (Fault::none when it succeeded).
   [[nodiscard]] Fault fault() const noexcept { return fault_; }
 
  private:
   Gains gains_;
+  AdaptiveLawGains<S, 1> law5_;  // gains of the fifth term: those of term 4
   Vector4<S> theta_;
+  Vector1 theta5_;
   Fault fault_ = Fault::none;
 };
 
