@@ -219,23 +219,30 @@ void bind_controllers(py::module_& m) {
       "the reading used). Singular at pitch = +-90 deg by construction.")
       .def(py::init([](const Real& sigma, const ArrayLike& f, const ArrayLike& delta,
                        const ArrayLike& theta0, const ArrayLike& leakage,
-                       const ArrayLike& theta_max) {
+                       const ArrayLike& theta_max, int regressors) {
              EA::Gains g;
              g.sigma = real(sigma, "sigma");
              g.law = law_gains<4>(f, delta, theta0, leakage, theta_max);
+             g.regressors = regressors;
              check_or_raise(g.check());
              return EA(g);
            }),
            "sigma"_a = 1.0, "f"_a = 1.0, "delta"_a = 0.1, "theta0"_a = 0.0, py::kw_only(),
-           "leakage"_a = 0.0, "theta_max"_a = kInf,
+           "leakage"_a = 0.0, "theta_max"_a = kInf, "regressors"_a = 4,
            (std::string("Parameters (the paper's values are the defaults)\n----------\nsigma : "
                         "float\n    Sliding-surface slope, > 0.\n"
                         "f, delta : float or (4,)\n    > 0.\ntheta0 : float or (4,)\n    >= 0.\n") +
-            kRobustLawDoc)
+            kRobustLawDoc +
+            "regressors : int\n    4 (default: phi = (eta_r'', eta', 1, s)) or 5 (adds |phi_5| = "
+            "|s| |eta'|, the\n    reading of the paper's i = 1..5; term 5 uses the gains of term "
+            "4).\n")
                .c_str())
       .def("step", &checked_step<EA>, "t"_a, "state"_a, "reference"_a, "dt"_a, kStepDoc)
       .def("reset", &EA::reset, "Restores theta to theta0.")
       .def_property_readonly("theta", &EA::theta, "Adaptive gains theta_1..theta_4.")
+      .def_property_readonly("theta5", &EA::theta5, "Adaptive gain theta_5 (regressors = 5).")
+      .def_property_readonly(
+          "regressors", [](const EA& c) { return c.gains().regressors; }, "4 or 5.")
       .def_property_readonly("sigma", [](const EA& c) { return c.gains().sigma; })
       .def_property_readonly("f", [](const EA& c) { return c.gains().law.f; })
       .def_property_readonly("delta", [](const EA& c) { return c.gains().law.delta; })
