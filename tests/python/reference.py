@@ -569,18 +569,26 @@ class EulerAdaptive:
     ``phi`` norms ``(|eta_d'' - sigma (eta' - eta_d')|, |eta'|, 1, |s|)``,
     ``tau_eta = sum_i theta_i n_i^2 s / max(|s| n_i, delta_i)``, ``u = J^T tau_eta``,
     then ``theta_i += dt f_i |s| n_i``.
+
+    ``regressors=5`` adds the fifth term ``n_5 = |s| |eta'|`` (the reading of the paper's
+    i = 1..5, mirroring Controller 1+'s ``|e| |V|``) with the gains of term 4; its estimate is
+    ``theta5``.
     """
 
-    def __init__(self, sigma=1.0, f=1.0, delta=0.1, theta0=0.0):
+    def __init__(self, sigma=1.0, f=1.0, delta=0.1, theta0=0.0, regressors=4):
+        if regressors not in (4, 5):
+            raise ValueError("regressors must be 4 or 5")
         self.sigma = float(sigma)
+        self.regressors = regressors
         self.f = _per_term(f, 4)
         self.delta = _per_term(delta, 4)
         self.theta0 = _per_term(theta0, 4)
         self.reset()
 
     def reset(self):
-        """Restore ``theta = theta0``."""
+        """Restore ``theta = theta0`` and ``theta5 = theta0_4``."""
         self.theta = self.theta0.copy()
+        self.theta5 = float(self.theta0[3])
 
     def step(self, t, state, ref, dt):
         """Control input u (6,); advances theta by dt."""
@@ -591,6 +599,10 @@ class EulerAdaptive:
         eta_r_ddot = eta_d_ddot - self.sigma * (eta_dot - eta_d_dot)
         norms = np.array([np.linalg.norm(eta_r_ddot), np.linalg.norm(eta_dot), 1.0, s_norm])
         tau_eta = _adaptive_law(self.theta, norms, self.delta, s)
+        if self.regressors == 5:
+            n5 = s_norm * float(np.linalg.norm(eta_dot))  # |phi_5| = |s| |eta'|
+            tau_eta = tau_eta + _adaptive_law([self.theta5], [n5], [self.delta[3]], s)
+            self.theta5 = self.theta5 + dt * self.f[3] * s_norm * n5
         self.theta = self.theta + dt * self.f * s_norm * norms
         return J.T @ tau_eta
 

@@ -432,6 +432,17 @@ CONTROLLER_CASES = {
             "theta0": [0.1, 0.2, 0.0, 0.4],
         },
     ),
+    "1 five regressors": ("EulerAdaptive", {"regressors": 5}),
+    "1 five regressors gains": (
+        "EulerAdaptive",
+        {
+            "sigma": 0.8,
+            "f": [0.5, 1.0, 2.0, 1.5],
+            "delta": [0.05, 0.2, 0.1, 0.3],
+            "theta0": [0.1, 0.2, 0.0, 0.4],
+            "regressors": 5,
+        },
+    ),
     "2": ("EulerRise", {}),
     "2 gains": ("EulerRise", {"alpha1": 1.5, "alpha2": 0.7, "ks": 30.0, "beta": 4.0}),
 }
@@ -439,7 +450,7 @@ CONTROLLER_CASES = {
 STATE_PROPERTIES = {
     "HierarchicalAdaptive": ("theta",),
     "HierarchicalRise": ("e0", "integral", "sign_integral", "beta"),
-    "EulerAdaptive": ("theta",),
+    "EulerAdaptive": ("theta", "theta5"),
     "EulerRise": ("e2_0", "integral"),
 }
 
@@ -457,6 +468,14 @@ SIM_CASES = {
     "2+ fossen helix": ("HierarchicalRise", {}, "fossen1994", "helix", True, None),
     "2+ odin pitch-loop 5ms": ("HierarchicalRise", {}, "odin", "pitch_loop", True, 5e-3),
     "1 odin helix": ("EulerAdaptive", {}, "odin", "helix", True, None),
+    "1 five regressors odin helix": (
+        "EulerAdaptive",
+        {"regressors": 5},
+        "odin",
+        "helix",
+        False,
+        None,
+    ),
     "2 fossen pitch-loop": ("EulerRise", {}, "fossen1994", "pitch_loop", True, None),
 }
 
