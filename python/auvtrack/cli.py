@@ -2,7 +2,8 @@
 
 Usage::
 
-    auvtrack reproduce [--out DIR] [--dt DT] [--control-period T] [--quiet]
+    auvtrack reproduce [--out DIR] [--dt DT] [--control-period T]
+                       [--vehicle identified|surrogate|FILE] [--quiet]
     auvtrack simulate SCENARIO.toml [--out DIR] [--seed N] [--no-plots] [--quiet]
     auvtrack montecarlo SCENARIO.toml [--runs N] [--seed N] [--out DIR] [--workers N]
                         [--processes] [--no-plots] [--quiet]
@@ -91,6 +92,14 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         metavar="T",
         help="controller sampling period in seconds, >= DT (default: DT)",
+    )
+    rep.add_argument(
+        "--vehicle",
+        default="identified",
+        metavar="identified|surrogate|FILE",
+        help="the report's vehicle; the two built-in ones are always reported side by side "
+        "(default: identified, the vehicle identified from the paper's Tables 3-4, the best "
+        "estimate of the model the paper simulated)",
     )
     rep.add_argument("--quiet", action="store_true", help="do not print progress")
 
@@ -287,6 +296,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                 dt=args.dt,
                 control_period=args.control_period,
                 progress=None if args.quiet else print,
+                vehicle=args.vehicle,
             )
         except OSError as exc:
             print(

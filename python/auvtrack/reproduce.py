@@ -8,7 +8,19 @@ paper's gains and initial state, and writes into an output directory
     values, the tracking outcome of every run, and remarks derived from the numbers.
 ``tables.csv``
     Tables 1-4 in long form: ``table, controller, input, statistic, paper, auvtrack, ratio``
-    (``ratio = auvtrack / paper``; ``nan`` where the paper prints 0).
+    (``ratio = auvtrack / paper``; ``nan`` where the paper prints 0), for the report's vehicle.
+``tables_vehicles.csv``
+    The same on every vehicle of the report, with columns ``vehicle`` and ``in_sample``.
+``claims.csv``
+    The paper's claims C1-C3 and the figure claims, scored on every vehicle.
+``k1_mechanism.png``
+    Controller 1+'s commanded speed against Controller 1's over the approach.
+
+The runs are made on two vehicles, reported side by side: the a-priori ODIN surrogate and the
+vehicle identified from the paper's Tables 3-4 (``tools/identify_vehicle.py``). On the
+identified vehicle Tables 3-4 are in-sample (agreement there is by construction); Tables 1-2,
+the figures' time histories, the pitch-loop outcomes and the prediction of Table 4 from a fit to
+Table 3 alone are held out.
 ``*.png``
     The paper's Figs. 1-6 and A.1-A.4, 3-D paths and a pitch-loop overview
     (see :data:`auvtrack.plotting.FIGURE_FILES`).
@@ -36,6 +48,10 @@ if TYPE_CHECKING:
 
 __all__ = [
     "RUNS",
+    "VEHICLE_CHOICES",
+    "DEFAULT_VEHICLE",
+    "resolve_vehicle",
+    "run_set",
     "CONVERGED_POSITION",
     "CONVERGED_ROTATION",
     "FINAL_WINDOW",
@@ -82,17 +98,24 @@ DEPARTURES = (
     "eqs. (7), (10) and (13). With the paper's conventions (R' = R s(w), E = R_d^T R) the "
     "printed sign drives the vehicle to Δθ = π. auvtrack uses "
     "w_r = -(2 k2 / sqrt(1 + cos Δθ)) vee(E - E^T) + w_d.",
-    "**Vehicle: ODIN surrogate.** The paper simulates the ODIN model, whose validated "
-    "parameter table is not published. auvtrack uses a surrogate of the same class (sphere of "
-    "radius 0.31 m, 125 kg, potential-flow added mass, neutrally buoyant, centres of gravity "
-    "and buoyancy at the origin; damping calibrated to the paper's input magnitudes), with the "
-    "parameters listed above. Input amplitudes therefore cannot match the paper exactly.",
+    "**Vehicle: ODIN surrogate and ODIN identified.** The paper simulates the ODIN model, "
+    "whose validated parameter table is not published. auvtrack reports two stand-ins side by "
+    "side: the a-priori ODIN surrogate (sphere of radius 0.31 m, 125 kg, potential-flow added "
+    "mass, neutrally buoyant, centres of gravity and buoyancy at the origin) and an isotropic "
+    "vehicle identified from the paper's Tables 3-4 by tools/identify_vehicle.py (a documented "
+    "least-squares fit; see the vehicle section). On the identified vehicle Tables 3-4 are "
+    "in-sample and are not evidence; only the held-out results are.",
     "**Baselines are faithful readings, not the originals.** Controller 1 follows Zhao & Yuh "
     "(2005) and Controller 2 follows Fischer et al. (2014), both as described in the paper; "
     "the originals' exact regressors and implementation details are not public.",
     "**Controller 1 uses 4 regressors** (η_r'', η', 1, s), with "
     "η_r'' = η_d'' - σ(η' - η_d') and s = (η_d' - σ e) - η'; the paper's setting lists "
-    "parameters for i = 1..5, but the fifth regressor of the original is not specified.",
+    "parameters for i = 1..5, but the fifth regressor of the original is not specified. "
+    "A fifth regressor is available as an option (`EulerAdaptive(regressors=5)`: |φ_5| = "
+    "|s| |η'|, mirroring Controller 1+'s |e| |V|, with the gains of term 4); the default stays "
+    "at four because the original's list is unknown and the four-regressor reading is the one "
+    "fixed in the project's notes (the option's effect on Tables 1-2 is computed in the "
+    "evidence section).",
     "**Discretisation.** The adaptive laws (θ_i, eq. 22) and the RISE integrals (eqs. 28, 29 "
     "and Controller 2) are integrated by explicit Euler at the control period, updated after "
     "the input of the step is computed; the paper gives the continuous-time laws only.",
@@ -104,6 +127,14 @@ DEPARTURES = (
     "(w_d as printed in eq. 13), and the divergence test that stops a run (a non-finite "
     "value, |V| > 1e3, ‖p - p_d‖ > 1e4 or a controller fault such as a non-finite input).",
 )
+
+#: Built-in vehicles of ``run_paper(vehicle=...)`` (or a path to a vehicle file).
+VEHICLE_CHOICES = ("identified", "surrogate")
+#: The report's default vehicle: the one identified from Tables 3-4, the best available estimate
+#: of the model the paper simulated, so that the held-out comparisons (Tables 1-2, figures,
+#: pitch loop) test the controllers rather than the vehicle. The surrogate is always reported
+#: next to it.
+DEFAULT_VEHICLE = "identified"
 
 _CONTROLLER_CLASSES = {
     "1": "EulerAdaptive",
@@ -119,13 +150,16 @@ _TRAJECTORY_TEXT = {
 }
 
 
-def make_controller(key: str) -> Controller:
+def make_controller(key: str, **overrides: Any) -> Controller:
     """Create one of the four controllers with the paper's gains (Section 5.1).
 
     Parameters
     ----------
     key : {"1", "1+", "2", "2+"}
         Controller name as in the paper.
+    **overrides
+        Keyword arguments that replace or add to the paper's gains (e.g. ``regressors=5`` for
+        Controller 1, ``k2=0.1`` for Controller 1+).
 
     Returns
     -------
@@ -142,7 +176,73 @@ def make_controller(key: str) -> Controller:
     from . import controllers
 
     cls = getattr(controllers, _CONTROLLER_CLASSES[key])
-    return cls(**pv.PAPER_GAINS[key])
+    return cls(**{**pv.PAPER_GAINS[key], **overrides})
+
+
+def resolve_vehicle(choice: Union[str, os.PathLike[str]] = DEFAULT_VEHICLE) -> tuple[str, Vehicle]:
+    """The vehicle of a ``--vehicle`` choice: ``"identified"``, ``"surrogate"`` or a file.
+
+    Returns
+    -------
+    (label, Vehicle)
+        ``label`` is ``"identified"``, ``"surrogate"`` or the file's path.
+
+    Raises
+    ------
+    ValueError
+        If the file cannot be loaded.
+    """
+    import auvtrack
+
+    from . import identification
+    from .vehicles import DATA_DIR
+
+    name = os.fspath(choice)
+    if name == "surrogate":
+        return "surrogate", auvtrack.Vehicle.odin()
+    if name == "identified":
+        return "identified", auvtrack.Vehicle.from_file(DATA_DIR / identification.IDENTIFIED_FILE)
+    return name, auvtrack.Vehicle.from_file(name)
+
+
+def run_set(
+    vehicle: Vehicle,
+    dt: float = 1e-3,
+    control_period: Optional[float] = None,
+    gains: Optional[Mapping[str, Mapping[str, Any]]] = None,
+    runs: Sequence[tuple[str, str, float]] = RUNS,
+) -> dict[tuple[str, str], Any]:
+    """Simulate the reproduction's runs on one vehicle.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The plant.
+    dt, control_period : float
+        Integration step and controller period, s (see :func:`run_paper`).
+    gains : mapping, optional
+        Per controller key, gain overrides passed to :func:`make_controller`.
+    runs : sequence
+        ``(controller, trajectory, duration)`` triples (default :data:`RUNS`).
+
+    Returns
+    -------
+    dict
+        ``(controller, trajectory)`` to the run's ``SimulationResult``.
+    """
+    import auvtrack
+
+    out = {}
+    for ctr, traj, duration in runs:
+        out[(ctr, traj)] = auvtrack.simulate(
+            vehicle,
+            make_controller(ctr, **dict((gains or {}).get(ctr, {}))),
+            make_trajectory(traj),
+            duration,
+            dt=dt,
+            control_period=control_period,
+        )
+    return out
 
 
 def make_trajectory(name: str) -> Trajectory:
@@ -282,12 +382,18 @@ def _mat(m: Any) -> str:
     return "[" + "; ".join(_vec(r) for r in a) + "]"
 
 
-def _vehicle_lines(vehicle: Vehicle) -> list[str]:
+def _vehicle_lines(vehicle: Vehicle, label: str = "surrogate") -> list[str]:
     lines = []
     name = getattr(vehicle, "name", None)
+    how = {
+        "surrogate": "`--vehicle surrogate`, `auvtrack.Vehicle.odin()`: a-priori, not fitted",
+        "identified": "`--vehicle identified`, the default: identified from Tables 3-4 by "
+        "`tools/identify_vehicle.py`",
+    }.get(label, f"`--vehicle {label}`")
     lines.append(
-        f"- Vehicle: **{name or 'ODIN surrogate'}** (`auvtrack.Vehicle.odin()`); the "
-        "ODIN model of the paper is not published, see the departures below."
+        f"- Report's vehicle: **{name or label}** ({how}); the ODIN model of the paper is not "
+        "published, see the departures and the vehicle section below. The other built-in "
+        "vehicle is reported side by side."
     )
     fields = [
         ("M", "mass matrix M = M_RB + M_A (kg, kg m²)", _mat),
@@ -588,89 +694,20 @@ def _write_csv(path: Union[str, os.PathLike[str]], rows: Sequence[Mapping[str, A
             )
 
 
-def _why_lines(
-    vehicle: Vehicle,
-    results: Mapping[tuple[str, str], Any],
-    dt: float,
-    control_period: Optional[float],
-) -> list[str]:
-    """Remarks on why the numbers differ from the paper, each backed by a number computed here.
-
-    Two effects are quantified (steady-state inputs of the surrogate and the Sgn chatter of the
-    RISE laws); the remaining differences of Controllers 1 and 1+ are stated as unexplained,
-    with their likely causes named as such.
-    """
-    import numpy as np
-
-    import auvtrack
-
-    V_d = np.array([0.2, 0.0, 0.05, 0.0, 0.0, -0.1])  # helix body velocity (eq. 48)
-    u_ss = vehicle.coriolis(V_d) @ V_d + vehicle.damping(V_d) @ V_d
-    u_ss[np.abs(u_ss) < 1e-12] = 0.0  # rounding residue of exact zeros
-    r2p = results[("2+", "helix")]
-    late = r2p.t >= r2p.t[-1] - 2.0
-    u_late = np.abs(r2p.u[late]).mean(axis=0)
-    paper_u6 = [pv.paper_value(4, c, 6) for c in ("2", "2+")]
-    lines = [
-        "## Why the numbers differ",
-        "",
-        "Nothing was tuned to match the paper. Where a cause can be shown with a number, it is:",
-        "",
-        f"- **Steady-state inputs are set by the surrogate's damping.** On the helix the desired "
-        f"body velocity is constant, V_d = (0.2, 0, 0.05, 0, 0, -0.1), so once tracking the input "
-        f"is |C(V_d) V_d + D(V_d) V_d| = ({', '.join(_g(abs(x), 3) for x in u_ss)}) for the ODIN "
-        f"surrogate; Ctr 2+ holds |u| = ({', '.join(_g(x, 3) for x in u_late)}) over its last 2 s. "
-        f"The yaw torque u6 = D_l,66 |w_d| + D_q,66 w_d^2 = {_g(abs(u_ss[5]), 3)} N m dominates "
-        "the mean |u6| of Table 4 for both controllers"
-        + f" (paper: {paper_u6[0]:g} and {paper_u6[1]:g} N m)"
-        + ", which suggests ODIN's yaw damping is about twice the surrogate's; the u6 "
-        + "ratios near 0.5 follow from it.",
-    ]
-    # RISE chatter: rerun Ctr 2+ at half the step and compare max |u4|, |u5|.
-    half = auvtrack.simulate(
-        vehicle,
-        make_controller("2+"),
-        make_trajectory("helix"),
-        float(r2p.t[-1]),
-        dt=dt / 2,
-        control_period=None if control_period is None else control_period / 2,
-    )
-    m_full = float(np.abs(r2p.u[:, 3:5]).max())
-    m_half = float(np.abs(half.u[:, 3:5]).max())
-    lines += [
-        f"- **u4 and u5 of the RISE laws are Sgn chatter on rounding noise.** With the isotropic "
-        "surrogate the roll and pitch errors of the helix are zero in exact arithmetic; in "
-        "floating point they are rounding noise whose sign flips, and the beta Sgn(e) term of "
-        "eqs. (28)-(29) (and of Controller 2) integrates a kick of about beta dt per flip. The "
-        f"amplitude therefore depends on the step: max |u4|, |u5| of Ctr 2+ is {_g(m_full, 3)} N m "
-        f"at dt = {dt:g} s and {_g(m_half, 3)} N m at dt = {dt / 2:g} s (ratio "
-        f"{_g(m_half / m_full, 3)}, close to 1/sqrt(2): a random walk). The paper's 0.009-0.018 "
-        "N m suggest a smaller step or a different Sgn near 0; it does not say.",
-        "- **Controllers 1 and 1+ differ most, and that is not explained here.** Their transient "
-        "inputs (u1, u3, u6 maxima) depend on details the paper leaves open: Controller 1 is a "
-        "reading of Zhao & Yuh (2005) with four regressors (see the departures), and both "
-        "adaptive laws use one scalar gain on the whole 6-vector error, so the 5 m initial "
-        "position error also scales the heave and yaw channels while theta_i grows. Likely "
-        "causes, not verified: ODIN's anisotropic added mass and damping, and the original "
-        "regressors of Controller 1. The qualitative claims (Controller 1+ tracks the rotation "
-        "better; on the pitch loop the Euler-angle controllers fail and 1+/2+ converge) are "
-        "reproduced above.",
-        "",
-    ]
-    return lines
-
-
 def run_paper(
     out_dir: Union[str, os.PathLike[str]] = "results",
     dt: float = 1e-3,
     progress: Optional[Callable[[str], None]] = print,
     control_period: Optional[float] = None,
+    vehicle: Union[str, os.PathLike[str]] = DEFAULT_VEHICLE,
+    gains: Optional[Mapping[str, Mapping[str, Any]]] = None,
 ) -> dict[str, object]:
     """Run the paper's eight simulations and write the report, tables and figures.
 
     Controllers 1, 1+, 2 and 2+ (gains of Section 5.1) each track the helix (eq. 48; 25 s for
     Controllers 1/1+, 20 s for 2/2+) and the pitch loop (eq. 49; 20 s for 1/1+, 40 s for
-    2/2+), on ``Vehicle.odin()`` from the initial state of eq. (47).
+    2/2+) from the initial state of eq. (47), on the report's vehicle and, side by side, on the
+    other built-in one (the a-priori ODIN surrogate and the vehicle identified from Tables 3-4).
 
     Parameters
     ----------
@@ -683,6 +720,14 @@ def run_paper(
         with the report path at the end. Default :func:`print`; ``None`` is silent.
     control_period : float, optional
         Controller sampling period in seconds; ``None`` (default) uses ``dt``.
+    vehicle : {"identified", "surrogate"} or path, optional
+        The report's vehicle (its runs give the figures, ``tables.csv`` and the detailed
+        sections); default :data:`DEFAULT_VEHICLE`. Both built-in vehicles are always reported
+        side by side; a file is reported next to both.
+    gains : mapping, optional
+        Per controller key (``"1"``, ``"1+"``, ``"2"``, ``"2+"``), gain overrides of the
+        paper's Section 5.1 values, applied on every vehicle (to study what the claim scores
+        depend on). Default: the paper's gains.
 
     Returns
     -------
@@ -691,7 +736,11 @@ def run_paper(
         ``runs`` (list of per-run dicts: controller, trajectory, duration, wall_time, status
         -- ``"converged"``, ``"not converged"`` or ``"diverged"`` --, diverged_at, final and RMS
         errors, settling times, control energy), ``tables`` (the rows of
-        :func:`table_rows`), ``dt``, ``control_period`` and ``wall_time`` (total, s).
+        :func:`table_rows`), ``dt``, ``control_period`` and ``wall_time`` (total, s);
+        ``vehicle`` (the report's vehicle label), ``vehicles`` (labels in report order),
+        ``claims`` (vehicle label to :func:`auvtrack.reproduction_evidence.score_claims`),
+        ``tables_by_vehicle`` (label to rows), ``evidence`` (the computed explanations) and
+        ``evidence_figures`` (id to path).
 
     Raises
     ------
@@ -723,21 +772,23 @@ def run_paper(
 
     from . import plotting
 
+    label, vehicle_obj = resolve_vehicle(vehicle)
     out_dir = os.fspath(out_dir)
     os.makedirs(out_dir, exist_ok=True)
 
     t_start = time.perf_counter()
-    vehicle = auvtrack.Vehicle.odin()
+    others = [c for c in VEHICLE_CHOICES if c != label]
+    gains = {k: dict(v) for k, v in (gains or {}).items()}
     results: dict[tuple[str, str], Any] = {}
     entries: list[dict[str, Any]] = []
     controllers_used: dict[str, Controller] = {}
     for k, (ctr, traj, duration) in enumerate(RUNS, start=1):
-        controller = make_controller(ctr)
+        controller = make_controller(ctr, **gains.get(ctr, {}))
         controllers_used.setdefault(ctr, controller)
         trajectory = make_trajectory(traj)
         t0 = time.perf_counter()
         res = auvtrack.simulate(
-            vehicle, controller, trajectory, duration, dt=dt, control_period=control_period
+            vehicle_obj, controller, trajectory, duration, dt=dt, control_period=control_period
         )
         wall = time.perf_counter() - t0
         results[(ctr, traj)] = res
@@ -748,6 +799,26 @@ def run_paper(
             f"wall {wall:7.3f} s  {_outcome_text(res, ascii_only=True)}"
         )
     sim_wall = time.perf_counter() - t_start
+
+    from . import reproduction_evidence as ev
+
+    vehicles: dict[str, Any] = {label: vehicle_obj}
+    all_results: dict[str, Mapping[tuple[str, str], Any]] = {label: results}
+    for other in others:
+        vehicles[other] = resolve_vehicle(other)[1]
+        all_results[other] = run_set(vehicles[other], dt, control_period, gains)
+    order = [v for v in ("surrogate", "identified") if v in vehicles] + [
+        v for v in vehicles if v not in ("surrogate", "identified")
+    ]
+    evidence = ev.compute_evidence(
+        vehicles, all_results, label, dt, control_period, gains, make_controller, make_trajectory
+    )
+    claims = {v: ev.score_claims(all_results[v], classify) for v in order}
+    tables_by_vehicle = {v: table_rows(all_results[v]) for v in order}
+    evidence_figures = {
+        "k1_mechanism": ev.k1_figure(evidence["k1"], os.path.join(out_dir, "k1_mechanism.png"))
+    }
+    ev.write_csvs(out_dir, tables_by_vehicle, claims)
 
     rows = table_rows(results)
     figures = plotting.paper_figures(results, out_dir)
@@ -769,7 +840,7 @@ def run_paper(
         "## Setup",
         "",
     ]
-    lines += _vehicle_lines(vehicle)
+    lines += _vehicle_lines(vehicle_obj, label)
     lines += [
         "- Initial state (eq. 47): R = I, p = (5, 0, 0) m, V = 0.",
         f"- Trajectories: {_TRAJECTORY_TEXT['helix']}; {_TRAJECTORY_TEXT['pitch_loop']}.",
@@ -787,9 +858,14 @@ def run_paper(
         )
     lines += ["", "## Departures from the paper", ""]
     lines += [f"{i}. {d}" for i, d in enumerate(DEPARTURES, start=1)]
+    lines += [""]
+    lines += ev.vehicles_lines(vehicles, order, label)
+    lines += ev.side_by_side_lines(tables_by_vehicle, order)
+    lines += ev.claims_lines(claims, order, gains)
     lines += [
         "",
-        "## Tables 1-4: input amplitudes on the first trajectory",
+        f"## Tables 1-4 on the report's vehicle ({label}): input amplitudes on the first "
+        "trajectory",
         "",
         "Statistics over the recorded samples with t0 <= t <= t1 (forces in N, torques in "
         "N m); ratio = auvtrack / paper; — where the paper prints 0.",
@@ -813,8 +889,12 @@ def run_paper(
     lines += _pitch_loop_lines(by_key)
     lines += ["### Pitch-loop runs in detail", ""]
     lines += _run_table(entries, "pitch_loop")
-    lines += _why_lines(vehicle, results, dt, control_period)
+    lines += ev.evidence_lines(evidence, label, dt)
     lines += ["## Figures", ""]
+    for key, path in evidence_figures.items():
+        lines.append(
+            f"- {key} (computed evidence): [{os.path.basename(path)}]({os.path.basename(path)})"
+        )
     for key, path in figures.items():
         name = os.path.basename(path)
         lines.append(f"- {key}: [{name}]({name})")
@@ -837,4 +917,10 @@ def run_paper(
         "dt": dt,
         "control_period": cp,
         "wall_time": total_wall,
+        "vehicle": label,
+        "vehicles": order,
+        "claims": claims,
+        "tables_by_vehicle": tables_by_vehicle,
+        "evidence": evidence,
+        "evidence_figures": evidence_figures,
     }

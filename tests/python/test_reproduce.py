@@ -172,3 +172,120 @@ def test_cli_unwritable_output(tmp_path, capsys):
     blocker.write_text("not a directory")
     assert cli.main(["reproduce", "--out", str(blocker / "sub"), "--dt", "0.1", "--quiet"]) == 1
     assert "error" in capsys.readouterr().err
+
+
+# --------------------------------------------------------------------------- both vehicles
+
+
+def test_both_vehicles_side_by_side(reproduction):
+    out, summary, _ = reproduction
+    assert summary["vehicle"] == "identified"
+    assert summary["vehicles"] == ["surrogate", "identified"]
+    report = (out / "report.md").read_text(encoding="utf-8")
+    assert "## Tables 1-4 on both vehicles" in report
+    assert "## Vehicles: a-priori surrogate and identified" in report
+    assert "In-sample and held-out" in report
+    # in-sample entries are marked on the identified vehicle only, and only in Tables 3-4
+    with open(out / "tables_vehicles.csv", newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 2 * 48
+    for r in rows:
+        expect = (
+            r["vehicle"] == "identified"
+            and r["table"] in ("3", "4")
+            and r["input"]
+            in (
+                "u1",
+                "u2",
+                "u3",
+                "u6",
+            )
+        )
+        assert r["in_sample"] == ("1" if expect else "0"), r
+    # (the fitted entries' agreement at the fit's step, 1 ms, is checked in test_identify.py)
+
+
+def test_claims_are_scored_on_both_vehicles(reproduction):
+    out, summary, _ = reproduction
+    ids = ["C1", "C2 family 1", "C2 family 2"] + [f"C3 Table {n}" for n in (1, 2, 3, 4)]
+    ids += ["Fig. 1", "Fig. 4"]
+    for v in ("surrogate", "identified"):
+        claims = summary["claims"][v]
+        assert [c["id"] for c in claims] == ids
+        assert all(isinstance(c["reproduced"], bool) and c["evidence"] for c in claims)
+        # what the hierarchical family is known to do at any step: C1 holds
+        assert claims[0]["reproduced"], claims[0]
+    report = (out / "report.md").read_text(encoding="utf-8")
+    section = report.split("## The paper's claims, scored")[1].split("\n## ")[0]
+    for cid in ids:
+        assert f"| {cid} |" in section
+    with open(out / "claims.csv", newline="", encoding="utf-8") as fh:
+        assert len(list(csv.DictReader(fh))) == 2 * len(ids)
+
+
+def test_claim_scores_follow_the_gains():
+    """The scores are computed from the runs: changing a gain changes them."""
+    from auvtrack.reproduce import classify, resolve_vehicle, run_set
+    from auvtrack.reproduction_evidence import score_claims
+
+    _, vehicle = resolve_vehicle("identified")
+
+    def scores(gains):
+        return {
+            c["id"]: c["reproduced"]
+            for c in score_claims(run_set(vehicle, DT, None, gains), classify)
+        }
+
+    paper = scores(None)
+    assert paper["C1"] and not paper["C3 Table 1"]
+    # Controller 1+ with a tiny attitude gain no longer converges on the pitch loop
+    weak = scores({"1+": {"k2": 0.02}})
+    assert not weak["C1"]
+    # Controller 1+ with the RISE pair's k1 = 1: its maxima fall below Controller 1's
+    # (the k1 mechanism), and Fig. 1's crossover near 5 s is lost
+    slow = scores({"1+": {"k1": 1.0}})
+    assert slow["C3 Table 1"] and not slow["Fig. 1"]
+    assert paper["Fig. 1"]
+
+
+def test_evidence_is_computed(reproduction):
+    out, summary, _ = reproduction
+    ev = summary["evidence"]
+    # k1 mechanism: crossover radius of 4 (1 - exp(-x)) = x, none for k1 = 1
+    xc = ev["k1"]["crossover"]["1+"]
+    assert xc == pytest.approx(3.92, abs=0.01)
+    assert 4.0 * -math.expm1(-xc) == pytest.approx(xc, rel=1e-9)
+    assert ev["k1"]["crossover"]["2+"] is None
+    assert ev["k1"]["initial"]["1"][0] == pytest.approx(math.hypot(5.0, 2.0), rel=1e-6)
+    # u6: the identified vehicle's yaw damping exceeds the bound that Table 2 implies
+    u6 = ev["u6"]["identified"]
+    assert u6["table2"]["bound"] < u6["D_l66"] <= u6["table4"]["bound"]
+    # chatter grows with dt
+    for c, vals in ev["chatter"]["max"].items():
+        assert vals[0] > vals[-1] > 0, (c, vals)
+        assert 0.2 < ev["chatter"]["slope"][c] < 1.0
+    assert (out / "k1_mechanism.png").stat().st_size > 15000
+    report = (out / "report.md").read_text(encoding="utf-8")
+    assert "## Why the numbers differ: computed evidence" in report
+    assert f"{xc:.3g} m" in report
+    assert "(k1_mechanism.png)" in report
+
+
+def test_cli_vehicle_option(tmp_path, capsys):
+    assert (
+        cli.main(
+            [
+                "reproduce",
+                "--vehicle",
+                str(tmp_path / "none.toml"),
+                "--quiet",
+                "--out",
+                str(tmp_path / "o"),
+                "--dt",
+                "0.05",
+            ]
+        )
+        == 2
+    )
+    assert "not found" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
