@@ -55,6 +55,10 @@ PAPER_PITCH_LOOP = {"1": "fails", "1+": "converges", "2": "fails", "2+": "conver
 #: chatter) are left out.
 C3_INPUTS = {1: (1, 2, 3, 6), 2: (1, 2, 6), 3: (1, 2), 4: (1, 2)}
 
+#: Final rotation errors below this (rad) are at the level of the RISE laws' Sgn chatter; C2
+#: still compares them strictly, and says so in its evidence.
+ROTATION_FLOOR = 1e-5
+
 
 def _g(x: Optional[float], digits: int = 3) -> str:
     if x is None or not math.isfinite(float(x)):
@@ -127,6 +131,12 @@ def score_claims(
         sh = _settle(rh, settle_rotation, "rotation")
         faster = sh is not None and (sb is None or sh < sb)
         smaller = fh < fb
+        floor = (
+            f"; both final errors are below {ROTATION_FLOOR:g} rad, the level of the Sgn "
+            "chatter, where 'smaller' is decided by rounding noise"
+            if max(fh, fb) < ROTATION_FLOOR
+            else ""
+        )
         out.append(
             {
                 "id": f"C2 family {fam}",
@@ -135,7 +145,7 @@ def score_claims(
                 "reproduced": bool(faster and smaller),
                 "evidence": f"final Δθ {_g(fh)} vs {_g(fb)} rad "
                 f"({'smaller' if smaller else 'NOT smaller'}); below {settle_rotation:g} rad "
-                f"from {_g(sh)} vs {_g(sb)} s ({'faster' if faster else 'NOT faster'})",
+                f"from {_g(sh)} vs {_g(sb)} s ({'faster' if faster else 'NOT faster'})" + floor,
             }
         )
     # C3: smaller inputs, per table
@@ -344,8 +354,9 @@ def yaw_damping_bound(
     sel = (t >= window[0]) & (t <= window[1])
     tt, r = t[sel], np.asarray(result.V)[sel, 5]
     T = float(tt[-1] - tt[0])
-    int_r = float(np.trapz(r, tt)) if hasattr(np, "trapz") else float(np.trapezoid(r, tt))
-    int_r2 = float(np.sum(0.5 * (r[1:] ** 2 + r[:-1] ** 2) * np.diff(tt)))
+    h = np.diff(tt)  # trapezoidal rule (np.trapz is deprecated in NumPy 2)
+    int_r = float(np.sum(0.5 * (r[1:] + r[:-1]) * h))
+    int_r2 = float(np.sum(0.5 * (r[1:] ** 2 + r[:-1] ** 2) * h))
     delta_r = float(r[-1] - r[0])
     inertia = float(np.asarray(vehicle.M)[5, 5])
     q = float(np.asarray(vehicle.D_quadratic)[5])
