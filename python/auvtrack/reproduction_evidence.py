@@ -503,7 +503,15 @@ def compute_evidence(
     u6 = {}
     for name, veh in vehicles.items():
         r = all_results[name]
+        V_d = np.array([0.2, 0.0, 0.05, 0.0, 0.0, -0.1])  # helix body velocity (eq. 48)
+        steady = np.asarray(veh.coriolis(V_d)) @ V_d + np.asarray(veh.damping(V_d)) @ V_d
+        means = {}
+        for ctr in ("1", "1+", "2", "2+"):
+            number = 2 if ctr in ("1", "1+") else 4
+            means[ctr] = float(_amplitudes(r[(ctr, "helix")], number)[1][5])
         u6[name] = {
+            "steady": float(abs(steady[5])),
+            "means": means,
             "table2": yaw_damping_bound(
                 r[("1+", "helix")], veh, pv.paper_value(2, "1+", 6), pv.TABLES[2].window
             ),
@@ -816,12 +824,41 @@ def evidence_lines(evidence: Mapping[str, Any], label: str, dt: float) -> list[s
         "### u6 measures the vehicle's yaw damping, and Tables 2 and 3-4 need different ones",
         "",
         "On the helix the desired yaw rate is the constant -0.1 rad/s, so once tracking, u6 is "
-        "the steady yaw torque D_l,66 · 0.1 + D_q,66 · 0.01. For a vehicle whose yaw is "
-        "decoupled (every isotropic, neutral one: I r' + (D_l,66 + D_q,66 |r|) r = u6 "
-        "exactly), integrating over the table's window gives "
-        "D_l,66 ≤ (T · mean|u6| + I |Δr| + D_q,66 ∫r² dt) / |∫r dt|, with ∫r dt the yaw "
-        "turned (≈ -T/10 when the ramp is tracked). With each vehicle's I, D_q,66 and its own "
-        "run's ∫r, Δr, ∫r²:",
+        "the steady yaw torque D_l,66 · 0.1 + D_q,66 · 0.01. The steady yaw torque "
+        "|C(V_d) V_d + D(V_d) V_d|_6 of each vehicle against the mean |u6| of the four "
+        "controllers (Tables 2 and 4 windows):",
+        "",
+        "| vehicle | steady yaw torque (N m) | Ctr 1 | Ctr 1+ | Ctr 2 | Ctr 2+ |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    for v, e in evidence["u6"].items():
+        out.append(
+            f"| {v} | {e['steady']:.4g} | "
+            + " | ".join(f"{e['means'][c]:.4g}" for c in ("1", "1+", "2", "2+"))
+            + " |"
+        )
+    out.append(
+        "| paper | | "
+        + " | ".join(
+            f"{pv.paper_value(2 if c in ('1', '1+') else 4, c, 6):g}"
+            for c in ("1", "1+", "2", "2+")
+        )
+        + " |"
+    )
+    worst = max(
+        abs(m / e["steady"] - 1.0) for e in evidence["u6"].values() for m in e["means"].values()
+    )
+    pm = [pv.paper_value(2 if c in ("1", "1+") else 4, c, 6) for c in ("1", "1+", "2", "2+")]
+    out += [
+        "",
+        f"- On every vehicle, every controller's mean |u6| is within {100 * worst:.1f} % of the "
+        "vehicle's steady yaw torque: it measures the vehicle, not the controller. The "
+        f"paper's four means span a factor {max(pm) / min(pm):.3g}. How far apart the yaw "
+        "models behind them must be: for a vehicle whose yaw is decoupled (every isotropic, "
+        "neutral one: I r' + (D_l,66 + D_q,66 |r|) r = u6 exactly), integrating over the "
+        "table's window gives D_l,66 ≤ (T · mean|u6| + I |Δr| + D_q,66 ∫r² dt) / |∫r dt|, "
+        "with ∫r dt the yaw turned (≈ -T/10 when the ramp is tracked). With each vehicle's "
+        "I, D_q,66 and its own run's ∫r, Δr, ∫r²:",
         "",
         "| vehicle | table, controller | paper mean |u6| (N m) | T (s) | ∫r dt (rad) | "
         "bound on D_l,66 (N m s) | same, ideal ramp | vehicle's D_l,66 |",
@@ -845,12 +882,19 @@ def evidence_lines(evidence: Mapping[str, Any], label: str, dt: float) -> list[s
         )
     if "identified" in evidence["u6"]:
         e = evidence["u6"]["identified"]
-        out.append(
-            f"- Tables 3-4 need D_l,66 ≈ {e['D_l66']:.3g} N m s (identified; the Table 4 bound "
-            f"is {e['table4']['bound']:.3g}), Table 2 at most {e['table2']['bound']:.3g}: the "
-            "two table pairs of the paper cannot come from one yaw model that tracks the ramp "
-            "in both runs. u6 of Tables 1-2 is therefore not a test of the controllers."
-        )
+        b2 = e["table2"]["bound"]
+        if e["D_l66"] > b2:
+            out.append(
+                f"- Tables 3-4 need D_l,66 ≈ {e['D_l66']:.3g} N m s (identified; the Table 4 "
+                f"bound is {e['table4']['bound']:.3g}), Table 2 at most {b2:.3g}: the two table "
+                "pairs of the paper cannot come from one yaw model that tracks the ramp in both "
+                "runs. u6 of Tables 1-2 is therefore not a test of the controllers."
+            )
+        else:
+            out.append(
+                f"- The identified D_l,66 = {e['D_l66']:.3g} N m s satisfies Table 2's bound "
+                f"({b2:.3g}): Tables 2 and 3-4 are compatible in yaw."
+            )
     out.append("")
     # k1 mechanism
     k = evidence["k1"]

@@ -260,6 +260,12 @@ def test_evidence_is_computed(reproduction):
     # u6: the identified vehicle's yaw damping exceeds the bound that Table 2 implies
     u6 = ev["u6"]["identified"]
     assert u6["table2"]["bound"] < u6["D_l66"] <= u6["table4"]["bound"]
+    # ... and every controller's mean |u6| is the vehicle's steady yaw torque
+    for v in ("surrogate", "identified"):
+        e = ev["u6"][v]
+        assert e["steady"] == pytest.approx(0.1 * e["D_l66"] + 0.01 * 5.0, rel=1e-9)
+        for c, m in e["means"].items():
+            assert m == pytest.approx(e["steady"], rel=0.05), (v, c)
     # chatter grows with dt
     for c, vals in ev["chatter"]["max"].items():
         assert vals[0] > vals[-1] > 0, (c, vals)
