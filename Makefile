@@ -143,6 +143,12 @@ clean:
 study: install
 	$(PY) tools/robustness_study.py --runs 200
 
+# Re-identifies the vehicle of the paper from its Tables 3-4 (tools/identify_vehicle.py, scipy;
+# about 4 minutes on one core) and rewrites python/auvtrack/data/vehicles/odin_identified*.toml.
+.PHONY: identify
+identify: install
+	$(PY) tools/identify_vehicle.py
+
 # Benchmarks (figures only; tests never assert timings): builds the Google Benchmark executables
 # in Release, runs them, callgrind instruction counts and bench/bench_python.py, and writes
 # bench/RESULTS.md. `make bench BENCH_FLAGS=--quick` is a short smoke run.
