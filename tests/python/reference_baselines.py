@@ -172,3 +172,116 @@ class ComputedTorqueSE3:
         )
         self.V_r, self.V_r_dot = V_r, V_r_dot
         return u
+
+
+# ---------------------------------------------------------------------------------------------
+# SampledTrajectory: clamped cubic splines on p and on the quaternion components, normalised
+# ---------------------------------------------------------------------------------------------
+
+
+def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product of x-y-z-w quaternions."""
+    av, aw, bv, bw = a[:3], a[3], b[:3], b[3]
+    return np.concatenate([aw * bv + bw * av + np.cross(av, bv), [aw * bw - av @ bv]])
+
+
+def _quat_conj(q: np.ndarray) -> np.ndarray:
+    return np.concatenate([-q[:3], q[3:]])
+
+
+def quat_to_matrix(q: np.ndarray) -> np.ndarray:
+    """Rotation matrix of a unit x-y-z-w quaternion: R x = q (x) (0, x) (x) conj(q)."""
+    cols = [
+        _quat_mul(_quat_mul(q, np.concatenate([e, [0.0]])), _quat_conj(q))[:3] for e in np.eye(3)
+    ]
+    return np.array(cols).T
+
+
+class SampledTrajectory:
+    """Timed pose samples interpolated by clamped cubic splines (docs/controllers-baselines.md).
+
+    The spline of each channel is written as piecewise cubics c_k0 + c_k1 s + c_k2 s^2 + c_k3 s^3
+    in s = t - t_k, with 4 (n - 1) unknowns per channel solved from the interpolation, C1, C2
+    and clamping conditions as one dense linear system (not the moment recursion).
+    """
+
+    def __init__(self, times, positions, quaternions, start_velocity=None, end_velocity=None):
+        t = np.asarray(times, dtype=float)
+        P = np.asarray(positions, dtype=float)
+        Q = np.array(quaternions, dtype=float)
+        Q /= np.linalg.norm(Q, axis=1, keepdims=True)
+        for i in range(1, len(Q)):
+            if Q[i] @ Q[i - 1] < 0.0:
+                Q[i] = -Q[i]
+        V0 = np.zeros(6) if start_velocity is None else np.asarray(start_velocity, dtype=float)
+        V1 = np.zeros(6) if end_velocity is None else np.asarray(end_velocity, dtype=float)
+        self.t, self.P, self.Q = t, P, Q
+        Y = np.hstack([P, Q])  # (n, 7)
+        d0 = np.concatenate(
+            [quat_to_matrix(Q[0]) @ V0[:3], 0.5 * _quat_mul(Q[0], np.r_[V0[3:], 0])]
+        )
+        d1 = np.concatenate(
+            [quat_to_matrix(Q[-1]) @ V1[:3], 0.5 * _quat_mul(Q[-1], np.r_[V1[3:], 0])]
+        )
+        n = len(t)
+        m = 4 * (n - 1)
+        A = np.zeros((m, m))
+        rhs = np.zeros((m, 7))
+        row = 0
+        for k in range(n - 1):
+            h = t[k + 1] - t[k]
+            c = 4 * k
+            A[row, c] = 1.0  # value at t_k
+            rhs[row] = Y[k]
+            row += 1
+            A[row, c : c + 4] = [1.0, h, h * h, h**3]  # value at t_k+1
+            rhs[row] = Y[k + 1]
+            row += 1
+            if k < n - 2:  # C1 and C2 at t_k+1
+                A[row, c : c + 4] = [0.0, 1.0, 2 * h, 3 * h * h]
+                A[row, c + 5] = -1.0
+                row += 1
+                A[row, c : c + 4] = [0.0, 0.0, 2.0, 6 * h]
+                A[row, c + 6] = -2.0
+                row += 1
+        A[row, 1] = 1.0  # clamped start
+        rhs[row] = d0
+        row += 1
+        h = t[-1] - t[-2]
+        A[row, m - 4 : m] = [0.0, 1.0, 2 * h, 3 * h * h]  # clamped end
+        rhs[row] = d1
+        self.coef = np.linalg.solve(A, rhs).reshape(n - 1, 4, 7)
+
+    def at(self, t: float) -> dict:
+        """The reference dict (R, p, v, w, v_dot, w_dot) at time t; the end poses held at rest."""
+        zero = np.zeros(3)
+        if not t >= self.t[0] or t > self.t[-1]:
+            i = 0 if not t >= self.t[0] else -1
+            return {
+                "R": quat_to_matrix(self.Q[i]),
+                "p": self.P[i].copy(),
+                "v": zero,
+                "w": zero,
+                "v_dot": zero,
+                "w_dot": zero,
+            }
+        k = min(int(np.searchsorted(self.t, t, side="right")) - 1, len(self.t) - 2)
+        c = self.coef[k]
+        s = t - self.t[k]
+        y = c[0] + s * c[1] + s * s * c[2] + s**3 * c[3]
+        dy = c[1] + 2 * s * c[2] + 3 * s * s * c[3]
+        ddy = 2 * c[2] + 6 * s * c[3]
+        sig, dsig, ddsig = y[3:], dy[3:], ddy[3:]
+        nrm = float(np.linalg.norm(sig))
+        q = sig / nrm
+        # q = sig / |sig|: q' = P sig' / |sig|, P = I - q q^T, and q'' by differentiating again.
+        Pq = np.eye(4) - np.outer(q, q)
+        dq = Pq @ dsig / nrm
+        dn = q @ dsig
+        ddq = (Pq @ ddsig - (np.outer(dq, q) + np.outer(q, dq)) @ dsig) / nrm - dq * dn / nrm
+        R = quat_to_matrix(q)
+        w = 2.0 * _quat_mul(_quat_conj(q), dq)[:3]
+        w_dot = 2.0 * _quat_mul(_quat_conj(q), ddq)[:3]
+        v = R.T @ dy[:3]
+        v_dot = R.T @ ddy[:3] - np.cross(w, v)
+        return {"R": R, "p": y[:3], "v": v, "w": w, "v_dot": v_dot, "w_dot": w_dot}

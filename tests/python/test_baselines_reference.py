@@ -219,3 +219,75 @@ def test_sequence_matches_the_reference(case):
         assert_close(got, u, f"{case} u at step {i}")
         for key, value in binding_state(cpp, cls_name).items():
             assert_close(value, state[key], f"{case} {key} at step {i}")
+
+
+# ---------------------------------------------------------------------------------------------
+# SampledTrajectory
+# ---------------------------------------------------------------------------------------------
+
+
+def matrix_to_quat(R: np.ndarray) -> np.ndarray:
+    """x-y-z-w unit quaternion of a rotation matrix (from its axis and angle)."""
+    theta, n = base.rotation_vector(R)
+    return np.concatenate([math.sin(theta / 2.0) * n, [math.cos(theta / 2.0)]])
+
+
+def helix_samples(h: float, T: float = 20.0):
+    times = np.arange(0.0, T + 0.5 * h, h)
+    refs = [npref.helix(t) for t in times]
+    P = np.array([r["p"] for r in refs])
+    Q = np.array([matrix_to_quat(r["R"]) for r in refs])
+    V0 = np.concatenate([refs[0]["v"], refs[0]["w"]])
+    V1 = np.concatenate([refs[-1]["v"], refs[-1]["w"]])
+    return times, P, Q, V0, V1
+
+
+def tumbling_samples():
+    """Non-uniform times, rotations < 60 deg apart, either quaternion sign, non-zero end rates."""
+    g = rng()
+    times = np.cumsum(g.uniform(0.4, 1.5, 10)) - 2.0
+    P = g.normal(0.0, 2.0, (10, 3))
+    R = random_rotation(g)
+    Q = []
+    for k in range(10):
+        q = matrix_to_quat(R)
+        Q.append(-q if k % 3 == 1 else q)
+        axis = g.normal(size=3)
+        R = R @ npref.expm(axis / np.linalg.norm(axis) * g.uniform(0.0, 1.0))
+    return times, P, np.array(Q), g.normal(0.0, 0.5, 6), g.normal(0.0, 0.5, 6)
+
+
+class TestSampledReferenceSelfCheck:
+    def test_reproduces_the_helix_to_the_spline_bound(self):
+        for h in (0.8, 0.4):
+            traj = base.SampledTrajectory(*helix_samples(h))
+            err = max(
+                np.linalg.norm(traj.at(t)["p"] - npref.helix(t)["p"])
+                for t in np.linspace(0.0, 20.0, 801)
+            )
+            assert err <= 5.0 / 384.0 * h**4 * 2e-4
+
+    def test_derivatives_match_central_differences(self):
+        traj = base.SampledTrajectory(*tumbling_samples())
+        d = 1e-5
+        for t in np.linspace(traj.t[0] + 0.013, traj.t[-1] - 0.013, 37):
+            r, a, b = traj.at(t), traj.at(t - d), traj.at(t + d)
+            assert np.linalg.norm(r["R"] @ r["v"] - (b["p"] - a["p"]) / (2 * d)) < 1e-7
+            w_fd = npref.vee(r["R"].T @ (b["R"] - a["R"])) / (2 * d)
+            assert np.linalg.norm(r["w"] - w_fd) < 1e-7
+            assert np.linalg.norm(r["v_dot"] - (b["v"] - a["v"]) / (2 * d)) < 1e-6
+            assert np.linalg.norm(r["w_dot"] - (b["w"] - a["w"]) / (2 * d)) < 1e-6
+
+
+def test_sampled_trajectory_matches_the_reference():
+    """SampledTrajectory of the bindings against the dense-solve reference, to 1e-9."""
+    auvtrack = pytest.importorskip("auvtrack")
+    if not hasattr(auvtrack.trajectories, "SampledTrajectory"):
+        pytest.skip("auvtrack.trajectories has no SampledTrajectory yet (binding not registered)")
+    times, P, Q, V0, V1 = tumbling_samples()
+    cpp = auvtrack.trajectories.SampledTrajectory(times, P, Q, start_velocity=V0, end_velocity=V1)
+    ref = base.SampledTrajectory(times, P, Q, V0, V1)
+    for t in np.concatenate([np.linspace(times[0] - 1.0, times[-1] + 1.0, 301), times]):
+        got, exp = cpp.at(float(t)), ref.at(float(t))
+        for key in ("R", "p", "v", "w", "v_dot", "w_dot"):
+            assert_close(getattr(got, key).ravel(), exp[key].ravel(), f"{key} at t = {t}")
