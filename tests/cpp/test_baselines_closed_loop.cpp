@@ -12,7 +12,9 @@
 #include "auvtrack/pid_se3.hpp"
 #include "auvtrack/pitch_loop.hpp"
 #include "auvtrack/presets.hpp"
+#include "auvtrack/sampled_trajectory.hpp"
 #include "auvtrack/simulate.hpp"
+#include "auvtrack/so3.hpp"
 #include "auvtrack/state.hpp"
 #include "auvtrack/vehicle.hpp"
 
@@ -86,6 +88,37 @@ TEST(BaselinesClosedLoop, PitchLoopFinalErrors) {
   EXPECT_LT(pid.rotation_error, 0.01);
   EXPECT_LT(ct.position_error, 1e-6);
   EXPECT_LT(ct.rotation_error, 1e-6);
+}
+
+TEST(BaselinesClosedLoop, SampledHelixIsTrackedLikeTheHelix) {
+  // The helix sampled every 0.5 s (61 samples over 30 s, exact end velocities): the sampled
+  // reference is within ~1e-7 m of the analytic one, so every controller must end as close to
+  // the analytic helix as it does when it follows the analytic helix itself, up to that.
+  const Helix<double> helix;
+  Eigen::Matrix<double, 61, 1> t;
+  Eigen::Matrix<double, 61, 3> p;
+  Eigen::Matrix<double, 61, 4> q;
+  for (int k = 0; k < 61; ++k) {
+    t[k] = 0.5 * k;
+    const Reference<double> r = helix.at(t[k]);
+    p.row(k) = r.p.transpose();
+    q.row(k) = so3::quaternion<double>(r.R).coeffs().transpose();
+  }
+  SampledTrajectory<double, 64> sampled;
+  ASSERT_EQ(sampled.assign(t, p, q, helix.at(0).velocity(), helix.at(30).velocity()), nullptr);
+  const Final pid = run(PidSE3<double>(), sampled, kHelixDuration);
+  const Final ct = run(ComputedTorqueSE3<double>(), sampled, kHelixDuration);
+  const Final r = run(HierarchicalRise<double>(), sampled, kHelixDuration);
+  print("PidSE3", "sampled", kHelixDuration, pid);
+  print("ComputedTorqueSE3", "sampled", kHelixDuration, ct);
+  print("2+", "sampled", kHelixDuration, r);
+  const Final pid_exact = run(PidSE3<double>(), helix, kHelixDuration);
+  const Final r_exact = run(HierarchicalRise<double>(), helix, kHelixDuration);
+  for (const Final* f : {&pid, &ct, &r}) EXPECT_FALSE(f->diverged);
+  // Errors are measured against the sampled reference, itself within 2e-7 m of the helix.
+  EXPECT_NEAR(pid.position_error, pid_exact.position_error, 1e-4);
+  EXPECT_NEAR(r.position_error, r_exact.position_error, 1e-4);
+  EXPECT_LT(ct.position_error, 1e-5);
 }
 
 }  // namespace

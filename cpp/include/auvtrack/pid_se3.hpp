@@ -27,7 +27,7 @@
 /// into B (no numerical differentiation, so no derivative kick on reference steps).
 ///
 /// Anti-windup: two mechanisms, both per axis. (1) Clamping: the integral I (stored in output
-/// units, N and N m, so that changing Ki does not bump u) is kept in [-I_max, I_max].
+/// units, N and N m, so that its limits are a force and a torque) is kept in [-I_max, I_max].
 /// (2) Conditional integration: while axis i's output is saturated (|u_pid_i| > u_max_i) the
 /// integral is not advanced in the direction that drives u_i further into saturation. There is
 /// no back-calculation gain to tune.
