@@ -208,3 +208,35 @@ TEST(ComputedTorqueSE3, FloatTracksTheHelix) {
 
 }  // namespace
 }  // namespace auvtrack
+
+namespace auvtrack {
+namespace {
+
+TYPED_TEST(ComputedTorqueTyped, WildInputsGiveAFiniteOutputOrAFault) {
+  using S = TypeParam;
+  // u is linear in V (D(V) V_r with V_r bounded), so overflow needs |V| near the maximum.
+  const S max_exp = std::is_same_v<S, float> ? S(37) : S(307);
+  test::Random<S> rnd(2025u);
+  ComputedTorqueSE3<S> c;
+  int faults = 0;
+  for (int k = 0; k < 5000; ++k) {
+    State<S> x;
+    x.R = rnd.rotation();
+    const S scale = std::pow(S(10), rnd.uniform(S(-3), max_exp));
+    x.p = rnd.vector3(k % 2 ? S(10) : scale);
+    x.V = rnd.vector6(k % 3 ? S(2) : scale);
+    const Reference<S> ref = random_reference(rnd);
+    const Vector6<S> u = c.step(S(k), x, ref, S(1e-3));
+    ASSERT_TRUE(u.allFinite()) << k;
+    if (c.fault() != Fault::none) {
+      ++faults;
+      ASSERT_EQ(u, Vector6<S>::Zero());
+    }
+    ASSERT_TRUE(c.virtual_velocity().V_r.allFinite());
+    ASSERT_TRUE(c.virtual_velocity().V_r_dot.allFinite());
+  }
+  EXPECT_GT(faults, 0);
+}
+
+}  // namespace
+}  // namespace auvtrack

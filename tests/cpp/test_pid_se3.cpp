@@ -216,3 +216,52 @@ TEST(PidSE3, FloatTracksTheHelix) {
 
 }  // namespace
 }  // namespace auvtrack
+
+namespace auvtrack {
+namespace {
+
+/// A value of random sign and magnitude 10^U(-3, max_exp): finite, up to near overflow.
+template <typename S>
+S wild(test::Random<S>& rnd, S max_exp) {
+  const S sign = rnd.uniform(S(-1), S(1)) < S(0) ? S(-1) : S(1);
+  return sign * std::pow(S(10), rnd.uniform(S(-3), max_exp));
+}
+
+TYPED_TEST(PidSE3Typed, WildInputsNeverBreakTheInvariants) {
+  using S = TypeParam;
+  const S max_exp = std::is_same_v<S, float> ? S(37) : S(300);
+  test::Random<S> rnd(2024u);
+  PidSE3Gains<S> g;
+  g.integral_limit = Vector6<S>::Constant(std::numeric_limits<S>::infinity());
+  g.integral_limit[2] = S(3);
+  g.output_limit[4] = S(7);
+  PidSE3<S> c(g);
+  int faults = 0;
+  for (int k = 0; k < 5000; ++k) {
+    State<S> x;
+    x.R = rnd.rotation();
+    x.p = Vector3<S>(wild(rnd, max_exp), wild(rnd, S(2)), wild(rnd, S(2)));
+    for (int i = 0; i < 6; ++i) x.V[i] = wild(rnd, k % 2 ? S(3) : max_exp);
+    Reference<S> ref;
+    ref.R = rnd.rotation();
+    ref.p = rnd.vector3(S(10));
+    ref.v = rnd.vector3(S(1));
+    ref.w = rnd.vector3(S(1));
+    const S dt = wild(rnd, k % 3 ? S(-1) : max_exp);
+    const Vector6<S> before = c.integral();
+    const Vector6<S> u = c.step(S(k), x, ref, std::abs(dt));
+    ASSERT_TRUE(u.allFinite()) << k;
+    ASSERT_TRUE(c.integral().allFinite()) << k;
+    ASSERT_LE(std::abs(c.integral()[2]), S(3)) << k;
+    ASSERT_LE(std::abs(u[4]), S(7)) << k;
+    if (c.fault() != Fault::none) {
+      ++faults;
+      ASSERT_EQ(u, Vector6<S>::Zero());
+      ASSERT_EQ(c.integral(), before);
+    }
+  }
+  EXPECT_GT(faults, 0);  // the overflow paths ran
+}
+
+}  // namespace
+}  // namespace auvtrack
