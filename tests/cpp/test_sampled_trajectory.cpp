@@ -337,3 +337,27 @@ TEST(SampledTrajectory, QuaternionSignDoesNotMatter) {
 
 }  // namespace
 }  // namespace auvtrack
+
+namespace auvtrack {
+namespace {
+
+TEST(SampledTrajectory, WildlyUnevenSpacingStillGivesFiniteRotations) {
+  // 80 deg within 1 ms between two 1 s segments: the component splines overshoot by orders of
+  // magnitude. Every reference must still be finite with R in SO(3).
+  Samples<double> s;
+  s.t.resize(5);
+  s.p.setZero(5, 3);
+  s.q.resize(5, 4);
+  s.t << 0.0, 1.0, 1.001, 2.0, 3.0;
+  const double c = std::cos(0.5 * 1.396), sn = std::sin(0.5 * 1.396);
+  s.q << 0, 0, 0, 1, sn, 0, 0, c, 0, 0, 0, 1, 0, sn, 0, c, 0, 0, 0, 1;
+  const auto traj = build(s);
+  for (int k = 0; k <= 30000; ++k) {
+    const Reference<double> r = traj->at(3.0 * k / 30000.0);
+    ASSERT_TRUE(r.finite()) << k;
+    ASSERT_LE(so3::orthogonality_error<double>(r.R), 1e-12) << k;
+  }
+}
+
+}  // namespace
+}  // namespace auvtrack

@@ -27,7 +27,8 @@
 /// most about twice the component-wise spline error (|q - q_true| measured in R^4, and the rotation
 /// angle error is 2 asin of half of that for small errors: dtheta <~ 2 |sigma - q_true|).
 /// Precondition checked at assignment: consecutive samples are less than 90 deg apart, which
-/// keeps |sigma(t)| well away from 0.
+/// keeps |sigma(t)| well away from 0. (Should a pathological spacing still make the spline
+/// overshoot to |sigma| < 1/2, at() holds the nearer sample there instead of dividing by it.)
 ///
 /// Quaternion order: x-y-z-w (scalar last), as Eigen stores coefficients and as rk4.hpp's
 /// QuaternionState holds the attitude (also scipy's Rotation.as_quat()). q maps body to world,
@@ -201,6 +202,10 @@ class SampledTrajectory final : public Trajectory<S> {
     const Vector4<S> sigma = s.template tail<4>(), dsigma = ds.template tail<4>(),
                      ddsigma = dds.template tail<4>();
     const S n = sigma.norm();
+    // |sigma| stays near 1 for samples less than 90 deg apart; only a spline that overshoots
+    // wildly (extremely uneven sample spacing) could bring it near 0. Then hold the nearer
+    // sample rather than divide by almost nothing.
+    if (!(n >= S(0.5))) return hold(b < S(0.5) ? i : i + 1);
     const Vector4<S> q = sigma / n;
     const S dn = q.dot(dsigma);
     const Vector4<S> dq = (dsigma - dn * q) / n;
