@@ -291,3 +291,18 @@ def test_sampled_trajectory_matches_the_reference():
         got, exp = cpp.at(float(t)), ref.at(float(t))
         for key in ("R", "p", "v", "w", "v_dot", "w_dot"):
             assert_close(getattr(got, key).ravel(), exp[key].ravel(), f"{key} at t = {t}")
+
+
+def test_invalid_arguments_raise_value_error():
+    """The bindings check the gains and the samples at construction (C++ check() messages)."""
+    auvtrack = controllers_module()
+    with pytest.raises(ValueError):
+        auvtrack.controllers.PidSE3(kp=-1.0)
+    with pytest.raises(ValueError):
+        auvtrack.controllers.PidSE3(output_limit=0.0)
+    with pytest.raises(ValueError):
+        auvtrack.controllers.ComputedTorqueSE3(k=0.0)
+    if hasattr(auvtrack.trajectories, "SampledTrajectory"):
+        times, P, Q, _, _ = tumbling_samples()
+        with pytest.raises(ValueError):
+            auvtrack.trajectories.SampledTrajectory(times[::-1], P, Q)
