@@ -3,6 +3,7 @@
 /// Umbrella header: everything auvtrack's C++ core offers.
 
 #include "auvtrack/adaptive_law.hpp"
+#include "auvtrack/computed_torque_se3.hpp"
 #include "auvtrack/disturbances.hpp"
 #include "auvtrack/euler_adaptive.hpp"
 #include "auvtrack/euler_kinematics.hpp"
@@ -12,11 +13,13 @@
 #include "auvtrack/helix.hpp"
 #include "auvtrack/hierarchical_adaptive.hpp"
 #include "auvtrack/hierarchical_rise.hpp"
+#include "auvtrack/pid_se3.hpp"
 #include "auvtrack/pitch_loop.hpp"
 #include "auvtrack/plant.hpp"
 #include "auvtrack/presets.hpp"
 #include "auvtrack/reference.hpp"
 #include "auvtrack/rk4.hpp"
+#include "auvtrack/sampled_trajectory.hpp"
 #include "auvtrack/scenario_loop.hpp"
 #include "auvtrack/se3.hpp"
 #include "auvtrack/simulate.hpp"
