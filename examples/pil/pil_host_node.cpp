@@ -5,7 +5,9 @@
 // FPU, the compiler's contraction of a * b + c into vfma.f32), not the plant or the protocol.
 //
 // Usage: pil_host_node --controller 1+|2+|1 --trajectory helix|pitch_loop [--period s]
-//                      [--limit N]
+//                      [--limit N] [--mute-after n]
+// --mute-after n stops answering after n replies (and keeps reading): a firmware that hangs,
+// for the host's timeout test.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -21,13 +23,14 @@ using S = float;
 [[noreturn]] void usage(const char* message) {
   std::fprintf(stderr,
                "error: %s\nusage: pil_host_node --controller 1+|2+|1 --trajectory "
-               "helix|pitch_loop [--period s] [--limit N]\n",
+               "helix|pitch_loop [--period s] [--limit N] [--mute-after n]\n",
                message);
   std::exit(2);
 }
 
 template <class Controller, class Trajectory>
-int serve(S period, S limit, std::uint8_t controller_id, std::uint8_t trajectory_id) {
+int serve(S period, S limit, long mute_after, std::uint8_t controller_id,
+          std::uint8_t trajectory_id) {
   using Task = firmware_loop::Task<S, Controller, Trajectory>;
   auvtrack::FixedRateConfig<S> config;
   config.period = period;
@@ -42,19 +45,21 @@ int serve(S period, S limit, std::uint8_t controller_id, std::uint8_t trajectory
   for (int c; (c = std::getchar()) != EOF;) {
     const auto result = node.push(static_cast<std::uint8_t>(c), reply);
     if (result == pil::Node<Task>::Result::none) continue;
+    if (result == pil::Node<Task>::Result::reply_and_stop) return 0;
+    if (mute_after == 0) continue;  // hung: reads on, answers nothing
+    if (mute_after > 0) --mute_after;
     std::fwrite(reply, 1, sizeof reply, stdout);
     std::fflush(stdout);
-    if (result == pil::Node<Task>::Result::reply_and_stop) return 0;
   }
   return 0;
 }
 
 template <class Controller>
-int with_trajectory(const char* trajectory, S period, S limit, std::uint8_t id) {
+int with_trajectory(const char* trajectory, S period, S limit, long mute, std::uint8_t id) {
   if (!std::strcmp(trajectory, "helix"))
-    return serve<Controller, auvtrack::Helix<S>>(period, limit, id, 1);
+    return serve<Controller, auvtrack::Helix<S>>(period, limit, mute, id, 1);
   if (!std::strcmp(trajectory, "pitch_loop"))
-    return serve<Controller, auvtrack::PitchLoop<S>>(period, limit, id, 2);
+    return serve<Controller, auvtrack::PitchLoop<S>>(period, limit, mute, id, 2);
   usage("--trajectory must be helix or pitch_loop");
 }
 
@@ -64,6 +69,7 @@ int main(int argc, char** argv) {
   const char* controller = "2+";
   const char* trajectory = "pitch_loop";
   double period = 1e-3, limit = 0;
+  long mute = -1;  // never
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--controller")) {
       controller = argv[i + 1];
@@ -73,6 +79,8 @@ int main(int argc, char** argv) {
       period = std::atof(argv[i + 1]);
     } else if (!std::strcmp(argv[i], "--limit")) {
       limit = std::atof(argv[i + 1]);
+    } else if (!std::strcmp(argv[i], "--mute-after")) {
+      mute = std::atol(argv[i + 1]);
     } else {
       usage("unknown option");
     }
@@ -80,10 +88,10 @@ int main(int argc, char** argv) {
   if (argc % 2 == 0) usage("every option takes a value");
   const S p = S(period), l = S(limit);
   if (!std::strcmp(controller, "1+"))
-    return with_trajectory<auvtrack::HierarchicalAdaptive<S>>(trajectory, p, l, 1);
+    return with_trajectory<auvtrack::HierarchicalAdaptive<S>>(trajectory, p, l, mute, 1);
   if (!std::strcmp(controller, "2+"))
-    return with_trajectory<auvtrack::HierarchicalRise<S>>(trajectory, p, l, 2);
+    return with_trajectory<auvtrack::HierarchicalRise<S>>(trajectory, p, l, mute, 2);
   if (!std::strcmp(controller, "1"))
-    return with_trajectory<auvtrack::EulerAdaptive<S>>(trajectory, p, l, 3);
+    return with_trajectory<auvtrack::EulerAdaptive<S>>(trajectory, p, l, mute, 3);
   usage("--controller must be 1+, 2+ or 1");
 }

@@ -80,6 +80,8 @@ _FAULT_NAMES = {
     3: "non_finite_output",
     4: "invalid_rotation",
     5: "invalid_configuration",
+    6: "state_overflow",
+    7: "euler_singularity",
 }
 
 #: arm-none-eabi-g++ flags of the image: cmake/toolchains/arm-none-eabi-cortex-m4f.cmake, Release.
@@ -560,6 +562,7 @@ def run_pil(
     timeout: float = 5.0,
     corrupt: Optional[Mapping[int, str]] = None,
     vehicle: Optional[_core.Vehicle] = None,
+    node_args: Sequence[str] = (),
 ) -> PilResult:
     """Flies the simulated vehicle with the firmware in the loop, in lock-step.
 
@@ -596,6 +599,8 @@ def run_pil(
         "drop" (one payload byte lost) or "type" (an unknown frame type with a valid checksum).
     vehicle : Vehicle, optional
         The plant (the ODIN surrogate by default).
+    node_args : sequence of str
+        Further arguments of pil_host_node (target "host"), e.g. ``("--mute-after", "10")``.
 
     Returns
     -------
@@ -651,6 +656,7 @@ def run_pil(
         ]
         if limit is not None:
             cmd += ["--limit", repr(float(limit))]
+        cmd += list(node_args)
 
     plant = vehicle if vehicle is not None else Vehicle.odin()
     traj = Helix() if trajectory == "helix" else PitchLoop()
@@ -669,10 +675,12 @@ def run_pil(
 
     link = _Link(cmd, timeout)
     try:
-        hello = link.receive(time.monotonic() + max(timeout, 10.0))
+        boot = timeout + 2.0  # the emulator's start-up, then the usual reply timeout
+        hello = link.receive(time.monotonic() + boot)
         if hello is None:
             raise FirmwareTimeout(
-                f"no hello from the firmware within {max(timeout, 10.0)} s ({cmd[0]})"
+                f"no hello from the firmware within {boot:g} s of starting {cmd[0]} (is the "
+                "image a PIL image? examples/pil/pil_main.cpp)"
             )
         expected = (PROTOCOL_VERSION, CONTROLLERS[controller], TRAJECTORIES[trajectory])
         if hello.kind != "H" or (hello.seq, hello.fault, hello.saturated) != expected:
