@@ -68,10 +68,10 @@ template <typename S>
 /// The vehicle's state in eta coordinates.
 template <typename S>
 struct EulerState {
-  Vector6<S> eta;      ///< (p, Theta)
-  Vector6<S> eta_dot;  ///< J(Theta) V
-  Matrix3<S> T;        ///< T(Theta), for u = J^T tau_eta
-  bool singular;       ///< euler_singular(Theta): T and eta_dot are not to be trusted
+  Vector6<S> eta;         ///< (p, Theta)
+  Vector6<S> eta_dot;     ///< J(Theta) V
+  Matrix3<S> T;           ///< T(Theta), for u = J^T tau_eta
+  bool singular = false;  ///< euler_singular(Theta): T and eta_dot are not to be trusted
 };
 
 /// eta, eta' and T(Theta) of a vehicle state.
@@ -90,7 +90,7 @@ template <typename S>
 template <typename S>
 struct EulerReference {
   Vector6<S> eta, eta_dot, eta_ddot;
-  bool singular;  ///< euler_singular(Theta_d): eta_dot and eta_ddot are not to be trusted
+  bool singular = false;  ///< euler_singular(Theta_d): eta_dot and eta_ddot are not to be trusted
 };
 
 /// eta_d = (p_d, Theta_d) with Theta_d extracted from R_d; eta_d' = J(Theta_d) V_d;

@@ -210,7 +210,7 @@ class FixedRateController {
   Traj trajectory_;
   Controller controller_;
   Config config_;
-  Fault config_fault_;
+  Fault config_fault_ = Fault::none;
   FixedRateStatus status_;
   State<S> state_;
   Reference<S> reference_;
