@@ -33,14 +33,13 @@ import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Optional, Union
+from typing import TYPE_CHECKING, Any, Optional, Union
 
 import numpy as np
 
-from . import _core, so3
-from .simulation import SimulationResult, paper_initial_state
-from .trajectories import Helix, PitchLoop
-from .vehicles import Vehicle
+if TYPE_CHECKING:  # the compiled core is imported when a run starts, so the CLI loads without it
+    from . import _core
+    from .simulation import SimulationResult
 
 __all__ = [
     "CONTROLLERS",
@@ -657,6 +656,11 @@ def run_pil(
         if limit is not None:
             cmd += ["--limit", repr(float(limit))]
         cmd += list(node_args)
+
+    from . import _core, so3
+    from .simulation import SimulationResult, paper_initial_state
+    from .trajectories import Helix, PitchLoop
+    from .vehicles import Vehicle
 
     plant = vehicle if vehicle is not None else Vehicle.odin()
     traj = Helix() if trajectory == "helix" else PitchLoop()
