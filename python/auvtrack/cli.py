@@ -152,6 +152,9 @@ def build_parser() -> argparse.ArgumentParser:
     mc.add_argument(
         "--quiet", action="store_true", help="no progress bar, print nothing on success"
     )
+    from .pil import add_subparser as add_pil_subparser  # auvtrack pil: processor in the loop
+
+    add_pil_subparser(sub)
     return parser
 
 
@@ -296,6 +299,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             print(f"auvtrack reproduce: error: {exc}", file=sys.stderr)
             return 2
         return 0
+    if args.command == "pil":
+        return int(args.func(args))
     if args.command == "simulate":
         return _simulate(args)
     if args.command == "montecarlo":
