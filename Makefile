@@ -102,3 +102,26 @@ bench: system-deps install
 	cmake -S . -B $(BENCH_BUILD) -G "Unix Makefiles" -DCMAKE_BUILD_TYPE=Release -DAUVTRACK_BUILD_BENCH=ON -DAUVTRACK_BUILD_TESTS=OFF -DAUVTRACK_BUILD_PYTHON=OFF
 	cmake --build $(BENCH_BUILD) -j $(JOBS)
 	$(PY) bench/run_bench.py --build $(BENCH_BUILD) --out bench/RESULTS.md $(BENCH_FLAGS)
+
+# Processor in the loop (docs/embedded.md): the Cortex-M4F image on qemu-system-arm -M
+# netduinoplus2 flies the simulated vehicle over the emulated UART (tests/python/test_pil.py,
+# about a minute on 2 idle cores). Installs qemu-system-arm and the arm-none-eabi toolchain when
+# missing. `make tidy`: clang-tidy over the public headers (.clang-tidy, tools/run_clang_tidy.sh).
+PIL_APT_PACKAGES := qemu-system-arm gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
+
+.PHONY: test-pil tidy
+test-pil: system-deps install
+	@missing=""; for p in $(PIL_APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Debian packages:$$missing"; \
+	  if [ "$$(id -u)" != 0 ]; then echo "error: run as root (or install:$$missing)" >&2; exit 1; fi; \
+	  DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
+	fi
+	$(PY) -m pytest tests/python/test_pil.py -m embedded -v
+
+tidy:
+	@command -v clang-tidy-14 >/dev/null || command -v clang-tidy >/dev/null || { \
+	  if [ "$$(id -u)" != 0 ]; then echo "error: run as root (or install clang-tidy)" >&2; exit 1; fi; \
+	  DEBIAN_FRONTEND=noninteractive apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq clang-tidy; }
+	bash tools/run_clang_tidy.sh
