@@ -23,6 +23,10 @@ Tolerances (measured figures in docs/embedded.md):
   float code; they differ in the order and contraction of float operations (the M4's vfma.f32)
   and in libm (newlib vs glibc sinf, atan2f), a few ulps per period, which the converging loop
   does not amplify.
+  For 2+ this holds while no sign decision of RISE's Sgn(e) differs: at a zero crossing of e_i
+  rounding can pick the other sign for one period, and the integral of beta Sgn(e) keeps an
+  offset of 2 beta T (at 1 kHz over 20 s this happens at t = 13.82 s: 4.8e-5 m, 1 % of max |u|;
+  docs/embedded.md). The 20 ms runs here have no such crossing, and they are deterministic.
 - PIL vs firmware_loop --scalar float: max |dp| <= 1e-4 m and max |du| <= 1e-3 max |u| (measured
   2.5e-5 m and 8.4e-5): the float plant's rounding dominates, as the host node shows (it is as far
   from firmware_loop float as the PIL run is).
