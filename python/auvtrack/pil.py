@@ -906,12 +906,16 @@ def _command(args: argparse.Namespace) -> int:
             timeout=args.timeout,
         )
     except KeyboardInterrupt:
-        print("auvtrack pil: interrupted; the firmware process was stopped", flush=True)
+        print("auvtrack pil: interrupted; the firmware process was stopped", file=sys.stderr)
         return 130
     except (PilError, ValueError) as e:
-        print(f"auvtrack pil: error: {e}", flush=True)
+        print(f"auvtrack pil: error: {e}", file=sys.stderr)
         return 1
-    files = save_result(run, args.out, plots=not args.no_plots)
+    try:
+        files = save_result(run, args.out, plots=not args.no_plots)
+    except OSError as e:
+        print(f"auvtrack pil: error: cannot write to {args.out!r}: {e}", file=sys.stderr)
+        return 1
     for key, value in run.summary().items():
         print(f"{key}: {value}")
     print("wrote " + ", ".join(str(f) for f in files))

@@ -15,8 +15,8 @@ The plant is auvtrack.rk4_step in double. The checks:
 
 Control rate: the emulated UART moves about 300 frames per second on a loaded 2-core machine
 (QEMU hands the USART one byte per main-loop iteration), so the 20 s runs use a 20 ms control
-period (1001 frames, about 4 s each on an idle machine; the closed loop converges the same, see
-docs/embedded.md) and the 1 kHz rate is checked on a 1 s run (1001 frames).
+period (1001 frames, 3 to 7 s each on the shared development machine; the closed loop converges
+the same, see docs/embedded.md) and the 1 kHz rate is checked on a 1 s run (1001 frames).
 Tolerances (measured figures in docs/embedded.md):
 - PIL vs host node, same plant: max |dp| <= 2e-6 m (4 float ulps at |p| ~ 5 m; measured 2.5e-7)
   and max |du| <= 1e-5 max |u| (about 80 ulps; measured 1.2e-6). The two builds run the same
@@ -228,18 +228,21 @@ def _processes_running(image: str) -> list[int]:
 
 
 def test_firmware_that_stops_answering(build_dir: Path, tmp_path: Path) -> None:
+    pil.build_host_node(source_dir=ROOT, build_dir=build_dir)  # not part of the timed wait
     start = time.monotonic()
     with pytest.raises(pil.FirmwareTimeout, match=r"stopped answering: no reply to frame 20 "):
         _run("2+", 3.0, "host", build_dir, timeout=0.5, node_args=("--mute-after", "20"))
     assert time.monotonic() - start < 5.0
-    # An image that never says hello (the bench probe's mailbox firmware): a clear error, and
-    # the emulator is gone afterwards.
+    # An image that boots but never says hello: a clear error, and the emulator is gone after.
+    source = tmp_path / "silent.cpp"
+    source.write_text(
+        'extern "C" void SysTick_Handler() {}\n'
+        'extern "C" [[noreturn]] void firmware_main() { for (;;) __asm volatile("wfi"); }\n'
+    )
     image = tmp_path / "silent.elf"
     fw = ROOT / "examples" / "firmware_loop"
     subprocess.run(
-        ["arm-none-eabi-g++", *pil.ARM_FLAGS, "-DFIRMWARE_CONTROLLER=2"]
-        + [f"-I{ROOT / 'cpp' / 'include'}", "-isystem", "/usr/include/eigen3", f"-I{fw}"]
-        + [f"-T{fw / 'cortex_m4f.ld'}", str(fw / "cortex_m4_main.cpp")]
+        ["arm-none-eabi-g++", *pil.ARM_FLAGS, f"-T{fw / 'cortex_m4f.ld'}", str(source)]
         + [str(fw / "startup_cortex_m4f.cpp"), "-o", str(image)],
         check=True,
     )
@@ -277,8 +280,8 @@ def test_cli_writes_result_and_stops_qemu_on_ctrl_c(build_dir: Path, tmp_path: P
     assert _processes_running(str(image)), "QEMU did not start"
     time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
-    stdout, _ = proc.communicate(timeout=20)
-    assert proc.returncode == 130 and "interrupted" in stdout
+    _, stderr = proc.communicate(timeout=20)
+    assert proc.returncode == 130 and "interrupted" in stderr
     assert _processes_running(str(image)) == []
 
 
