@@ -43,15 +43,22 @@ if TYPE_CHECKING:  # the compiled core is imported when a run starts, so the CLI
 
 __all__ = [
     "CONTROLLERS",
+    "CORRUPTIONS",
     "FirmwareTimeout",
     "PilError",
     "PilResult",
+    "REPLY_SIZE",
+    "REQUEST_SIZE",
+    "Reply",
     "TRAJECTORIES",
     "add_subparser",
     "build_firmware",
     "build_host_node",
+    "decode_reply",
+    "encode_request",
     "find_source_dir",
     "main",
+    "qemu_command",
     "run_pil",
     "save_result",
 ]
