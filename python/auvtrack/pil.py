@@ -77,7 +77,7 @@ _REQUEST = struct.Struct("<BI18f")
 _REPLY = struct.Struct("<BI6fBBH")
 
 #: What ``corrupt`` may do to a request frame (run_pil).
-CORRUPTIONS = ("flip", "drop", "type")
+CORRUPTIONS = ("flip", "drop", "type", "sync")
 
 _FAULT_NAMES = {
     0: "none",
@@ -152,6 +152,11 @@ class PilResult:
         "qemu" (the Cortex-M4F image in the emulator) or "host" (the same node built for the host).
     controller, trajectory : str
         What ran.
+    retransmissions : int
+        Frames sent again because neither a reply nor, after the filler, an 'E' came (a frame
+        whose sync word was damaged never starts at the firmware).
+    info : dict
+        The child's command line and the count of replies that failed their checksum.
     """
 
     result: SimulationResult
@@ -165,6 +170,7 @@ class PilResult:
     target: str
     controller: str
     trajectory: str
+    retransmissions: int = 0
     info: dict[str, Any] = field(default_factory=dict)
 
     @property
@@ -192,6 +198,7 @@ class PilResult:
             "frames_received": self.frames_received,
             "bad_frames": self.bad_frames,
             "link_faults": self.link_faults,
+            "retransmissions": self.retransmissions,
             "wall_time": self.wall_time,
             "frames_per_second": self.frames_per_second,
         }
@@ -420,7 +427,9 @@ def decode_reply(frame: bytes) -> Optional[Reply]:
 
 def _corrupt(frame: bytes, how: str) -> bytes:
     b = bytearray(frame)
-    if how == "flip":  # one bit of the payload (the x position's low byte)
+    if how == "sync":  # one bit of the sync word: the frame never starts
+        b[0] ^= 0x01
+    elif how == "flip":  # one bit of the payload (the x position's low byte)
         b[7 + 36] ^= 0x04
     elif how == "drop":  # a lost byte inside the payload
         del b[40]
@@ -599,10 +608,12 @@ def run_pil(
     timeout : float
         Seconds to wait for a reply. After a quarter of it without one the host sends 81 zero
         bytes, which complete a frame left short by a lost byte (the firmware then answers 'E');
-        after all of it, FirmwareTimeout.
+        after half of it, still without a reply, it sends the frame again (its sync word was
+        lost, so the firmware never saw it start); after all of it, FirmwareTimeout.
     corrupt : mapping of int to str, optional
         Control periods whose request frame is damaged on the way: "flip" (one payload bit),
-        "drop" (one payload byte lost) or "type" (an unknown frame type with a valid checksum).
+        "drop" (one payload byte lost), "type" (an unknown frame type with a valid checksum) or
+        "sync" (one bit of the sync word). A frame sent again goes through undamaged.
     vehicle : Vehicle, optional
         The plant (the ODIN surrogate by default).
     node_args : sequence of str
@@ -680,7 +691,7 @@ def run_pil(
     rec_ep, rec_er = np.zeros(n), np.zeros(n)
     rec_fault, rec_sat = np.zeros(n, dtype=np.uint8), np.zeros(n, dtype=np.uint8)
     diverged, diverged_at, fault_name = False, None, "none"
-    sent = received = link_faults = bad_frames = 0
+    sent = received = link_faults = bad_frames = retransmissions = 0
     quit_frame = encode_request("Q", 0, np.eye(3), zeros[:3], zeros)
     filler = bytes(REQUEST_SIZE)
 
@@ -705,23 +716,26 @@ def run_pil(
         k = 0
         for j in range(n):
             t = j * substeps * dt
-            frame = encode_request("N", j, state.R, state.p, state.V)
-            if j in corrupt:
-                frame = _corrupt(frame, corrupt[j])
+            clean = encode_request("N", j, state.R, state.p, state.V)
+            frame = _corrupt(clean, corrupt[j]) if j in corrupt else clean
             link.send(frame)
             sent += 1
             start = time.monotonic()
-            filled = False
+            stage = 0  # 0: waiting, 1: the filler was sent, 2: the frame was sent again
             while True:
-                reply = link.receive(start + (timeout if filled else timeout / 4))
+                reply = link.receive(start + timeout * (0.25, 0.5, 1.0)[stage])
                 if reply is None:
-                    if filled:
+                    if stage == 2:
                         raise FirmwareTimeout(
                             f"the firmware stopped answering: no reply to frame {j} (t = {t:g} s) "
                             f"within {timeout:g} s"
                         )
-                    link.send(filler)  # completes a frame left short by a lost byte
-                    filled = True
+                    if stage == 0:
+                        link.send(filler)  # completes a frame left short by a lost byte
+                    else:
+                        link.send(clean)  # the frame's sync word was lost: send it again
+                        retransmissions += 1
+                    stage += 1
                     continue
                 received += 1
                 if reply.kind == "E" or (reply.kind == "U" and reply.seq == j):
@@ -784,6 +798,7 @@ def run_pil(
         target=target,
         controller=controller,
         trajectory=trajectory,
+        retransmissions=retransmissions,
         info={"command": cmd, "bad_replies": link.bad_replies},
     )
 
@@ -834,6 +849,7 @@ def save_result(
         frames_received=run.frames_received,
         bad_frames=run.bad_frames,
         link_faults=run.link_faults,
+        retransmissions=run.retransmissions,
         wall_time=run.wall_time,
     )
     written = [npz]

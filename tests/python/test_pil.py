@@ -10,6 +10,7 @@ The plant is auvtrack.rk4_step in double. The checks:
   ``--scalar float`` (float plant) to within the float plant's own rounding;
 - the Euler-angle baseline (Controller 1) built for the target diverges at the crossing;
 - corrupted and lost bytes give exactly one faulted period each (u = 0) and the loop recovers;
+  a frame whose sync word is damaged is sent again;
 - a firmware that stops answering raises FirmwareTimeout, and the emulator is stopped, also on
   Ctrl-C.
 
@@ -186,20 +187,25 @@ def test_1khz_pil_matches_host(build_dir: Path) -> None:
     assert np.max(np.abs(qemu.result.u - host.result.u)) <= 1e-5 * np.max(np.abs(host.result.u))
 
 
-CORRUPT = {30: "flip", 60: "drop", 90: "type"}
+CORRUPT = {30: "flip", 60: "drop", 90: "type", 120: "sync"}
 REASON = {"flip": 0x81, "drop": 0x81, "type": 0x82}  # LINK_FAULT | checksum, LINK_FAULT | type
+FAULTED = [30, 60, 90]  # a damaged sync word (120) is not a frame: the host sends it again
 
 
 def test_corrupted_frames_fault_and_recover(build_dir: Path) -> None:
     clean = _run("2+", 3.0, "qemu", build_dir)
     bad = _run("2+", 3.0, "qemu", build_dir, corrupt=CORRUPT, timeout=2.0)
     twin = _run("2+", 3.0, "host", build_dir, corrupt=CORRUPT, timeout=2.0)
-    # Exactly the damaged periods fault, with the reason, and their u is 0.
+    # Exactly the damaged frames fault, with the reason, and their u is 0.
     faulted = np.flatnonzero(bad.fault)
-    assert list(faulted) == sorted(CORRUPT)
+    assert list(faulted) == FAULTED
     assert [int(bad.fault[j]) for j in faulted] == [REASON[CORRUPT[j]] for j in faulted]
     assert np.all(bad.result.u[faulted] == 0)
-    assert bad.bad_frames == bad.link_faults == len(CORRUPT)
+    assert bad.bad_frames == bad.link_faults == len(FAULTED)
+    # The frame whose sync word was damaged never started: no reply, the filler completes
+    # nothing, and the frame sent again is answered normally.
+    assert bad.retransmissions == 1 and clean.retransmissions == 0
+    assert bad.fault[120] == 0 and np.any(bad.result.u[120] != 0)
     # Recovery: every later frame is answered normally and the run still converges.
     assert bad.frames_received == len(bad.result.t) == 151 and not bad.result.diverged
     assert np.all(bad.fault[faulted + 1] == 0)
