@@ -160,9 +160,11 @@ inline void encode_reply(std::uint8_t type, std::uint32_t seq, const float (&u)[
 /// The firmware side of the link: one control task, driven by the frames it receives.
 ///
 /// A good 'N' frame runs one firmware_loop::control_tick (the FixedRateController's update with
-/// t = seq * period) and answers 'U'. A bad frame answers 'E' with u = 0, fault = kLinkFault |
-/// reason: the controller does not step, so its state is exactly that of the last good frame,
-/// and the next good frame resumes from there (the same contract as a faulted update()).
+/// t = seq * period) and answers 'U'. A good frame with the seq of the last one answered gets
+/// the same reply again without a step, so a frame sent again after a lost reply is harmless. A bad
+/// frame answers 'E' with u = 0, fault = kLinkFault | reason: the controller does not step, so its
+/// state is exactly that of the last good frame, and the next good frame resumes from there (the
+/// same contract as a faulted update()).
 template <class Task>
 class Node {
  public:
@@ -197,6 +199,12 @@ class Node {
       encode_reply('U', r.seq, last_.u, last_.fault, last_.saturated, bad_frames_, out);
       return Result::reply_and_stop;
     }
+    if (answered_ && r.seq == last_seq_) {
+      // The same frame again (the host sent it again after a lost reply): the same reply, and
+      // the controller does not step twice.
+      encode_reply('U', r.seq, last_.u, last_.fault, last_.saturated, bad_frames_, out);
+      return Result::reply;
+    }
     firmware_loop::NavigationSample<S> nav;
     nav.t = S(r.seq) * task_.period();  // the firmware's clock: tick * period (as cortex_m4_main)
     std::memcpy(nav.R, r.R, sizeof nav.R);
@@ -204,6 +212,7 @@ class Node {
     std::memcpy(nav.V, r.V, sizeof nav.V);
     firmware_loop::control_tick(task_, nav, last_);
     last_seq_ = r.seq;
+    answered_ = true;
     encode_reply('U', r.seq, last_.u, last_.fault, last_.saturated, bad_frames_, out);
     return Result::reply;
   }
@@ -215,6 +224,7 @@ class Node {
   Receiver rx_;
   firmware_loop::WrenchCommand<S> last_{};
   std::uint32_t last_seq_ = 0;
+  bool answered_ = false;  ///< a good 'N' frame has been answered (last_ and last_seq_ are set)
   std::uint16_t bad_frames_ = 0;
 };
 

@@ -77,7 +77,7 @@ _REQUEST = struct.Struct("<BI18f")
 _REPLY = struct.Struct("<BI6fBBH")
 
 #: What ``corrupt`` may do to a request frame (run_pil).
-CORRUPTIONS = ("flip", "drop", "type", "sync")
+CORRUPTIONS = ("flip", "drop", "type", "sync", "duplicate")
 
 _FAULT_NAMES = {
     0: "none",
@@ -427,6 +427,8 @@ def decode_reply(frame: bytes) -> Optional[Reply]:
 
 def _corrupt(frame: bytes, how: str) -> bytes:
     b = bytearray(frame)
+    if how == "duplicate":  # the frame twice, as after a lost reply: answered twice, one step
+        return frame + frame
     if how == "sync":  # one bit of the sync word: the frame never starts
         b[0] ^= 0x01
     elif how == "flip":  # one bit of the payload (the x position's low byte)
@@ -613,7 +615,8 @@ def run_pil(
     corrupt : mapping of int to str, optional
         Control periods whose request frame is damaged on the way: "flip" (one payload bit),
         "drop" (one payload byte lost), "type" (an unknown frame type with a valid checksum) or
-        "sync" (one bit of the sync word). A frame sent again goes through undamaged.
+        "sync" (one bit of the sync word) or "duplicate" (the frame twice). A frame sent again
+        goes through undamaged.
     vehicle : Vehicle, optional
         The plant (the ODIN surrogate by default).
     node_args : sequence of str

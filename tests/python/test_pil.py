@@ -187,7 +187,7 @@ def test_1khz_pil_matches_host(build_dir: Path) -> None:
     assert np.max(np.abs(qemu.result.u - host.result.u)) <= 1e-5 * np.max(np.abs(host.result.u))
 
 
-CORRUPT = {30: "flip", 60: "drop", 90: "type", 120: "sync"}
+CORRUPT = {30: "flip", 60: "drop", 90: "type", 120: "sync", 10: "duplicate"}
 REASON = {"flip": 0x81, "drop": 0x81, "type": 0x82}  # LINK_FAULT | checksum, LINK_FAULT | type
 FAULTED = [30, 60, 90]  # a damaged sync word (120) is not a frame: the host sends it again
 
@@ -205,13 +205,15 @@ def test_corrupted_frames_fault_and_recover(build_dir: Path) -> None:
     # The frame whose sync word was damaged never started: no reply, the filler completes
     # nothing, and the frame sent again is answered normally.
     assert bad.retransmissions == 1 and clean.retransmissions == 0
+    assert bad.frames_received == clean.frames_received + 1  # the duplicate's second reply
     assert bad.fault[120] == 0 and np.any(bad.result.u[120] != 0)
     # Recovery: every later frame is answered normally and the run still converges.
-    assert bad.frames_received == len(bad.result.t) == 151 and not bad.result.diverged
+    assert len(bad.result.t) == 151 and not bad.result.diverged
     assert np.all(bad.fault[faulted + 1] == 0)
     assert np.all(np.any(bad.result.u[faulted + 1] != 0, axis=1))
     assert bad.result.position_error[-1] < 1.05 * clean.result.position_error[-1] + 1e-3
-    # Before the first damaged frame the run is the clean one, bit for bit (deterministic).
+    # Before the first damaged frame the run is the clean one, bit for bit (deterministic); the
+    # frame sent twice (10) was answered twice and stepped the controller once.
     assert np.array_equal(bad.result.u[:30], clean.result.u[:30])
     assert not np.array_equal(bad.result.u[31:], clean.result.u[31:])
     # The host build of the node handles the same damage the same way.
