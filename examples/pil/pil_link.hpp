@@ -96,7 +96,15 @@ class Receiver {
       resync(1);
       return Event::none;
     }
-    if (n_ < kRequestSize) return Event::none;
+    return n_ < kRequestSize ? Event::none : complete();
+  }
+
+  [[nodiscard]] const Request& request() const noexcept { return request_; }
+  [[nodiscard]] std::uint8_t reason() const noexcept { return reason_; }
+
+ private:
+  /// A full buffer: checks the CRC and the type, decodes or resynchronises.
+  Event complete() noexcept {
     const std::uint8_t type = buf_[2];
     std::uint16_t crc = 0;
     std::memcpy(&crc, &buf_[kRequestSize - 2], 2);
@@ -116,11 +124,6 @@ class Receiver {
     resync(1);
     return Event::bad_frame;
   }
-
-  [[nodiscard]] const Request& request() const noexcept { return request_; }
-  [[nodiscard]] std::uint8_t reason() const noexcept { return reason_; }
-
- private:
   /// Whether the first bytes held can still start a frame (A5, then 5A).
   [[nodiscard]] bool sync_prefix_ok() const noexcept {
     return (n_ < 1 || buf_[0] == kSync0) && (n_ < 2 || buf_[1] == kSync1);
@@ -184,9 +187,18 @@ class Node {
   enum class Result : std::uint8_t { none, reply, reply_and_stop };
 
   /// Takes one received byte; on Result::reply (or reply_and_stop) out holds the reply to send.
+  /// The per-byte path is only the receiver's; a completed frame goes to on_frame().
   Result push(std::uint8_t byte, std::uint8_t (&out)[kReplySize]) noexcept {
     const Receiver::Event event = rx_.push(byte);
     if (event == Receiver::Event::none) return Result::none;
+    return on_frame(event, out);
+  }
+
+  [[nodiscard]] std::uint16_t bad_frames() const noexcept { return bad_frames_; }
+
+ private:
+  /// A completed frame, good or bad: the reply, and the controller step for a new 'N' frame.
+  Result on_frame(Receiver::Event event, std::uint8_t (&out)[kReplySize]) noexcept {
     if (event == Receiver::Event::bad_frame) {
       ++bad_frames_;
       const float zero[6] = {0, 0, 0, 0, 0, 0};
@@ -217,9 +229,6 @@ class Node {
     return Result::reply;
   }
 
-  [[nodiscard]] std::uint16_t bad_frames() const noexcept { return bad_frames_; }
-
- private:
   Task& task_;
   Receiver rx_;
   firmware_loop::WrenchCommand<S> last_{};
