@@ -14,13 +14,13 @@ The plant is auvtrack.rk4_step in double. The checks:
 - a firmware that stops answering raises FirmwareTimeout, and the emulator is stopped, also on
   Ctrl-C.
 
-Control rate: the emulated UART moves about 300 frames per second on a loaded 2-core machine
+Control rate: the emulated UART moves 150 to 340 frames per second on a shared 2-core machine
 (QEMU hands the USART one byte per main-loop iteration), so the 20 s runs use a 20 ms control
 period (1001 frames, 3 to 7 s each on the shared development machine; the closed loop converges
 the same, see docs/embedded.md) and the 1 kHz rate is checked on a 1 s run (1001 frames).
 Tolerances (measured figures in docs/embedded.md):
-- PIL vs host node, same plant: max |dp| <= 2e-6 m (4 float ulps at |p| ~ 5 m; measured 2.5e-7)
-  and max |du| <= 1e-5 max |u| (about 80 ulps; measured 1.2e-6). The two builds run the same
+- PIL vs host node, same plant: max |dp| <= 2e-6 m (4 float ulps at |p| ~ 5 m; measured 2.4e-7)
+  and max |du| <= 1e-5 max |u| (about 80 ulps; measured 1.0e-6). The two builds run the same
   float code; they differ in the order and contraction of float operations (the M4's vfma.f32)
   and in libm (newlib vs glibc sinf, atan2f), a few ulps per period, which the converging loop
   does not amplify.
@@ -29,7 +29,7 @@ Tolerances (measured figures in docs/embedded.md):
   offset of 2 beta T (at 1 kHz over 20 s this happens at t = 13.82 s: 4.8e-5 m, 1 % of max |u|;
   docs/embedded.md). The 20 ms runs here have no such crossing, and they are deterministic.
 - PIL vs firmware_loop --scalar float: max |dp| <= 1e-4 m and max |du| <= 1e-3 max |u| (measured
-  2.5e-5 m and 8.4e-5): the float plant's rounding dominates, as the host node shows (it is as far
+  2.5e-5 m and 9.3e-5): the float plant's rounding dominates, as the host node shows (it is as far
   from firmware_loop float as the PIL run is).
 """
 
@@ -281,6 +281,8 @@ def test_cli_writes_result_and_stops_qemu_on_ctrl_c(build_dir: Path, tmp_path: P
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        # As from a terminal: a pytest started in the background inherits SIGINT ignored.
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     deadline = time.monotonic() + 20
     while not _processes_running(str(image)) and time.monotonic() < deadline:
