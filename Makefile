@@ -23,8 +23,9 @@ reproduce: install
 
 # The full suite, as CI runs it. The firmware example is built once, by test-embedded, and the
 # Python tests of it run against that build (AUVTRACK_FIRMWARE_BUILD).
-test: lint test-cpp test-sanitizers test-embedded
-	$(MAKE) test-python FIRMWARE_BUILD=$(CURDIR)/$(EMBEDDED_BUILD)
+test: lint tidy test-cpp test-sanitizers test-embedded
+	$(MAKE) test-python FIRMWARE_BUILD=$(CURDIR)/$(EMBEDDED_BUILD) PYTEST_MARKS="not pil"
+	$(MAKE) test-pil
 	$(MAKE) test-pythons
 
 system-deps:
@@ -55,8 +56,9 @@ test-cpp: system-deps
 	ctest --test-dir $(CPP_BUILD) --output-on-failure
 
 FIRMWARE_BUILD ?=
+PYTEST_MARKS ?=
 test-python: install
-	AUVTRACK_FIRMWARE_BUILD=$(FIRMWARE_BUILD) $(PY) -m pytest
+	AUVTRACK_FIRMWARE_BUILD=$(FIRMWARE_BUILD) $(PY) -m pytest $(if $(PYTEST_MARKS),-m "$(PYTEST_MARKS)")
 
 # Every supported CPython (3.9-3.13, those under ~/.pyenv/versions), each with its oldest and
 # newest numpy: tools/test_pythons.sh.
@@ -178,7 +180,7 @@ test-pil: system-deps install
 	  DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
 	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
 	fi
-	$(PY) -m pytest tests/python/test_pil.py -m embedded -v
+	$(PY) -m pytest tests/python/test_pil.py -v
 
 tidy:
 	@command -v clang-tidy-14 >/dev/null || command -v clang-tidy >/dev/null || { \

@@ -18,7 +18,9 @@ target_compile_definitions(test_no_heap PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 file(READ ${PROJECT_SOURCE_DIR}/README.md readme)
 string(REGEX MATCH "```cpp\n([^`]*)```" readme_cpp "${readme}")
 set(readme_source ${CMAKE_CURRENT_BINARY_DIR}/readme_quickstart.cpp)
-file(WRITE ${readme_source} "${CMAKE_MATCH_1}")
+# file(CONFIGURE) rewrites the file only when the snippet changed, so that it is not rebuilt on
+# every configure.
+file(CONFIGURE OUTPUT ${readme_source} CONTENT "${CMAKE_MATCH_1}" @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/README.md)
 add_executable(readme_quickstart ${readme_source})
 target_link_libraries(readme_quickstart PRIVATE auvtrack::auvtrack auvtrack_warnings)

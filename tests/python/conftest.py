@@ -20,9 +20,3 @@ def random_rotation(rng, max_angle=np.pi):
     axis = rng.normal(size=3)
     axis /= np.linalg.norm(axis)
     return so3.exp(rng.uniform(0.0, max_angle) * axis)
-
-
-def pytest_configure(config):
-    config.addinivalue_line(
-        "markers", "embedded: needs arm-none-eabi-g++ and qemu-system-arm (test_pil.py)"
-    )

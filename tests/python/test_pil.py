@@ -54,6 +54,7 @@ HAVE_GXX = shutil.which("g++") is not None
 
 pytestmark = [
     pytest.mark.embedded,
+    pytest.mark.pil,
     pytest.mark.skipif(
         not (HAVE_QEMU and HAVE_ARM_GCC and HAVE_GXX),
         reason="needs qemu-system-arm, arm-none-eabi-g++ and g++ (apt-get install "
