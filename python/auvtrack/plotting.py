@@ -2,8 +2,9 @@
 
 All functions draw with matplotlib's non-interactive Agg backend, so they work without a
 display (the backend is selected when this module is imported). The functions that draw one
-figure return a :class:`matplotlib.figure.Figure`; :func:`paper_figures` draws and saves the
-complete set as PNG files.
+figure return a :class:`matplotlib.figure.Figure`; :func:`save_figure` writes one as PNG, PDF or
+SVG (PDF and SVG are vector formats, for papers; PNG at a chosen resolution, for slides), and
+:func:`paper_figures` draws and saves the complete set.
 
 A *run* is any object with the attributes of :class:`auvtrack.SimulationResult` (``t``, ``p``,
 ``p_d``, ``u``, ``position_error``, ``rotation_error``, ``diverged``, ``diverged_at``). Runs are
@@ -40,6 +41,7 @@ __all__ = [
     "DPI",
     "INPUT_NAMES",
     "FIGURE_FILES",
+    "FORMATS",
     "style_for",
     "plot_position_error",
     "plot_rotation_error",
@@ -52,8 +54,10 @@ __all__ = [
 
 #: Default figure size in inches.
 FIGSIZE = (7.0, 4.0)
-#: Resolution of saved figures.
+#: Default resolution of saved figures, dots per inch (PNG; PDF and SVG are vector formats).
 DPI = 120
+#: File formats :func:`save_figure` writes.
+FORMATS = ("png", "pdf", "svg")
 
 #: Name and unit of each input component (1-based, as in the paper).
 INPUT_NAMES = {
@@ -110,6 +114,33 @@ def style_for(label: str, index: int = 0) -> dict[str, str]:
     if label in _STYLES:
         return dict(_STYLES[label])
     return {"color": _CYCLE[index % len(_CYCLE)], "linestyle": "-"}
+
+
+def wrap_title(text: str, width_in: float, fontsize: float = 10.0) -> str:
+    """``text`` broken into lines that fit a width of ``width_in`` inches at ``fontsize`` points
+    (about 0.55 em per character), so that long titles never run off the figure."""
+    import textwrap
+
+    chars = max(20, int(width_in * 72.0 / (0.55 * fontsize)))
+    return "\n".join(textwrap.wrap(text, chars)) if len(text) > chars else text
+
+
+def set_min_yrange(ax: Axes, values: Any, minimum: float) -> None:
+    """Keep the y-range of ``ax`` at least ``minimum`` wide around the data ``values``.
+
+    A channel that is zero up to rounding (e.g. 1e-15 N) would otherwise be stretched to the full
+    panel height, which reads as a real signal; with a floor it shows as a flat line.
+    """
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    if v.size == 0 or not minimum > 0.0:
+        return
+    lo, hi = float(v.min()), float(v.max())
+    if hi - lo < minimum:
+        mid = 0.5 * (lo + hi)
+        if abs(mid) < 0.5 * minimum:
+            mid = 0.0
+        ax.set_ylim(mid - 0.5 * minimum, mid + 0.5 * minimum)
 
 
 def _check_runs(runs: _Runs) -> Sequence[tuple[str, Any]]:
@@ -258,7 +289,7 @@ def plot_position_error(
     _series_axes(ax, items, lambda r: r.position_error, t_max, "position error |p - p_d| (m)", logy)
     ax.set_xlabel("time t (s)")
     if title:
-        ax.set_title(title, fontsize=10)
+        ax.set_title(wrap_title(title, fig.get_figwidth()), fontsize=10)
     ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     return fig
@@ -302,7 +333,7 @@ def plot_rotation_error(
     _series_axes(ax, items, lambda r: r.rotation_error, t_max, "rotation angle Δθ (rad)", logy)
     ax.set_xlabel("time t (s)")
     if title:
-        ax.set_title(title, fontsize=10)
+        ax.set_title(wrap_title(title, fig.get_figwidth()), fontsize=10)
     ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     return fig
@@ -353,6 +384,7 @@ def plot_error_panels(
             ax.axvline(
                 ts, color="0.45", linestyle="-.", linewidth=0.9, label=text if k == 0 else None
             )
+    finals = {}
     if len(items) == 1:
         res = items[0][1]
         t = np.asarray(res.t, dtype=float)
@@ -360,28 +392,17 @@ def plot_error_panels(
             tail = t >= t[-1] - 1.0
             for ax, name, unit in ((ax1, "position_error", "m"), (ax2, "rotation_error", "rad")):
                 val = float(np.mean(np.asarray(getattr(res, name), dtype=float)[tail]))
-                ax.text(
-                    0.98,
-                    0.55,
-                    f"final (mean over the last 1 s): {val:.3g} {unit}",
-                    transform=ax.transAxes,
-                    ha="right",
-                    va="center",
-                    fontsize=8,
-                    color="0.2",
-                    bbox={
-                        "facecolor": "white",
-                        "edgecolor": "0.8",
-                        "alpha": 0.9,
-                        "boxstyle": "round,pad=0.3",
-                    },
-                )
-    ax1.set_title("position error", fontsize=9)
-    ax2.set_title("rotation angle", fontsize=9)
+                finals[ax] = f"final (mean over the last 1 s): {val:.3g} {unit}"
+    # Above the panels, never over the data: the panel name on the left, the final value on the
+    # right.
+    for ax, name in ((ax1, "position error"), (ax2, "rotation angle")):
+        ax.set_title(name, fontsize=9, loc="left")
+        if ax in finals:
+            ax.set_title(finals[ax], fontsize=8, loc="right", color="0.2")
     ax2.set_xlabel("time t (s)")
     handles, labels = ax1.get_legend_handles_labels()
     if title:
-        fig.suptitle(title, fontsize=10)
+        fig.suptitle(wrap_title(title, fig.get_figwidth()), fontsize=10)
     if len(handles) > 3:
         fig.tight_layout(rect=(0.0, 0.13, 1.0, 1.0))
         fig.legend(handles, labels, fontsize=8, loc="lower center", ncol=3, frameon=False)
@@ -439,7 +460,7 @@ def plot_input(
     ax.axhline(0.0, color="0.5", linewidth=0.6)
     ax.set_xlabel("time t (s)")
     if title:
-        ax.set_title(title, fontsize=10)
+        ax.set_title(wrap_title(title, fig.get_figwidth()), fontsize=10)
     ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     return fig
@@ -567,7 +588,7 @@ def plot_path_3d(runs: _Runs, title: Optional[str] = None, t_max: Optional[float
         frameon=False,
     )
     if title:
-        fig.suptitle(title, fontsize=10)
+        fig.suptitle(wrap_title(title, fig.get_figwidth()), fontsize=10)
     fig.text(
         0.99,
         0.01,
@@ -582,23 +603,59 @@ def plot_path_3d(runs: _Runs, title: Optional[str] = None, t_max: Optional[float
     return fig
 
 
-def save_figure(fig: Figure, path: Union[str, os.PathLike[str]]) -> str:
-    """Save a figure as PNG and release it.
+def save_figure(
+    fig: Figure,
+    path: Union[str, os.PathLike[str]],
+    dpi: Optional[float] = None,
+    fmt: Optional[str] = None,
+) -> str:
+    """Save a figure and release it.
 
     Parameters
     ----------
     fig : matplotlib.figure.Figure
         The figure.
     path : str or os.PathLike
-        Output file; parent directories must exist.
+        Output file; parent directories must exist. Without ``fmt`` its suffix chooses the
+        format: ``.png``, ``.pdf`` or ``.svg``.
+    dpi : float, optional
+        Resolution in dots per inch (default :data:`DPI`); PNG only, PDF and SVG are vector
+        formats (images inside them use it).
+    fmt : {"png", "pdf", "svg"}, optional
+        The format; the suffix of ``path`` is replaced by it (``errors.png`` becomes
+        ``errors.pdf``).
 
     Returns
     -------
     str
         The path written.
+
+    Raises
+    ------
+    ValueError
+        If the format is not one of :data:`FORMATS` or ``dpi`` is not positive.
     """
     path = os.fspath(path)
-    fig.savefig(path, dpi=DPI)
+    root, suffix = os.path.splitext(path)
+    if fmt is None:
+        fmt = suffix.lstrip(".").lower()
+        if fmt not in FORMATS:
+            plt.close(fig)
+            raise ValueError(
+                f"cannot tell the format of {path!r}: the suffix must be one of "
+                f"{', '.join('.' + f for f in FORMATS)}"
+            )
+    else:
+        if fmt not in FORMATS:
+            plt.close(fig)
+            raise ValueError(f"fmt must be one of {FORMATS}, got {fmt!r}")
+        path = root + "." + fmt
+    if dpi is None:
+        dpi = DPI
+    if not (isinstance(dpi, (int, float)) and math.isfinite(dpi) and dpi > 0):
+        plt.close(fig)
+        raise ValueError(f"dpi must be a positive number, got {dpi!r}")
+    fig.savefig(path, dpi=dpi, format=fmt)
     plt.close(fig)
     return path
 
@@ -612,7 +669,10 @@ _TRAJ_NAME = {
 
 
 def paper_figures(
-    results: Mapping[tuple[str, str], Any], out_dir: Union[str, os.PathLike[str]]
+    results: Mapping[tuple[str, str], Any],
+    out_dir: Union[str, os.PathLike[str]],
+    fmt: str = "png",
+    dpi: Optional[float] = None,
 ) -> dict[str, str]:
     """Draw and save the paper's Figs. 1-6 and A.1-A.4, the 3-D paths and a pitch-loop overview.
 
@@ -622,7 +682,12 @@ def paper_figures(
         ``(controller, trajectory)`` to run, with controller in ``"1"``, ``"1+"``, ``"2"``,
         ``"2+"`` and trajectory in ``"helix"``, ``"pitch_loop"``; all eight runs are needed.
     out_dir : str or os.PathLike
-        Existing directory for the PNG files (names in :data:`FIGURE_FILES`).
+        Existing directory for the files (names in :data:`FIGURE_FILES`, with the suffix of
+        ``fmt``).
+    fmt : {"png", "pdf", "svg"}, optional
+        File format (default PNG).
+    dpi : float, optional
+        Resolution of PNG files (default :data:`DPI`).
 
     Returns
     -------
@@ -632,8 +697,11 @@ def paper_figures(
     Raises
     ------
     ValueError
-        If a run is missing from ``results`` or ``out_dir`` is not a directory.
+        If a run is missing from ``results``, ``out_dir`` is not a directory, or ``fmt`` or
+        ``dpi`` is invalid.
     """
+    if fmt not in FORMATS:
+        raise ValueError(f"fmt must be one of {FORMATS}, got {fmt!r}")
     needed = [(c, tr) for tr in ("helix", "pitch_loop") for c in ("1", "1+", "2", "2+")]
     missing = [k for k in needed if k not in results]
     if missing:
@@ -646,7 +714,7 @@ def paper_figures(
         return {f"Ctr {c}": results[(c, traj)] for c in ctrs}
 
     marks = [
-        ((2 * n + 1) * _SINGULAR_TIME, "pitch of p_d = -90°" if n == 0 else None) for n in range(3)
+        ((2 * n + 1) * _SINGULAR_TIME, "pitch of R_d = -90°" if n == 0 else None) for n in range(3)
     ]
     h1 = runs("helix", "1", "1+")
     h2 = runs("helix", "2", "2+")
@@ -689,12 +757,13 @@ def paper_figures(
         "pitch_loop_all": plot_error_panels(
             runs("pitch_loop", "1", "1+", "2", "2+"),
             40.0,
-            "Second trajectory, all controllers (log scale); pitch = -90° at t = 5π ≈ 15.7 s",
+            "Second trajectory, all controllers (log scale); "
+            "pitch of R_d = -90° at t = 5π ≈ 15.7 s",
             logy=True,
             mark_times=marks,
         ),
     }
     written: dict[str, str] = {}
     for key, fig in figs.items():
-        written[key] = save_figure(fig, os.path.join(out_dir, FIGURE_FILES[key]))
+        written[key] = save_figure(fig, os.path.join(out_dir, FIGURE_FILES[key]), dpi, fmt)
     return written

@@ -1,4 +1,4 @@
-"""Figures of scenario runs and Monte-Carlo studies (PNG, matplotlib's Agg backend).
+"""Figures of scenario runs and Monte-Carlo studies (PNG, PDF or SVG; matplotlib's Agg backend).
 
 - :func:`scenario_figures`: errors, commanded and applied wrench, thruster forces, 3-D path of
   one run (:mod:`auvtrack.scenario`);
@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Optional, Union
 import numpy as np
 
 from . import plotting
-from .plotting import plt, save_figure
+from .plotting import plt, save_figure, set_min_yrange, wrap_title
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -36,47 +36,93 @@ __all__ = [
 _AXES = ("surge X (N)", "sway Y (N)", "heave Z (N)", "roll K (N m)", "pitch M (N m)", "yaw N (N m)")
 
 
+#: Smallest y-range of a wrench panel, as a fraction of the largest value of the same unit
+#: (forces, torques) in the run, and at least 1e-6 N or N m: a channel that is zero up to
+#: rounding shows as a flat line instead of noise stretched to the panel's height.
+MIN_WRENCH_RANGE = 1e-3
+
+
 def scenario_figures(
-    result: ScenarioResult, scenario: Scenario, out_dir: Union[str, Path]
+    result: ScenarioResult,
+    scenario: Scenario,
+    out_dir: Union[str, Path],
+    fmt: str = "png",
+    dpi: Optional[float] = None,
 ) -> list[str]:
-    """Draws and saves the figures of one scenario run; returns the files written."""
+    """Draws and saves the figures of one scenario run.
+
+    Parameters
+    ----------
+    result : ScenarioResult
+    scenario : Scenario
+    out_dir : str or Path
+        Existing folder.
+    fmt : {"png", "pdf", "svg"}
+        File format (``errors.<fmt>``, ``wrench.<fmt>``, ``thrusters.<fmt>`` with thrusters,
+        ``path3d.<fmt>``).
+    dpi : float, optional
+        Resolution (default :data:`auvtrack.plotting.DPI`).
+
+    Returns
+    -------
+    list of str
+        The files written.
+    """
     out = Path(out_dir)
     label = f"Ctr {scenario.controller_key}"
     written = []
+
+    def save(fig: Figure, name: str) -> None:
+        written.append(save_figure(fig, out / f"{name}.{fmt}", dpi=dpi, fmt=fmt))
+
     fig = plotting.plot_error_panels({label: result}, title=scenario.name, logy=True)
-    written.append(save_figure(fig, out / "errors.png"))
+    save(fig, "errors")
 
     fig, axes = plt.subplots(3, 2, figsize=(9.0, 7.0), dpi=plotting.DPI, sharex=True)
+    u_c = np.asarray(result.u_command, dtype=float)
+    u_a = np.asarray(result.u_applied, dtype=float)
+    both = np.concatenate([u_c, u_a])
+    finite = np.where(np.isfinite(both), np.abs(both), 0.0)
+    peaks = (float(finite[:, :3].max(initial=0.0)), float(finite[:, 3:].max(initial=0.0)))
     for i, ax in enumerate(axes.T.ravel()):
-        ax.plot(result.t, result.u_command[:, i], color="0.6", linewidth=1.0, label="commanded")
-        ax.plot(result.t, result.u_applied[:, i], color="tab:blue", linewidth=1.0, label="applied")
+        ax.plot(result.t, u_c[:, i], color="0.6", linewidth=1.0, label="commanded")
+        ax.plot(result.t, u_a[:, i], color="tab:blue", linewidth=1.0, label="applied")
+        set_min_yrange(ax, both[:, i], max(MIN_WRENCH_RANGE * peaks[i // 3], 1e-6))
         ax.set_ylabel(_AXES[i], fontsize=8)
         ax.grid(True, alpha=0.3)
     axes[0, 0].legend(fontsize=7)
     for ax in axes[-1]:
         ax.set_xlabel("t (s)")
-    fig.suptitle(f"{scenario.name}: wrench (saturated {result.saturated_time:.2f} s)", fontsize=10)
+    fig.suptitle(
+        wrap_title(f"{scenario.name}: wrench (saturated {result.saturated_time:.2f} s)", 9.0),
+        fontsize=10,
+    )
     fig.tight_layout()
-    written.append(save_figure(fig, out / "wrench.png"))
+    save(fig, "wrench")
 
     if scenario.has_thrusters:
         fig, ax = plt.subplots(figsize=plotting.FIGSIZE, dpi=plotting.DPI)
         for j in range(result.f_applied.shape[1]):
             ax.plot(result.t, result.f_applied[:, j], linewidth=0.9, label=f"f{j + 1}")
         for bound in (scenario.thrusters.f_max, scenario.thrusters.f_min):
-            finite = np.asarray(bound)[np.isfinite(bound)]
-            for value in np.unique(finite):
+            finite_bound = np.asarray(bound)[np.isfinite(bound)]
+            for value in np.unique(finite_bound):
                 ax.axhline(value, color="k", linestyle=":", linewidth=0.8)
+        set_min_yrange(ax, result.f_applied, 1e-6)
         ax.set_xlabel("t (s)")
         ax.set_ylabel("thruster force (N)")
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7, ncol=4)
-        ax.set_title(f"{scenario.name}: thruster forces (dotted: limits)", fontsize=10)
+        # Beside the axes, not over the forces.
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+        ax.set_title(
+            wrap_title(f"{scenario.name}: thruster forces (dotted: limits)", plotting.FIGSIZE[0]),
+            fontsize=10,
+        )
         fig.tight_layout()
-        written.append(save_figure(fig, out / "thrusters.png"))
+        save(fig, "thrusters")
 
     fig = plotting.plot_path_3d({label: result}, title=scenario.name)
-    written.append(save_figure(fig, out / "path3d.png"))
+    save(fig, "path3d")
     return written
 
 
@@ -126,11 +172,17 @@ def envelope_axes(
 
 
 def montecarlo_figures(
-    study: MonteCarloResult, out_dir: Union[str, Path], prefix: str = ""
+    study: MonteCarloResult,
+    out_dir: Union[str, Path],
+    prefix: str = "",
+    fmt: str = "png",
+    dpi: Optional[float] = None,
 ) -> list[str]:
     """Histograms and error envelopes of a Monte-Carlo study; returns the files written.
 
-    ``study`` is a :class:`auvtrack.montecarlo.MonteCarloResult`.
+    ``study`` is a :class:`auvtrack.montecarlo.MonteCarloResult`; the files are
+    ``<prefix>histograms.<fmt>`` and ``<prefix>envelopes.<fmt>`` (``fmt`` png, pdf or svg,
+    ``dpi`` the resolution, default :data:`auvtrack.plotting.DPI`).
     """
     out = Path(out_dir)
     rows: Sequence[Mapping] = study.rows
@@ -148,17 +200,23 @@ def montecarlo_figures(
     histogram_axes(axes[1, 0], [r["peak_thrust"] for r in rows], "peak thruster force (N)")
     histogram_axes(axes[1, 1], [r["saturated_time"] for r in rows], "saturated time (s)")
     rate = study.summary["success_rate"]
-    fig.suptitle(f"{study.name}: {len(rows)} runs, success {100 * rate:.1f} %", fontsize=10)
+    fig.suptitle(
+        wrap_title(f"{study.name}: {len(rows)} runs, success {100 * rate:.1f} %", 9.0),
+        fontsize=10,
+    )
     fig.tight_layout()
-    written.append(save_figure(fig, out / f"{prefix}histograms.png"))
+    written.append(save_figure(fig, out / f"{prefix}histograms.{fmt}", dpi=dpi, fmt=fmt))
 
     fig, axes = plt.subplots(2, 1, figsize=(7.0, 6.0), dpi=plotting.DPI, sharex=True)
     envelope_axes(axes[0], study.t, study.position_error, "position error (m)")
     envelope_axes(axes[1], study.t, study.rotation_error, "rotation error (rad)")
     axes[1].set_xlabel("t (s)")
-    axes[0].set_title(f"{study.name}: median, 25-75 % and 5-95 % of {len(rows)} runs", fontsize=10)
+    axes[0].set_title(
+        wrap_title(f"{study.name}: median, 25-75 % and 5-95 % of {len(rows)} runs", 7.0),
+        fontsize=10,
+    )
     fig.tight_layout()
-    written.append(save_figure(fig, out / f"{prefix}envelopes.png"))
+    written.append(save_figure(fig, out / f"{prefix}envelopes.{fmt}", dpi=dpi, fmt=fmt))
     return written
 
 
@@ -188,5 +246,6 @@ def compare_envelopes(
     ax.set_xlabel("t (s)")
     ax.legend(fontsize=7)
     if title:
-        ax.set_title(title, fontsize=10)
+        width = getattr(fig, "get_figwidth", lambda: plotting.FIGSIZE[0])()  # a SubFigure has none
+        ax.set_title(wrap_title(title, float(width)), fontsize=10)
     return fig
