@@ -9,21 +9,27 @@ works: threads -- the C++ loop releases the GIL --, processes, or a Dask/Ray exe
 :func:`run` does both with a progress bar and returns a :class:`MonteCarloResult` that writes
 per-run metrics (CSV), a summary (JSON and Markdown) and figures.
 
->>> from auvtrack import montecarlo, scenario                    # doctest: +SKIP
->>> sc = scenario.load("scenarios/pitch_loop_saturated_mc.toml")  # doctest: +SKIP
->>> study = montecarlo.run(sc, runs=200, seed=1)                   # doctest: +SKIP
->>> study.summary["success_rate"]                                  # doctest: +SKIP
+A study that outgrows one machine goes to a Dask cluster: ``run(sc, client=client)`` with a
+``distributed.Client`` (``pip install auvtrack[dask]``), or :func:`dask_client` to start a
+``LocalCluster`` or connect to a scheduler; the result is the same as with threads.
+
+>>> from auvtrack import data_files, montecarlo, scenario             # doctest: +SKIP
+>>> sc = scenario.load(data_files.scenario_path("pitch-loop-saturated-mc"))  # doctest: +SKIP
+>>> study = montecarlo.run(sc, runs=200, seed=1)                       # doctest: +SKIP
+>>> study.summary["success_rate"]                                      # doctest: +SKIP
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import copy
 import csv
 import json
 import math
 import os
-from collections.abc import Mapping, Sequence
+import warnings
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Optional, Union
@@ -36,7 +42,10 @@ from . import so3
 __all__ = [
     "DISTRIBUTION_KEYS",
     "MonteCarloResult",
+    "NothingRandomWarning",
     "RunSpec",
+    "dask_client",
+    "random_sources",
     "run",
     "run_one",
     "sample",
@@ -61,6 +70,12 @@ _NONNEG = {("initial", "attitude_deg"), ("current", "speed"), ("current", "sigma
     ("noise", k) for k in DISTRIBUTION_KEYS["noise"]
 }
 _PERCENTILES = (5, 25, 50, 75, 95)
+
+
+class NothingRandomWarning(UserWarning):
+    """A Monte-Carlo study whose runs are all the same: its scenario samples nothing (no
+    ``[montecarlo.*]`` distribution that varies) and has no random process (sensor noise, a
+    Gauss-Markov current or disturbance)."""
 
 
 class _Distribution:
@@ -121,6 +136,13 @@ class _Distribution:
                 )
             if nonneg and not low >= 0:
                 raise ValueError(f"{where} must be >= 0, got {spec!r}")
+
+    @property
+    def varies(self) -> bool:
+        """Whether draws can differ (not a number, not a zero-width interval or std)."""
+        if self.kind == "uniform":
+            return self.args[1] > self.args[0]
+        return self.kind == "normal" and self.args[1] > 0
 
     def draw(self, rng: np.random.Generator, n: int) -> np.ndarray:
         m = 1 if self.shared else n
@@ -220,6 +242,52 @@ class RunSpec:
     source: str
     sampled: dict
     envelope_points: int
+
+
+def _nonzero(value: Any) -> bool:
+    try:
+        return bool(np.any(np.asarray(value, dtype=float) != 0.0))
+    except (TypeError, ValueError):
+        return False
+
+
+def random_sources(sc: scn.Scenario) -> list[str]:
+    """What makes the runs of a study of ``sc`` differ from each other.
+
+    Returns
+    -------
+    list of str
+        The ``[montecarlo.*]`` distributions that vary (e.g. ``"montecarlo.initial.velocity"``)
+        and the scenario's random processes (``"noise.position"``, ``"current.sigma"``,
+        ``"disturbance.sigma"``); empty when every run would be the same.
+
+    Raises
+    ------
+    ValueError
+        For a bad ``[montecarlo]`` section.
+    """
+    cfg = _parse(sc.montecarlo or {}, sc.source)
+    out = []
+    for table, d in cfg["distributions"].items():
+        for key, dist in d.items():
+            if isinstance(dist, _Distribution) and (
+                dist.varies
+                # a rotation by a fixed angle about a random axis
+                or ((table, key) == ("initial", "attitude_deg") and dist.args[0] != 0.0)
+            ):
+                out.append(f"montecarlo.{table}.{key}")
+    speed = cfg["distributions"]["current"].get("speed")
+    direction = cfg["distributions"]["current"].get("direction", "horizontal")
+    if speed is not None and isinstance(direction, str) and (speed.varies or speed.args[0] != 0):
+        out.append("montecarlo.current.direction")  # a random azimuth or direction
+    data = sc.data
+    for key, value in (data.get("noise") or {}).items():
+        if _nonzero(value):
+            out.append(f"noise.{key}")
+    for section in ("current", "disturbance"):
+        if _nonzero((data.get(section) or {}).get("sigma", 0.0)):
+            out.append(f"{section}.sigma")
+    return out
 
 
 def sample(
@@ -452,11 +520,26 @@ class MonteCarloResult:
     rotation_error: np.ndarray
     summary: dict[str, Any]
 
+    def __repr__(self) -> str:
+        s = self.summary
+        rate = s.get("success_rate", float("nan"))
+        return (
+            f"MonteCarloResult({self.name!r}: {s.get('runs', len(self.rows))} runs, seed "
+            f"{s.get('seed')}, success {100 * rate:.1f} %, diverged {s.get('diverged')}; traces "
+            f"{self.position_error.shape[0]} x {self.t.size} over {self.t[-1]:.4g} s)"
+        )
+
     def write(
-        self, out_dir: Union[str, os.PathLike], plots: bool = True, prefix: str = ""
+        self,
+        out_dir: Union[str, os.PathLike],
+        plots: bool = True,
+        prefix: str = "",
+        fmt: str = "png",
+        dpi: Optional[float] = None,
     ) -> list[str]:
         """Writes ``runs.csv``, ``summary.json``, ``summary.md``, ``traces.npz`` and (with plots)
-        ``histograms.png`` and ``envelopes.png`` into ``out_dir``; returns the files written."""
+        ``histograms.<fmt>`` and ``envelopes.<fmt>`` (``fmt`` png, pdf or svg; ``dpi`` the
+        resolution) into ``out_dir``; returns the files written."""
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         written = []
@@ -485,7 +568,7 @@ class MonteCarloResult:
         if plots:
             from .scenario_plots import montecarlo_figures
 
-            written.extend(montecarlo_figures(self, out, prefix=prefix))
+            written.extend(montecarlo_figures(self, out, prefix=prefix, fmt=fmt, dpi=dpi))
         return written
 
     def markdown(self) -> str:
@@ -525,6 +608,7 @@ def run(
     executor: Optional[cf.Executor] = None,
     max_workers: Optional[int] = None,
     progress: Union[bool, Callable[[int, int], None]] = True,
+    client: Any = None,
 ) -> MonteCarloResult:
     """Samples and runs a study.
 
@@ -544,14 +628,36 @@ def run(
         Threads of the default executor (default: the number of CPUs).
     progress : bool or callable
         Show a tqdm progress bar (on stderr), or call ``progress(done, total)`` after each run.
+    client : distributed.Client, optional
+        Run on this Dask cluster instead (``client.get_executor()``; see :func:`dask_client`);
+        excludes ``executor``.
 
     Returns
     -------
     MonteCarloResult
+
+    Warns
+    -----
+    NothingRandomWarning
+        When more than one run is asked for and nothing in the scenario is random
+        (:func:`random_sources` is empty): every run would be the same.
     """
+    if client is not None and executor is not None:
+        raise ValueError("give an executor or a Dask client, not both")
     specs = sample(sc, runs=runs, seed=seed)
+    if len(specs) > 1 and not random_sources(sc):
+        warnings.warn(
+            f"{sc.source}: the {len(specs)} runs of this study are all the same: the scenario "
+            "has no [montecarlo.*] distribution that varies and no random process (sensor "
+            "noise, current or disturbance sigma); add distributions (docs: Scenarios, "
+            "Monte-Carlo studies) or run it once with `auvtrack simulate`",
+            NothingRandomWarning,
+            stacklevel=2,
+        )
+    if client is not None:
+        executor = client.get_executor()
     cfg_seed = _parse(sc.montecarlo or {}, sc.source)["seed"] if seed is None else seed
-    own = executor is None
+    own = executor is None or client is not None
     pool = (
         cf.ThreadPoolExecutor(max_workers=max_workers or os.cpu_count() or 2)
         if executor is None
@@ -589,3 +695,53 @@ def run(
     return MonteCarloResult(
         name=sc.name, rows=rows, t=t, position_error=pos, rotation_error=rot, summary=summary
     )
+
+
+@contextlib.contextmanager
+def dask_client(address: str = "local", workers: Optional[int] = None) -> Iterator[Any]:
+    """A ``distributed.Client`` for :func:`run`, closed (with its cluster) on exit.
+
+    Parameters
+    ----------
+    address : str
+        ``"local"``: start a ``LocalCluster`` of ``workers`` processes with one thread each on
+        this machine; ``"tcp://HOST:PORT"`` (or ``tls://``): connect to a running scheduler
+        (``dask scheduler`` on one machine, ``dask worker tcp://HOST:PORT`` on each of the
+        others, every one with auvtrack installed).
+    workers : int, optional
+        Processes of the local cluster (default: the number of CPUs); ignored for a remote
+        scheduler.
+
+    Yields
+    ------
+    distributed.Client
+
+    Raises
+    ------
+    ImportError
+        If distributed is not installed (``pip install auvtrack[dask]``).
+    ValueError
+        For an address that is neither ``"local"`` nor a scheduler URL.
+    """
+    if address != "local" and "://" not in address:
+        raise ValueError(
+            f"expected 'local' or a scheduler address such as tcp://HOST:8786, got {address!r}"
+        )
+    try:
+        import distributed
+    except ImportError:
+        raise ImportError(
+            "Dask's distributed is not installed: pip install 'auvtrack[dask]'"
+        ) from None
+    if address == "local":
+        n = workers or os.cpu_count() or 2
+        with (
+            distributed.LocalCluster(
+                n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None
+            ) as cluster,
+            distributed.Client(cluster) as client,
+        ):
+            yield client
+    else:
+        with distributed.Client(address) as client:
+            yield client
