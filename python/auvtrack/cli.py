@@ -3,10 +3,17 @@
 Usage::
 
     auvtrack reproduce [--out DIR] [--dt DT] [--control-period T] [--quiet]
-    auvtrack simulate SCENARIO.toml [--out DIR] [--seed N] [--no-plots] [--quiet]
+    auvtrack simulate SCENARIO.toml [--out DIR] [--seed N] [--format png|pdf|svg] [--dpi N]
+                      [--no-plots] [--quiet]
     auvtrack montecarlo SCENARIO.toml [--runs N] [--seed N] [--out DIR] [--workers N]
-                        [--processes] [--no-plots] [--quiet]
+                        [--processes | --dask local|tcp://HOST:PORT] [--format F] [--dpi N]
+                        [--no-plots] [--quiet]
+    auvtrack animate RESULT.npz [--out run.gif|run.mp4] [--fps N] [--speed X] [--dpi N]
+    auvtrack scenarios list | show NAME | copy NAME DIR [--force]
+    auvtrack vehicles list | show NAME | copy NAME DIR [--force]
     auvtrack --version
+
+``SCENARIO.toml`` is a file, or the name of a shipped scenario (``auvtrack scenarios list``).
 
 Exit codes: 0 on success, 1 if the command failed (e.g. the output could not be written),
 2 for invalid usage.
@@ -57,7 +64,8 @@ def build_parser() -> argparse.ArgumentParser:
     Returns
     -------
     argparse.ArgumentParser
-        The parser, with the ``reproduce``, ``simulate`` and ``montecarlo`` sub-commands.
+        The parser, with the ``reproduce``, ``simulate``, ``montecarlo``, ``animate``,
+        ``scenarios`` and ``vehicles`` sub-commands.
     """
     parser = argparse.ArgumentParser(
         prog="auvtrack",
@@ -97,10 +105,15 @@ def build_parser() -> argparse.ArgumentParser:
     sim = sub.add_parser(
         "simulate",
         help="run one scenario file and write its arrays (.npz), metrics and plots",
-        description="Run the closed loop described by a scenario file (docs/scenarios.md) and "
-        "write result.npz, metrics.json, metrics.csv and PNG plots into DIR.",
+        description="Run the closed loop described by a scenario file (the documentation's "
+        "Scenarios page; `auvtrack scenarios list` shows the shipped ones) and write "
+        "result.npz, metrics.json, metrics.csv and figures into DIR.",
     )
-    sim.add_argument("scenario", metavar="SCENARIO.toml", help="the scenario file")
+    sim.add_argument(
+        "scenario",
+        metavar="SCENARIO.toml",
+        help="the scenario file, or the name of a shipped one (auvtrack scenarios list)",
+    )
     sim.add_argument("--out", default="out", metavar="DIR", help="output directory (default: out)")
     sim.add_argument(
         "--seed",
@@ -117,9 +130,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="run a Monte-Carlo study of a scenario file and write per-run metrics, a "
         "summary and plots",
         description="Sample the [montecarlo] distributions of a scenario file, run the runs in "
-        "parallel and write runs.csv, summary.json, summary.md, traces.npz and PNG plots.",
+        "parallel (threads, processes or a Dask cluster) and write runs.csv, summary.json, "
+        "summary.md, traces.npz and figures.",
     )
-    mc.add_argument("scenario", metavar="SCENARIO.toml", help="the scenario file")
+    mc.add_argument(
+        "scenario",
+        metavar="SCENARIO.toml",
+        help="the scenario file, or the name of a shipped one (auvtrack scenarios list)",
+    )
     mc.add_argument(
         "--runs",
         type=_count(1),
@@ -152,7 +170,88 @@ def build_parser() -> argparse.ArgumentParser:
     mc.add_argument(
         "--quiet", action="store_true", help="no progress bar, print nothing on success"
     )
+    _figure_options(sim)
+
+    mc.add_argument(
+        "--dask",
+        default=None,
+        metavar="ADDRESS",
+        help="run on a Dask cluster: 'local' starts a LocalCluster of --workers processes on "
+        "this machine, tcp://HOST:PORT connects to a running scheduler (needs auvtrack[dask])",
+    )
+    _figure_options(mc)
+
+    ani = sub.add_parser(
+        "animate",
+        help="animate a run (result.npz of auvtrack simulate) as a GIF or an MP4",
+        description="Draw the vehicle as a body with its axes moving along the desired and "
+        "actual paths, with the time, the errors and the inputs beside it. GIF by Pillow; MP4 "
+        "by ffmpeg, which must be on the PATH.",
+    )
+    ani.add_argument("result", metavar="RESULT.npz", help="a result.npz of auvtrack simulate")
+    ani.add_argument(
+        "--out", default="run.gif", metavar="FILE", help="run.gif or run.mp4 (default: run.gif)"
+    )
+    ani.add_argument(
+        "--fps", type=_count(1), default=15, metavar="N", help="frames per second (default: 15)"
+    )
+    ani.add_argument(
+        "--speed",
+        type=_positive,
+        default=2.0,
+        metavar="X",
+        help="simulated seconds per second of animation (default: 2)",
+    )
+    ani.add_argument(
+        "--dpi", type=_count(20), default=80, metavar="N", help="resolution (default: 80)"
+    )
+    ani.add_argument("--title", default=None, help="title (default: from the file)")
+    ani.add_argument("--quiet", action="store_true", help="print nothing on success")
+
+    for kind in ("scenarios", "vehicles"):
+        what = "scenario" if kind == "scenarios" else "vehicle"
+        p = sub.add_parser(
+            kind,
+            help=f"list, show or copy the {what} files that ship with auvtrack",
+            description=f"The {what} files installed with auvtrack: list their names, print "
+            "one, or copy one into a folder to edit it.",
+        )
+        acts = p.add_subparsers(dest="action", metavar="ACTION")
+        acts.add_parser("list", help=f"the shipped {kind} and where they are")
+        show = acts.add_parser("show", help=f"print a {what} file")
+        show.add_argument("name", metavar="NAME")
+        cp = acts.add_parser("copy", help=f"copy a {what} file into DIR")
+        cp.add_argument("name", metavar="NAME")
+        cp.add_argument("dir", metavar="DIR", nargs="?", default=".", help="default: .")
+        cp.add_argument("--force", action="store_true", help="overwrite an existing copy")
     return parser
+
+
+def _figure_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--format",
+        dest="fig_format",
+        choices=("png", "pdf", "svg"),
+        default="png",
+        help="file format of the figures (default: png; pdf and svg are vector formats)",
+    )
+    p.add_argument(
+        "--dpi",
+        type=_count(20),
+        default=None,
+        metavar="N",
+        help="resolution of the figures, dots per inch (default: 120)",
+    )
+
+
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0.0):
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text!r}")
+    return value
 
 
 def _count(minimum: int) -> Callable[[str], int]:
@@ -168,19 +267,40 @@ def _count(minimum: int) -> Callable[[str], int]:
     return parse
 
 
+def _scenario_file(arg: str) -> str:
+    """A scenario argument: an existing file, else the name of a shipped scenario."""
+    import os
+
+    from . import data_files
+
+    if os.path.exists(arg) or arg.endswith(".toml") and ("/" in arg or os.sep in arg):
+        return arg
+    try:
+        return str(data_files.scenario_path(arg))
+    except ValueError:
+        raise ValueError(
+            f"scenario file not found: {arg} (nor is it the name of a shipped scenario: "
+            f"{', '.join(data_files.scenario_names())})"
+        ) from None
+
+
 def _simulate(args: argparse.Namespace) -> int:
-    from . import scenario
+    from . import scenario, scenario_plots
 
     try:
-        sc = scenario.load(args.scenario)
-        if args.no_plots:
-            sc.outputs["plots"] = False
+        sc = scenario.load(_scenario_file(args.scenario))
+        plots = bool(sc.outputs["plots"]) and not args.no_plots
+        sc.outputs["plots"] = False  # drawn below, in the format asked for
         result = scenario.run(sc, seed=args.seed)
     except ValueError as exc:
         print(f"auvtrack simulate: error: {exc}", file=sys.stderr)
         return 2
     try:
         files = scenario.write_outputs(result, sc, args.out)
+        if plots:
+            files += scenario_plots.scenario_figures(
+                result, sc, args.out, fmt=args.fig_format, dpi=args.dpi
+            )
     except OSError as exc:
         print(f"auvtrack simulate: error: cannot write to {args.out!r}: {exc}", file=sys.stderr)
         return 1
@@ -202,35 +322,50 @@ def _simulate(args: argparse.Namespace) -> int:
 
 
 def _montecarlo(args: argparse.Namespace) -> int:
-
     import concurrent.futures as cf
+    import contextlib
 
     from . import montecarlo, scenario
 
+    if args.dask is not None and args.processes:
+        print(
+            "auvtrack montecarlo: error: --dask and --processes exclude each other", file=sys.stderr
+        )
+        return 2
     try:
-        sc = scenario.load(args.scenario)
+        sc = scenario.load(_scenario_file(args.scenario))
         montecarlo.sample(sc, runs=1, seed=0)  # validates [montecarlo] before any work
     except ValueError as exc:
         print(f"auvtrack montecarlo: error: {exc}", file=sys.stderr)
         return 2
-    executor = cf.ProcessPoolExecutor(max_workers=args.workers) if args.processes else None
+    with contextlib.ExitStack() as stack:
+        executor: Optional[cf.Executor] = None
+        client = None
+        if args.dask is not None:
+            try:
+                client = stack.enter_context(
+                    montecarlo.dask_client(args.dask, workers=args.workers)
+                )
+            except (ImportError, ValueError, OSError) as exc:
+                print(f"auvtrack montecarlo: error: --dask {args.dask}: {exc}", file=sys.stderr)
+                return 2 if isinstance(exc, (ImportError, ValueError)) else 1
+        elif args.processes:
+            executor = stack.enter_context(cf.ProcessPoolExecutor(max_workers=args.workers))
+        try:
+            study = montecarlo.run(
+                sc,
+                runs=args.runs,
+                seed=args.seed,
+                executor=executor,
+                client=client,
+                max_workers=args.workers,
+                progress=not args.quiet,
+            )
+        except ValueError as exc:
+            print(f"auvtrack montecarlo: error: {exc}", file=sys.stderr)
+            return 2
     try:
-        study = montecarlo.run(
-            sc,
-            runs=args.runs,
-            seed=args.seed,
-            executor=executor,
-            max_workers=args.workers,
-            progress=not args.quiet,
-        )
-    except ValueError as exc:
-        print(f"auvtrack montecarlo: error: {exc}", file=sys.stderr)
-        return 2
-    finally:
-        if executor is not None:
-            executor.shutdown()
-    try:
-        files = study.write(args.out, plots=not args.no_plots)
+        files = study.write(args.out, plots=not args.no_plots, fmt=args.fig_format, dpi=args.dpi)
     except OSError as exc:
         print(f"auvtrack montecarlo: error: cannot write to {args.out!r}: {exc}", file=sys.stderr)
         return 1
@@ -244,6 +379,63 @@ def _montecarlo(args: argparse.Namespace) -> int:
         )
         for f in files:
             print(f"  wrote {f}")
+    return 0
+
+
+def _animate(args: argparse.Namespace) -> int:
+    from . import animate
+
+    try:
+        path = animate.animate_file(
+            args.result, args.out, fps=args.fps, speed=args.speed, dpi=args.dpi, title=args.title
+        )
+    except (ValueError, RuntimeError) as exc:
+        print(f"auvtrack animate: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"auvtrack animate: error: cannot write {args.out!r}: {exc}", file=sys.stderr)
+        return 1
+    if not args.quiet:
+        print(f"wrote {path}")
+    return 0
+
+
+def _data(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    from . import data_files
+
+    kind = args.command
+    scen = kind == "scenarios"
+    if args.action is None:
+        print(f"auvtrack {kind}: error: give an action: list, show or copy", file=sys.stderr)
+        return 2
+    if args.action == "list":
+        folder = data_files.SCENARIOS_DIR if scen else data_files.VEHICLES_DIR
+        names = data_files.scenario_names() if scen else data_files.vehicle_names()
+        print(f"{kind} in {folder}:")
+        width = max(len(n) for n in names) if names else 0
+        for n in names:
+            path = data_files.scenario_path(n) if scen else data_files.vehicle_path(n)
+            print(
+                f"  {n:<{width}}  {path.relative_to(folder).as_posix():<32} "
+                f"{data_files.describe(path)}".rstrip()
+            )
+        return 0
+    try:
+        if args.action == "show":
+            path = (
+                data_files.scenario_path(args.name) if scen else data_files.vehicle_path(args.name)
+            )
+            sys.stdout.write(path.read_text())
+            return 0
+        copy = data_files.copy_scenario if scen else data_files.copy_vehicle
+        target = copy(args.name, args.dir, overwrite=args.force)
+    except (ValueError, FileExistsError) as exc:
+        print(f"auvtrack {kind}: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"auvtrack {kind}: error: cannot copy into {args.dir!r}: {exc}", file=sys.stderr)
+        return 1
+    print(f"wrote {target}")
     return 0
 
 
@@ -301,6 +493,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return _simulate(args)
     if args.command == "montecarlo":
         return _montecarlo(args)
+    if args.command == "animate":
+        return _animate(args)
+    if args.command in ("scenarios", "vehicles"):
+        return _data(args, parser)
     parser.print_help(sys.stderr)  # pragma: no cover  (argparse rejects unknown commands)
     return 2
 
