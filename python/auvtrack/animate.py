@@ -27,11 +27,23 @@ from types import SimpleNamespace
 from typing import Any, Optional, Union
 
 import numpy as np
+from matplotlib.ticker import MaxNLocator
 
 from . import plotting
 from .plotting import plt
 
-__all__ = ["FORMATS", "animate", "animate_file", "frame_times", "load_npz"]
+__all__ = [
+    "FORMATS",
+    "PAPER_ANIMATION",
+    "animate",
+    "animate_file",
+    "frame_times",
+    "load_npz",
+    "paper_animation",
+]
+
+#: File name of the animation :func:`paper_animation` writes.
+PAPER_ANIMATION = "pitch_loop_all_controllers.gif"
 
 #: File suffixes :func:`animate` writes.
 FORMATS = (".gif", ".mp4")
@@ -42,8 +54,19 @@ _Runs = Union[Mapping[str, Any], Sequence[tuple[str, Any]]]
 # box size, so that it shows the heading and the roll at a glance.
 _BOX = np.array([1.0, 0.55, 0.35])
 _EDGES = [
-    (0, 1), (1, 3), (3, 2), (2, 0), (4, 5), (5, 7), (7, 6), (6, 4), (0, 4), (1, 5), (2, 6), (3, 7)
-]  # fmt: skip
+    (0, 1),
+    (1, 3),
+    (3, 2),
+    (2, 0),
+    (4, 5),
+    (5, 7),
+    (7, 6),
+    (6, 4),
+    (0, 4),
+    (1, 5),
+    (2, 6),
+    (3, 7),
+]
 _CORNERS = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
 _AXIS_COLORS = ("tab:red", "tab:green", "tab:blue")
 
@@ -117,12 +140,13 @@ def _display(p: np.ndarray) -> np.ndarray:
 def animate(
     runs: _Runs,
     path: Union[str, os.PathLike],
-    fps: int = 15,
+    fps: int = 10,
     speed: float = 2.0,
     dpi: int = 80,
     title: Optional[str] = None,
     t_max: Optional[float] = None,
     max_frames: int = 600,
+    follow: Optional[float] = None,
 ) -> str:
     """Write an animation of one or more runs as GIF (Pillow) or MP4 (ffmpeg).
 
@@ -146,6 +170,9 @@ def animate(
         Last simulated time shown (default: the end of the longest run).
     max_frames : int
         Upper bound of the number of frames (the frame rate is kept, the time step grows).
+    follow : float, optional
+        Half-width (m) of a view that moves with the desired position, so that the bodies are
+        large enough to see their attitude; default: a fixed view of the whole paths.
 
     Returns
     -------
@@ -174,6 +201,8 @@ def animate(
         raise ValueError(f"speed must be a positive number, got {speed!r}")
     if not (np.isfinite(dpi) and dpi >= 20):
         raise ValueError(f"dpi must be >= 20, got {dpi!r}")
+    if follow is not None and not (np.isfinite(follow) and follow > 0):
+        raise ValueError(f"follow must be a positive half-width in m, got {follow!r}")
     items = _items(runs)
     runs_t = [np.asarray(r.t, dtype=float) for _, r in items]
     t_end = max(float(t[-1]) for t in runs_t)
@@ -190,12 +219,27 @@ def animate(
     size = float((hi - lo).max()) or 1.0
     pad = 0.15 * size + 0.3
     lo, hi = lo - pad, hi + pad
-    body = 0.045 * (size + 2 * pad)  # half-length of the box, m
+    body = 0.045 * (size + 2 * pad) if follow is None else 0.15 * follow  # box half-length, m
+    if follow is not None:
+        lo, hi = pts.min(axis=0) - follow - body, pts.max(axis=0) + follow + body
 
     fig = plt.figure(figsize=(10.0, 5.6), dpi=dpi)
-    grid = fig.add_gridspec(4, 2, width_ratios=(1.35, 1.0), left=0.0, right=0.97, bottom=0.08,
-                            top=0.9, wspace=0.08, hspace=0.55)  # fmt: skip
-    ax3 = fig.add_subplot(grid[:, 0], projection="3d")
+    grid = fig.add_gridspec(
+        4,
+        2,
+        width_ratios=(1.35, 1.0),
+        left=0.0,
+        right=0.97,
+        bottom=0.08,
+        top=0.9,
+        wspace=0.08,
+        hspace=0.55,
+    )
+    # The 3-D view above, the clock and the errors of every run below it.
+    bottom = 0.04 + 0.032 * (len(items) + 1)
+    ax3: Any = fig.add_axes(  # an Axes3D; matplotlib types add_axes as Axes
+        (0.0, bottom, 0.56, 0.9 - bottom), projection="3d"
+    )
     side = [fig.add_subplot(grid[k, 1]) for k in range(4)]
     for ax in side[1:]:
         ax.sharex(side[0])
@@ -213,9 +257,18 @@ def animate(
     ax3.set_ylabel("x north (m)", fontsize=7)
     ax3.set_zlabel("z down (m)", fontsize=7)
     ax3.tick_params(labelsize=6)
+    for axis in (ax3.xaxis, ax3.yaxis, ax3.zaxis):
+        axis.set_major_locator(MaxNLocator(4))
     pdd = _display(pd)
-    ax3.plot(pdd[:, 0], pdd[:, 1], pdd[:, 2], color="black", linestyle="--", linewidth=1.0,
-             label="desired p_d")  # fmt: skip
+    (desired,) = ax3.plot(
+        pdd[:, 0],
+        pdd[:, 1],
+        pdd[:, 2],
+        color="black",
+        linestyle="--",
+        linewidth=1.0,
+        label="desired p_d",
+    )
 
     force_single = len(items) == 1
     names = ("|p - p_d| (m)", "Δθ (rad)", "force (N)", "torque (N m)")
@@ -264,16 +317,43 @@ def animate(
             side[2].legend(fontsize=6, ncol=3, loc="upper right")
             side[3].legend(fontsize=6, ncol=3, loc="upper right")
         else:
-            side[2].plot(t, np.linalg.norm(u[:, :3], axis=1), color=color, linewidth=0.9,
-                         linestyle=st["linestyle"])  # fmt: skip
-            side[3].plot(t, np.linalg.norm(u[:, 3:], axis=1), color=color, linewidth=0.9,
-                         linestyle=st["linestyle"])  # fmt: skip
+            side[2].plot(
+                t,
+                np.linalg.norm(u[:, :3], axis=1),
+                color=color,
+                linewidth=0.9,
+                linestyle=st["linestyle"],
+            )
+            side[3].plot(
+                t,
+                np.linalg.norm(u[:, 3:], axis=1),
+                color=color,
+                linewidth=0.9,
+                linestyle=st["linestyle"],
+            )
         if diverged and at is not None:
             for ax in side:
                 ax.axvline(at, color=color, linestyle=":", linewidth=1.0)
-        state.append(dict(label=label, color=color, t=t, p=p, R=R, ep=ep, er=er, inside=inside,
-                          shown=shown, path=path_line, edges=edges, axes=axes_lines, cross=cross,
-                          diverged=diverged, at=at))  # fmt: skip
+        state.append(
+            dict(
+                label=label,
+                color=color,
+                t=t,
+                p=p,
+                R=R,
+                ep=ep,
+                er=er,
+                inside=inside,
+                shown=shown,
+                stride=max(1, t.size // 3000),
+                path=path_line,
+                edges=edges,
+                axes=axes_lines,
+                cross=cross,
+                diverged=diverged,
+                at=at,
+            )
+        )
     if not force_single:
         side[2].set_ylabel("|force| (N)", fontsize=7)
         side[3].set_ylabel("|torque| (N m)", fontsize=7)
@@ -290,24 +370,58 @@ def animate(
             if top > 0:
                 ax.set_ylim(-1.3 * top if force_single else 0.0, 1.3 * top)
     cursors = [ax.axvline(0.0, color="0.3", linewidth=0.9) for ax in side]
-    ax3.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.02, 0.98), frameon=False)
+    fig.legend(
+        *ax3.get_legend_handles_labels(),
+        fontsize=7,
+        loc="upper left",
+        bbox_to_anchor=(0.01, 0.93),
+        ncol=min(5, len(items) + 1),
+        frameon=False,
+    )
+    pd_times = t_ref[t_ref <= t_end + 1e-9]
+    notes = [ax3.text(0, 0, 0, "", color=s["color"], fontsize=8) for s in state]
     if title:
         fig.suptitle(plotting.wrap_title(title, 10.0, 10), fontsize=10)
-    clock = fig.text(0.02, 0.03, "", fontsize=9, family="monospace", va="bottom")
-    fig.text(0.99, 0.005, "NED: depth drawn downwards; body axes x red, y green, z blue",
-             fontsize=6, color="0.4", ha="right", va="bottom")  # fmt: skip
+    clock = fig.text(0.02, 0.02, "", fontsize=8, family="monospace", va="bottom")
+    fig.text(
+        0.99,
+        0.005,
+        "NED: depth drawn downwards; body axes x red, y green, z blue",
+        fontsize=6,
+        color="0.4",
+        ha="right",
+        va="bottom",
+    )
 
     def draw(frame: int) -> list[Any]:
         tf = float(times[frame])
         lines = [f"t = {tf:6.2f} s"]
-        for s in state:
+        if follow is not None:  # the view moves with the desired position
+            centre = pd[min(int(np.searchsorted(pd_times, tf)), len(pd) - 1)]
+            wlo, whi = centre - follow, centre + follow
+            dlo, dhi = _display(wlo), _display(whi)
+            ax3.set_xlim(dlo[0], dhi[0])
+            ax3.set_ylim(dlo[1], dhi[1])
+            ax3.set_zlim(dhi[2], dlo[2])  # depth downwards
+            ax3.set_box_aspect((1.0, 1.0, 1.0))
+            pdw = np.where(np.all((pd >= wlo) & (pd <= whi), axis=1)[:, None], pdd, np.nan)
+            desired.set_data_3d(pdw[:, 0], pdw[:, 1], pdw[:, 2])
+        for i, (s, note) in enumerate(zip(state, notes)):
             t = s["t"]
             k = int(min(np.searchsorted(t, tf + 1e-9, side="right") - 1, t.size - 1))
             k = max(k, 0)
-            trail = s["shown"][: k + 1]
+            trail = s["shown"][: k + 1 : s["stride"]]
+            if follow is not None:
+                raw = s["p"][: k + 1 : s["stride"]]
+                trail = np.where(
+                    np.all((raw >= wlo) & (raw <= whi), axis=1)[:, None], trail, np.nan
+                )
             s["path"].set_data_3d(trail[:, 0], trail[:, 1], trail[:, 2])
             ended = s["diverged"] and tf >= t[-1] - 1e-9
-            if s["inside"][k]:
+            visible = bool(s["inside"][k]) and not ended
+            if visible and follow is not None:
+                visible = bool(np.all((s["p"][k] >= wlo) & (s["p"][k] <= whi)))
+            if visible:
                 corners = s["p"][k] + (s["R"][k] @ (_CORNERS * _BOX * body).T).T
                 c = _display(corners)
                 for line, (a, b) in zip(s["edges"], _EDGES):
@@ -316,7 +430,7 @@ def animate(
                 for j, line in enumerate(s["axes"]):
                     tip = _display(np.vstack([origin, origin + 2.0 * body * s["R"][k][:, j]]))
                     line.set_data_3d(tip[:, 0], tip[:, 1], tip[:, 2])
-            else:  # out of view: the body is not drawn
+            else:  # out of view, or the run has diverged: the body is not drawn
                 for line in s["edges"] + s["axes"]:
                     line.set_data_3d([], [], [])
             if ended:
@@ -324,10 +438,15 @@ def animate(
                 if last.size:
                     q = s["shown"][last[-1]]
                     s["cross"].set_data_3d([q[0]], [q[1]], [q[2]])
+                    note.set_position((q[0], q[1]))
+                    # one line per run, so that runs that stopped together stay readable
+                    note.set_3d_properties(q[2] + (0.15 * i - 0.3) * (follow or body * 5), None)
+                    note.set_text(f"  {s['label']} diverged")
                 lines.append(f"{s['label']:<7} diverged at t = {s['at']:.2f} s")
             else:
                 lines.append(
                     f"{s['label']:<7} |p - p_d| = {s['ep'][k]:8.2e} m   Δθ = {s['er'][k]:8.2e} rad"
+                    + (f"   (run ends at {t[-1]:.2f} s)" if tf > t[-1] + 1e-9 else "")
                 )
         for cur in cursors:
             cur.set_xdata([tf, tf])
@@ -352,16 +471,66 @@ def animate(
 def animate_file(
     result: Union[str, os.PathLike],
     path: Union[str, os.PathLike],
-    fps: int = 15,
+    fps: int = 10,
     speed: float = 2.0,
     dpi: int = 80,
     title: Optional[str] = None,
     max_frames: int = 600,
+    follow: Optional[float] = None,
 ) -> str:
     """:func:`animate` of the ``result.npz`` of ``auvtrack simulate``; the title defaults to
     the file's folder and name. Returns the path written."""
     run = load_npz(result)
+    label = "actual p"
     if title is None:
         title = os.path.relpath(os.fspath(result))
-    return animate({"run": run}, path, fps=fps, speed=speed, dpi=dpi, title=title,
-                   max_frames=max_frames)  # fmt: skip
+    return animate(
+        {label: run},
+        path,
+        fps=fps,
+        speed=speed,
+        dpi=dpi,
+        title=title,
+        max_frames=max_frames,
+        follow=follow,
+    )
+
+
+def paper_animation(
+    results: Mapping[tuple[str, str], Any],
+    out_dir: Union[str, os.PathLike],
+    fps: int = 10,
+    speed: float = 4.0,
+    dpi: int = 72,
+) -> str:
+    """The pitch loop (eq. 49) with all four controllers in one animation, as
+    ``out_dir/pitch_loop_all_controllers.gif``: the Euler-angle baselines (Controllers 1 and 2)
+    fail where the pitch of R_d passes -90 deg (t = 5 pi, about 15.7 s), the hierarchical ones
+    (1+ and 2+) go through.
+
+    Parameters
+    ----------
+    results : mapping
+        ``(controller, trajectory)`` to run, as for :func:`auvtrack.plotting.paper_figures`;
+        the four ``(c, "pitch_loop")`` runs are used.
+    out_dir : str or os.PathLike
+        Existing folder.
+    fps, speed, dpi
+        As for :func:`animate`.
+
+    Returns
+    -------
+    str
+        The path written.
+    """
+    runs = {f"Ctr {c}": results[(c, "pitch_loop")] for c in ("1", "1+", "2", "2+")}
+    return animate(
+        runs,
+        os.path.join(os.fspath(out_dir), PAPER_ANIMATION),
+        fps=fps,
+        speed=speed,
+        dpi=dpi,
+        follow=1.0,
+        title="Second trajectory (pitch loop, eq. 49), all controllers: the pitch of R_d passes "
+        "-90° at t = 5π ≈ 15.7 s",
+    )

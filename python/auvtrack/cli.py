@@ -9,6 +9,7 @@ Usage::
                         [--processes | --dask local|tcp://HOST:PORT] [--format F] [--dpi N]
                         [--no-plots] [--quiet]
     auvtrack animate RESULT.npz [--out run.gif|run.mp4] [--fps N] [--speed X] [--dpi N]
+                     [--follow M]
     auvtrack scenarios list | show NAME | copy NAME DIR [--force]
     auvtrack vehicles list | show NAME | copy NAME DIR [--force]
     auvtrack --version
@@ -193,7 +194,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--out", default="run.gif", metavar="FILE", help="run.gif or run.mp4 (default: run.gif)"
     )
     ani.add_argument(
-        "--fps", type=_count(1), default=15, metavar="N", help="frames per second (default: 15)"
+        "--fps", type=_count(1), default=10, metavar="N", help="frames per second (default: 10)"
     )
     ani.add_argument(
         "--speed",
@@ -204,6 +205,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ani.add_argument(
         "--dpi", type=_count(20), default=80, metavar="N", help="resolution (default: 80)"
+    )
+    ani.add_argument(
+        "--follow",
+        type=_positive,
+        default=None,
+        metavar="M",
+        help="a view of half-width M metres that moves with the desired position (default: "
+        "the whole paths)",
     )
     ani.add_argument("--title", default=None, help="title (default: from the file)")
     ani.add_argument("--quiet", action="store_true", help="print nothing on success")
@@ -387,7 +396,13 @@ def _animate(args: argparse.Namespace) -> int:
 
     try:
         path = animate.animate_file(
-            args.result, args.out, fps=args.fps, speed=args.speed, dpi=args.dpi, title=args.title
+            args.result,
+            args.out,
+            fps=args.fps,
+            speed=args.speed,
+            dpi=args.dpi,
+            title=args.title,
+            follow=args.follow,
         )
     except (ValueError, RuntimeError) as exc:
         print(f"auvtrack animate: error: {exc}", file=sys.stderr)

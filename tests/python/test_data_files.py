@@ -108,13 +108,18 @@ def test_fresh_venv_pip_install_copy_and_simulate(tmp_path):
     work = tmp_path / "work"
     work.mkdir()
     exe = str(bindir / "auvtrack")
-    subprocess.run([exe, "scenarios", "copy", "paper-helix-2plus", "."], cwd=work, check=True,
-                   env=env)  # fmt: skip
+    subprocess.run(
+        [exe, "scenarios", "copy", "paper-helix-2plus", "."], cwd=work, check=True, env=env
+    )
     assert (work / "helix_ctr2plus.toml").exists()
     run = subprocess.run(
         [exe, "simulate", "helix_ctr2plus.toml", "--out", "out"],
-        cwd=work, env=env, capture_output=True, text=True, check=True,
-    )  # fmt: skip
+        cwd=work,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     assert "success" in run.stdout
     for name in ("result.npz", "metrics.json", "errors.png", "path3d.png"):
         assert (work / "out" / name).exists(), name
@@ -123,6 +128,12 @@ def test_fresh_venv_pip_install_copy_and_simulate(tmp_path):
         "import auvtrack.data_files as d, sys; print(d.SCENARIOS_DIR); "
         "sys.exit(len(d.scenario_names()) < 11)"
     )
-    shown = subprocess.run([str(bindir / "python"), "-c", code], cwd=work, env=env,
-                           capture_output=True, text=True, check=True)  # fmt: skip
+    shown = subprocess.run(
+        [str(bindir / "python"), "-c", code],
+        cwd=work,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     assert "site-packages" in shown.stdout and "auvtrack/data/scenarios" in shown.stdout

@@ -20,17 +20,28 @@ def _run(scale=1.0, diverged=False):
     u = scale * np.column_stack([np.sin(t + k) for k in range(6)])
     u[:, 4] = 1e-15 * np.sin(40 * t)  # zero up to rounding
     return SimpleNamespace(
-        t=t, p=p, p_d=p + 0.01, u=u, u_command=u * 1.1, u_applied=u, f_applied=np.tile(u, 2)[:, :8],
-        position_error=np.exp(-t) + 1e-4, rotation_error=0.5 * np.exp(-t) + 1e-5,
-        diverged=diverged, diverged_at=None, saturated_time=0.3,
-    )  # fmt: skip
+        t=t,
+        p=p,
+        p_d=p + 0.01,
+        u=u,
+        u_command=u * 1.1,
+        u_applied=u,
+        f_applied=np.tile(u, 2)[:, :8],
+        position_error=np.exp(-t) + 1e-4,
+        rotation_error=0.5 * np.exp(-t) + 1e-5,
+        diverged=diverged,
+        diverged_at=None,
+        saturated_time=0.3,
+    )
 
 
 def _scenario(name):
     return SimpleNamespace(
-        name=name, controller_key="2+", has_thrusters=True,
+        name=name,
+        controller_key="2+",
+        has_thrusters=True,
         thrusters=SimpleNamespace(f_max=np.full(8, 60.0), f_min=np.full(8, -60.0)),
-    )  # fmt: skip
+    )
 
 
 @pytest.fixture
@@ -130,8 +141,11 @@ def test_near_zero_wrench_channel_is_drawn_flat(tmp_path, captured):
 def test_scenario_and_montecarlo_figures_in_pdf(tmp_path):
     files = scenario_plots.scenario_figures(_run(), _scenario("s"), tmp_path, fmt="pdf", dpi=90)
     assert sorted(f.rsplit("/", 1)[-1] for f in files) == [
-        "errors.pdf", "path3d.pdf", "thrusters.pdf", "wrench.pdf"
-    ]  # fmt: skip
+        "errors.pdf",
+        "path3d.pdf",
+        "thrusters.pdf",
+        "wrench.pdf",
+    ]
 
 
 def test_cli_simulate_format_and_dpi(tmp_path, capsys):

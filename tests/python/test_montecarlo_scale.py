@@ -101,9 +101,24 @@ def test_dask_local_cluster_of_processes_matches_threads(tmp_path, capsys):
     # and from the command line
     out = tmp_path / "cli"
     code = cli.main(
-        ["montecarlo", str(path), "--runs", "4", "--seed", "3", "--dask", "local",
-         "--workers", "2", "--out", str(out), "--quiet", "--format", "pdf"]
-    )  # fmt: skip
+        [
+            "montecarlo",
+            str(path),
+            "--runs",
+            "4",
+            "--seed",
+            "3",
+            "--dask",
+            "local",
+            "--workers",
+            "2",
+            "--out",
+            str(out),
+            "--quiet",
+            "--format",
+            "pdf",
+        ]
+    )
     assert code == 0
     assert (out / "histograms.pdf").exists() and (out / "envelopes.pdf").exists()
     import csv
