@@ -79,6 +79,15 @@ class BatchResult:
     def __len__(self) -> int:
         return len(self.samples)
 
+    def __repr__(self) -> str:
+        """Sizes and outcomes, not the arrays."""
+        runs, n = self.t.shape[:2] if self.t.ndim == 2 else (len(self.samples), 0)
+        end = float(np.nanmax(self.t)) if self.t.size else 0.0
+        return (
+            f"BatchResult({runs} runs of up to {n} samples over {end:.4g} s, dt = {self.dt:g} s; "
+            f"{int(np.count_nonzero(self.diverged))} diverged)"
+        )
+
     def run(self, i: int) -> SimulationResult:
         """Run i as a ``SimulationResult`` (views of this batch's arrays, no copy)."""
         n = int(self.samples[i])

@@ -232,6 +232,20 @@ class Scenario:
     montecarlo: Optional[dict] = None
     peak_limit: Optional[float] = None
 
+    def __repr__(self) -> str:
+        """What runs, for how long and from where, not the arrays."""
+        vehicle = self.data.get("vehicle", {})
+        v = vehicle.get("builtin") or vehicle.get("file") or "vehicle"
+        traj = self.data.get("trajectory", {}).get("type", type(self.trajectory).__name__)
+        extras = [k for k in ("current", "disturbance", "noise", "mismatch") if self.data.get(k)]
+        mc = ", Monte-Carlo" if self.montecarlo else ""
+        return (
+            f"Scenario({self.name!r}: Controller {self.controller_key} on the {traj} with {v}"
+            f"{', thrusters' if self.has_thrusters else ''}"
+            f"{', ' + ', '.join(extras) if extras else ''}{mc}; {self.duration:g} s at dt = "
+            f"{self.dt:g} s; from {self.source})"
+        )
+
     def make_controller(self) -> Controller:
         """A fresh controller of the scenario's type and gains."""
         return _make_controller(self.controller_key, self.controller_gains, _Where(self.source))
@@ -740,6 +754,26 @@ class ScenarioResult:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "u", self.u_applied)
+
+    def __repr__(self) -> str:
+        """Sizes, duration and outcome, not the arrays."""
+        n = len(self.t)
+        end = float(self.t[-1]) if n else 0.0
+        if self.diverged:
+            at = end if self.diverged_at is None else self.diverged_at
+            outcome = f"diverged at t = {at:.3f} s"
+        elif n:
+            outcome = (
+                f"final errors {float(self.position_error[-1]):.3g} m, "
+                f"{float(self.rotation_error[-1]):.3g} rad"
+            )
+        else:
+            outcome = "no samples"
+        return (
+            f"ScenarioResult({n} samples over {end:.4g} s, {self.f_applied.shape[-1]} "
+            f"thrusters, saturated {self.saturated_time:.3g} s, peak thrust "
+            f"{self.peak_thrust:.4g} N; {outcome})"
+        )
 
     def save_npz(self, path: Union[str, os.PathLike]) -> str:
         """Writes every array and scalar to a compressed ``.npz`` file; returns the path."""

@@ -65,6 +65,27 @@ class SimulationResult:
     dt: float
     control_period: float
 
+    def __repr__(self) -> str:
+        """Sizes, duration and outcome, not the arrays."""
+        n = len(self.t)
+        end = float(self.t[-1]) if n else 0.0
+        if self.diverged:
+            at = end if self.diverged_at is None else self.diverged_at
+            outcome = f"diverged at t = {at:.3f} s" + (
+                f" ({self.fault})" if self.fault != "none" else ""
+            )
+        elif n:
+            outcome = (
+                f"final errors {float(self.position_error[-1]):.3g} m, "
+                f"{float(self.rotation_error[-1]):.3g} rad"
+            )
+        else:
+            outcome = "no samples"
+        return (
+            f"SimulationResult({n} samples over {end:.4g} s, dt = {self.dt:g} s, "
+            f"control period {self.control_period:g} s; {outcome})"
+        )
+
 
 #: Largest number of integration steps a run may have: the step index k and t_k = k dt stay exact
 #: in float64 and int64 (round(duration / dt) beyond this is rejected).
