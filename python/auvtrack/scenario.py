@@ -4,11 +4,11 @@ A scenario names the vehicle (and its thrusters), the desired trajectory, the co
 gains, the initial state, the disturbances (ocean current, disturbance wrench, sensor noise,
 model mismatch), the duration, the integration step and the control period, what to write, and
 optionally the distributions of a Monte-Carlo study (:mod:`auvtrack.montecarlo`). The schema is
-documented in docs/scenarios.md; every mistake is refused with a ``ValueError`` that names the
+documented in the *Scenarios* page of the documentation; every mistake is refused with a ``ValueError`` that names the
 file, the section and the key.
 
->>> from auvtrack import scenario                       # doctest: +SKIP
->>> sc = scenario.load("scenarios/helix_current.toml")  # doctest: +SKIP
+>>> from auvtrack import data_files, scenario                                  # doctest: +SKIP
+>>> sc = scenario.load(data_files.scenario_path("helix-thrusters-current"))   # doctest: +SKIP
 >>> result = scenario.run(sc)                           # doctest: +SKIP
 >>> scenario.summarize(result, sc)["final_position_error"]  # doctest: +SKIP
 
@@ -169,7 +169,7 @@ def _table(data: Mapping, section: str, where: _Where) -> Mapping:
 
 @dataclass
 class Scenario:
-    """A validated scenario, ready to run (see docs/scenarios.md for the file format).
+    """A validated scenario, ready to run (the file format is on the *Scenarios* page of the documentation).
 
     Attributes
     ----------

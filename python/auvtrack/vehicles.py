@@ -2,7 +2,8 @@
 
 ``Vehicle`` is the C++ model of paper eq. (3) with constructors that read the TOML parameter
 files shipped in ``auvtrack/data/vehicles`` (or any file of the same schema, see
-docs/vehicles.md): copy one, edit it, and load it with ``Vehicle.from_file(path)``.
+the *Vehicles* page of the documentation): copy one (``auvtrack vehicles copy odin .``),
+edit it, and load it with ``Vehicle.from_file(path)``.
 """
 
 from __future__ import annotations
@@ -86,7 +87,7 @@ def _skew(x: np.ndarray) -> np.ndarray:
 def thrusters_from_mapping(section: Mapping[str, Any], where: str = "vehicle") -> dict:
     """Turns the optional ``[thrusters]`` section of a vehicle file into thruster settings.
 
-    The schema (body frame, SI units; see docs/vehicles.md):
+    The schema (body frame, SI units; see the *Vehicles* page of the documentation):
 
     - ``positions`` (N x 3, m) and ``directions`` (N x 3, normalised), or ``allocation``
       (6 x N, the matrix B of u = B f) -- one of the two ways;
@@ -359,7 +360,7 @@ class Vehicle(_core.Vehicle):
 
     @classmethod
     def odin(cls) -> Vehicle:
-        """The ODIN surrogate (the paper reproduction's default; see docs/vehicles.md)."""
+        """The ODIN surrogate (the paper reproduction's default; the documentation's *Vehicles* page)."""
         return cls.from_file(DATA_DIR / "odin.toml")
 
     @classmethod

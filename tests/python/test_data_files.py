@@ -137,3 +137,25 @@ def test_fresh_venv_pip_install_copy_and_simulate(tmp_path):
         check=True,
     )
     assert "site-packages" in shown.stdout and "auvtrack/data/scenarios" in shown.stdout
+
+
+def test_docstrings_and_messages_name_only_files_that_ship():
+    """Every ``dir/file.ext`` a string of the installed modules names exists in the installed
+    package (docstrings, messages, help texts), e.g. ``auvtrack/data/vehicles/odin.toml``."""
+    import ast
+    import re
+
+    import auvtrack
+
+    pkg = Path(auvtrack.__file__).resolve().parent
+    # C++ sources (auvtrack/scenario_loop.hpp, bindings/...) are named for developers, not files
+    pattern = re.compile(r"\b(?:[\w.-]+/)+[\w.-]+\.(?:md|toml|py|png|csv|npz)\b")
+    roots = (pkg.parent, pkg, data_files.SCENARIOS_DIR)
+    bad = []
+    for module in sorted(pkg.glob("*.py")):
+        for node in ast.walk(ast.parse(module.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Constant) and isinstance(node.value, str):
+                for name in pattern.findall(node.value):
+                    if not any((root / name).exists() for root in roots):
+                        bad.append(f"{module.name}: {name}")
+    assert not bad, bad
