@@ -1,7 +1,7 @@
 """Monte-Carlo robustness studies of a scenario.
 
-The ``[montecarlo]`` section of a scenario file (the *Scenarios* page of the documentation) gives distributions of the
-initial state, the model mismatch, the ocean current and the sensor noise. :func:`sample` draws
+The ``[montecarlo]`` section of a scenario file (the *Scenarios* page of the documentation) gives
+distributions of the initial state, the model mismatch, the ocean current and the sensor noise. :func:`sample` draws
 one :class:`RunSpec` per run from a seed (per-run generators from ``numpy.random.SeedSequence``,
 so run i is the same whatever the number of runs or the executor), :func:`run_one` runs one of
 them (a module-level function of picklable arguments, so any ``concurrent.futures.Executor``

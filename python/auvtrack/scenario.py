@@ -4,8 +4,8 @@ A scenario names the vehicle (and its thrusters), the desired trajectory, the co
 gains, the initial state, the disturbances (ocean current, disturbance wrench, sensor noise,
 model mismatch), the duration, the integration step and the control period, what to write, and
 optionally the distributions of a Monte-Carlo study (:mod:`auvtrack.montecarlo`). The schema is
-documented in the *Scenarios* page of the documentation; every mistake is refused with a ``ValueError`` that names the
-file, the section and the key.
+documented on the *Scenarios* page of the documentation; every mistake is refused with a
+``ValueError`` that names the file, the section and the key.
 
 >>> from auvtrack import data_files, scenario                                  # doctest: +SKIP
 >>> sc = scenario.load(data_files.scenario_path("helix-thrusters-current"))   # doctest: +SKIP
