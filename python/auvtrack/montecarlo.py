@@ -1,13 +1,14 @@
 """Monte-Carlo robustness studies of a scenario.
 
-The ``[montecarlo]`` section of a scenario file (the *Scenarios* page of the documentation) gives
-distributions of the initial state, the model mismatch, the ocean current and the sensor noise. :func:`sample` draws
-one :class:`RunSpec` per run from a seed (per-run generators from ``numpy.random.SeedSequence``,
-so run i is the same whatever the number of runs or the executor), :func:`run_one` runs one of
-them (a module-level function of picklable arguments, so any ``concurrent.futures.Executor``
-works: threads -- the C++ loop releases the GIL --, processes, or a Dask/Ray executor), and
-:func:`run` does both with a progress bar and returns a :class:`MonteCarloResult` that writes
-per-run metrics (CSV), a summary (JSON and Markdown) and figures.
+The ``[montecarlo]`` section of a scenario file (the *Scenarios* page of the documentation)
+gives distributions of the initial state, the model mismatch, the ocean current and the sensor
+noise. :func:`sample` draws one :class:`RunSpec` per run from a seed (per-run generators from
+``numpy.random.SeedSequence``, so run i is the same whatever the number of runs or the
+executor), :func:`run_one` runs one of them (a module-level function of picklable arguments, so
+any ``concurrent.futures.Executor`` works: threads -- the C++ loop releases the GIL --,
+processes, or a Dask/Ray executor), and :func:`run` does both with a progress bar and returns a
+:class:`MonteCarloResult` that writes per-run metrics (CSV), a summary (JSON and Markdown) and
+figures.
 
 A study that outgrows one machine goes to a Dask cluster: ``run(sc, client=client)`` with a
 ``distributed.Client`` (``pip install auvtrack[dask]``), or :func:`dask_client` to start a

@@ -169,7 +169,7 @@ def _table(data: Mapping, section: str, where: _Where) -> Mapping:
 
 @dataclass
 class Scenario:
-    """A validated scenario, ready to run (the file format is on the *Scenarios* page of the documentation).
+    """A validated scenario, ready to run (the file format: the documentation's *Scenarios* page).
 
     Attributes
     ----------

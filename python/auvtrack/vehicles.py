@@ -360,7 +360,7 @@ class Vehicle(_core.Vehicle):
 
     @classmethod
     def odin(cls) -> Vehicle:
-        """The ODIN surrogate (the paper reproduction's default; the documentation's *Vehicles* page)."""
+        """The ODIN surrogate (the paper reproduction's default; see the *Vehicles* page)."""
         return cls.from_file(DATA_DIR / "odin.toml")
 
     @classmethod
