@@ -118,10 +118,10 @@ def style_for(label: str, index: int = 0) -> dict[str, str]:
 
 def wrap_title(text: str, width_in: float, fontsize: float = 10.0) -> str:
     """``text`` broken into lines that fit a width of ``width_in`` inches at ``fontsize`` points
-    (about 0.55 em per character), so that long titles never run off the figure."""
+    (about 0.6 em per character, with a margin), so that long titles never run off the figure."""
     import textwrap
 
-    chars = max(20, int(width_in * 72.0 / (0.55 * fontsize)))
+    chars = max(20, int(0.92 * width_in * 72.0 / (0.6 * fontsize)))
     return "\n".join(textwrap.wrap(text, chars)) if len(text) > chars else text
 
 

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Optional, Union
 
 import numpy as np
+from matplotlib.ticker import MaxNLocator
 
 from . import plotting
 from .plotting import plt, save_figure, set_min_yrange, wrap_title
@@ -144,6 +145,7 @@ def histogram_axes(
             ax.hist(v, bins=bins, color="tab:blue", alpha=0.8)
     ax.set_xlabel(xlabel, fontsize=8)
     ax.set_ylabel("runs", fontsize=8)
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))  # counts of runs
     ax.grid(True, alpha=0.3)
 
 
