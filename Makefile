@@ -156,3 +156,17 @@ bench: system-deps install
 	cmake -S . -B $(BENCH_BUILD) -G "Unix Makefiles" -DCMAKE_BUILD_TYPE=Release -DAUVTRACK_BUILD_BENCH=ON -DAUVTRACK_BUILD_TESTS=OFF -DAUVTRACK_BUILD_PYTHON=OFF
 	cmake --build $(BENCH_BUILD) -j $(JOBS)
 	$(PY) bench/run_bench.py --build $(BENCH_BUILD) --out bench/RESULTS.md $(BENCH_FLAGS)
+
+# The documentation site: the README and docs/*.md, an API reference of every public name
+# (docs/api, from the docstrings), the C++ headers (Doxygen, Debian's doxygen, installed when
+# missing) and the examples run with their figures; Sphinx with warnings as errors, offline,
+# into build/docs/html (about half a minute).
+DOCS_BUILD := build/docs
+.PHONY: docs
+docs: install
+	@dpkg -s doxygen >/dev/null 2>&1 || { \
+	  if [ "$$(id -u)" != 0 ]; then echo "error: run as root (or install doxygen)" >&2; exit 1; fi; \
+	  DEBIAN_FRONTEND=noninteractive apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq doxygen; }
+	rm -rf $(DOCS_BUILD) docs/api/generated docs/_generated
+	$(PY) -m sphinx -E -a -W --keep-going -q -b html docs $(DOCS_BUILD)/html
+	@echo "docs: $(DOCS_BUILD)/html/index.html"
