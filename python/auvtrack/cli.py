@@ -333,6 +333,7 @@ def _simulate(args: argparse.Namespace) -> int:
 def _montecarlo(args: argparse.Namespace) -> int:
     import concurrent.futures as cf
     import contextlib
+    import warnings
 
     from . import montecarlo, scenario
 
@@ -361,18 +362,25 @@ def _montecarlo(args: argparse.Namespace) -> int:
         elif args.processes:
             executor = stack.enter_context(cf.ProcessPoolExecutor(max_workers=args.workers))
         try:
-            study = montecarlo.run(
-                sc,
-                runs=args.runs,
-                seed=args.seed,
-                executor=executor,
-                client=client,
-                max_workers=args.workers,
-                progress=not args.quiet,
-            )
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", montecarlo.NothingRandomWarning)
+                study = montecarlo.run(
+                    sc,
+                    runs=args.runs,
+                    seed=args.seed,
+                    executor=executor,
+                    client=client,
+                    max_workers=args.workers,
+                    progress=not args.quiet,
+                )
         except ValueError as exc:
             print(f"auvtrack montecarlo: error: {exc}", file=sys.stderr)
             return 2
+        for w in caught:
+            if issubclass(w.category, montecarlo.NothingRandomWarning):
+                print(f"auvtrack montecarlo: warning: {w.message}", file=sys.stderr)
+            else:  # pragma: no cover - passed on as they came
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
     try:
         files = study.write(args.out, plots=not args.no_plots, fmt=args.fig_format, dpi=args.dpi)
     except OSError as exc:

@@ -43,6 +43,17 @@ def test_nothing_random_warns(tmp_path):
         montecarlo.run(sc, runs=1, progress=False)  # one run: nothing to warn about
 
 
+def test_cli_prints_the_warning(tmp_path, capsys):
+    path = tmp_path / "det.toml"
+    path.write_text(DETERMINISTIC)
+    code = cli.main(
+        ["montecarlo", str(path), "--out", str(tmp_path / "o"), "--quiet", "--no-plots"]
+    )
+    assert code == 0
+    err = capsys.readouterr().err
+    assert err.startswith("auvtrack montecarlo: warning: ") and "all the same" in err
+
+
 def test_random_sources_names_what_varies(tmp_path):
     path = tmp_path / "s.toml"
     path.write_text(SCENARIO)
