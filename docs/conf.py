@@ -49,6 +49,7 @@ autosummary_generate = True  # one page per public name, in docs/api/generated (
 autosummary_imported_members = True
 autodoc_default_options = {"members": True, "show-inheritance": False}
 autodoc_member_order = "bysource"
+autoclass_content = "both"  # the constructor's parameters (the gains) on the class's page
 autodoc_typehints = "description"
 autodoc_typehints_description_target = "documented_params"
 autodoc_typehints_format = "short"
@@ -105,6 +106,7 @@ def _doxygen() -> None:
 
 
 _BAR = re.compile(r"(?<!\\)\|")
+_SECTION_REMARK = re.compile(r"^(\s*)(Parameters|Returns|Raises|Attributes) \((.*)\)\s*$")
 
 
 def _escape_bars(
@@ -119,6 +121,18 @@ def _escape_bars(
         )
         if "|" in line and not table_row:
             lines[i] = _BAR.sub(r"\\|", line)
+
+
+def _section_remarks(
+    app: object, what: str, name: str, obj: object, options: object, lines: list[str]
+) -> None:
+    """A heading such as "Parameters (the paper's values are the defaults)" over its rule:
+    numpydoc (napoleon, which runs after this) wants the bare section name, so the remark goes
+    above it."""
+    for i in range(len(lines) - 1):
+        m = _SECTION_REMARK.match(lines[i])
+        if m and set(lines[i + 1].strip()) == {"-"}:
+            lines[i : i + 2] = [f"{m[1]}*{m[3]}*", "", f"{m[1]}{m[2]}", f"{m[1]}{'-' * len(m[2])}"]
 
 
 def _skip_tuple_fields(
@@ -150,5 +164,6 @@ def _prepare(app: object, config: object) -> None:
 def setup(app: object) -> None:
     # before html_extra_path is checked
     app.connect("config-inited", _prepare)  # type: ignore[attr-defined]
+    app.connect("autodoc-process-docstring", _section_remarks, priority=100)  # type: ignore[attr-defined]
     app.connect("autodoc-process-docstring", _escape_bars)  # type: ignore[attr-defined]
     app.connect("autodoc-skip-member", _skip_tuple_fields)  # type: ignore[attr-defined]
