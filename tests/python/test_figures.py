@@ -161,3 +161,17 @@ def test_cli_simulate_format_and_dpi(tmp_path, capsys):
     with Image.open(out / "errors.png") as im:
         assert im.size == (1400, 1120)
     assert cli.main(["simulate", "paper-helix-2plus", "--format", "jpg"]) == 2
+
+
+def test_cli_montecarlo_format_and_dpi(tmp_path):
+    from test_montecarlo import SCENARIO
+
+    path = tmp_path / "s.toml"
+    path.write_text(SCENARIO)
+    out = tmp_path / "mc"
+    args = ["montecarlo", str(path), "--runs", "2", "--out", str(out), "--quiet"]
+    assert cli.main([*args, "--format", "svg"]) == 0
+    assert {p.name for p in out.glob("*.svg")} == {"histograms.svg", "envelopes.svg"}
+    assert cli.main([*args, "--dpi", "60"]) == 0
+    with Image.open(out / "envelopes.png") as im:
+        assert im.size == (420, 360)  # 7 x 6 in at 60 dpi
