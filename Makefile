@@ -9,7 +9,7 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(PY) -m pip
-APT_PACKAGES := g++ cmake make libeigen3-dev libgtest-dev libbenchmark-dev clang-format
+APT_PACKAGES := g++ cmake make git python3-venv libeigen3-dev libgtest-dev libbenchmark-dev clang-format
 JOBS ?= 2
 CPP_BUILD := build/cpp
 PIP_FLAGS := --disable-pip-version-check -q --no-input
@@ -28,14 +28,19 @@ test: lint tidy test-cpp test-sanitizers test-embedded
 	$(MAKE) test-pil
 	$(MAKE) test-pythons
 
-system-deps:
-	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+# Installs those of the Debian packages $(1) that are missing (apt-get -y, as root).
+define apt_install
+@missing=""; for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
 	  echo "installing Debian packages:$$missing"; \
 	  if [ "$$(id -u)" != 0 ]; then echo "error: run as root (or install:$$missing)" >&2; exit 1; fi; \
 	  DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
 	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
 	fi
+endef
+
+system-deps:
+	$(call apt_install,$(APT_PACKAGES))
 
 $(VENV)/.deps: requirements-dev.txt
 	$(PYTHON) -m venv $(VENV)
@@ -108,13 +113,7 @@ EMBEDDED_BUILD := build/embedded
 
 .PHONY: test-embedded
 test-embedded: system-deps
-	@missing=""; for p in $(EMBEDDED_APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
-	if [ -n "$$missing" ]; then \
-	  echo "installing Debian packages:$$missing"; \
-	  if [ "$$(id -u)" != 0 ]; then echo "error: run as root (or install:$$missing)" >&2; exit 1; fi; \
-	  DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
-	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
-	fi
+	$(call apt_install,$(EMBEDDED_APT_PACKAGES))
 	rm -rf $(EMBEDDED_BUILD)/prefix
 	cmake -S . -B $(EMBEDDED_BUILD)/auvtrack -DAUVTRACK_BUILD_TESTS=OFF -DAUVTRACK_BUILD_PYTHON=OFF
 	cmake --install $(EMBEDDED_BUILD)/auvtrack --prefix $(EMBEDDED_BUILD)/prefix
@@ -149,7 +148,7 @@ study: install
 # about 4 minutes on one core) and rewrites python/auvtrack/data/vehicles/odin_identified*.toml.
 .PHONY: identify
 identify: install
-	$(PY) tools/identify_vehicle.py
+	$(PY) tools/identify_vehicle.py --out python/auvtrack/data/vehicles
 
 # Benchmarks (figures only; tests never assert timings): builds the Google Benchmark executables
 # in Release, runs them, callgrind instruction counts and bench/bench_python.py, and writes
@@ -158,9 +157,7 @@ BENCH_BUILD := build/bench
 BENCH_FLAGS ?=
 .PHONY: bench
 bench: system-deps install
-	@dpkg -s valgrind >/dev/null 2>&1 || { \
-	  if [ "$$(id -u)" != 0 ]; then echo "error: run as root (or install valgrind)" >&2; exit 1; fi; \
-	  DEBIAN_FRONTEND=noninteractive apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq valgrind; }
+	$(call apt_install,valgrind)
 	cmake -S . -B $(BENCH_BUILD) -G "Unix Makefiles" -DCMAKE_BUILD_TYPE=Release -DAUVTRACK_BUILD_BENCH=ON -DAUVTRACK_BUILD_TESTS=OFF -DAUVTRACK_BUILD_PYTHON=OFF
 	cmake --build $(BENCH_BUILD) -j $(JOBS)
 	$(PY) bench/run_bench.py --build $(BENCH_BUILD) --out bench/RESULTS.md $(BENCH_FLAGS)
@@ -169,21 +166,25 @@ bench: system-deps install
 # netduinoplus2 flies the simulated vehicle over the emulated UART (tests/python/test_pil.py,
 # about a minute on 2 idle cores). Installs qemu-system-arm and the arm-none-eabi toolchain when
 # missing. `make tidy`: clang-tidy over the public headers (.clang-tidy, tools/run_clang_tidy.sh).
-PIL_APT_PACKAGES := qemu-system-arm gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
+PIL_APT_PACKAGES := qemu-system-arm $(EMBEDDED_APT_PACKAGES)
 
 .PHONY: test-pil tidy
 test-pil: system-deps install
-	@missing=""; for p in $(PIL_APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
-	if [ -n "$$missing" ]; then \
-	  echo "installing Debian packages:$$missing"; \
-	  if [ "$$(id -u)" != 0 ]; then echo "error: run as root (or install:$$missing)" >&2; exit 1; fi; \
-	  DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
-	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
-	fi
+	$(call apt_install,$(PIL_APT_PACKAGES))
 	$(PY) -m pytest tests/python/test_pil.py -v
 
-tidy:
-	@command -v clang-tidy-14 >/dev/null || command -v clang-tidy >/dev/null || { \
-	  if [ "$$(id -u)" != 0 ]; then echo "error: run as root (or install clang-tidy)" >&2; exit 1; fi; \
-	  DEBIAN_FRONTEND=noninteractive apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq clang-tidy; }
+tidy: system-deps
+	$(call apt_install,clang-tidy)
 	bash tools/run_clang_tidy.sh
+
+# The documentation site: the README and docs/*.md, an API reference of every public name
+# (docs/api, from the docstrings), the C++ headers (Doxygen, Debian's doxygen, installed when
+# missing) and the examples run with their figures; Sphinx with warnings as errors, offline,
+# into build/docs/html (about half a minute).
+DOCS_BUILD := build/docs
+.PHONY: docs
+docs: install
+	$(call apt_install,doxygen)
+	rm -rf $(DOCS_BUILD) docs/api/generated docs/_generated
+	$(PY) -m sphinx -E -a -W --keep-going -q -b html docs $(DOCS_BUILD)/html
+	@echo "docs: $(DOCS_BUILD)/html/index.html"

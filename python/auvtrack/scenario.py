@@ -4,11 +4,11 @@ A scenario names the vehicle (and its thrusters), the desired trajectory, the co
 gains, the initial state, the disturbances (ocean current, disturbance wrench, sensor noise,
 model mismatch), the duration, the integration step and the control period, what to write, and
 optionally the distributions of a Monte-Carlo study (:mod:`auvtrack.montecarlo`). The schema is
-documented in docs/scenarios.md; every mistake is refused with a ``ValueError`` that names the
-file, the section and the key.
+documented on the *Scenarios* page of the documentation; every mistake is refused with a
+``ValueError`` that names the file, the section and the key.
 
->>> from auvtrack import scenario                       # doctest: +SKIP
->>> sc = scenario.load("scenarios/helix_current.toml")  # doctest: +SKIP
+>>> from auvtrack import data_files, scenario                                  # doctest: +SKIP
+>>> sc = scenario.load(data_files.scenario_path("helix-thrusters-current"))   # doctest: +SKIP
 >>> result = scenario.run(sc)                           # doctest: +SKIP
 >>> scenario.summarize(result, sc)["final_position_error"]  # doctest: +SKIP
 
@@ -169,7 +169,7 @@ def _table(data: Mapping, section: str, where: _Where) -> Mapping:
 
 @dataclass
 class Scenario:
-    """A validated scenario, ready to run (see docs/scenarios.md for the file format).
+    """A validated scenario, ready to run (the file format: the documentation's *Scenarios* page).
 
     Attributes
     ----------
@@ -231,6 +231,20 @@ class Scenario:
     success: dict
     montecarlo: Optional[dict] = None
     peak_limit: Optional[float] = None
+
+    def __repr__(self) -> str:
+        """What runs, for how long and from where, not the arrays."""
+        vehicle = self.data.get("vehicle", {})
+        v = vehicle.get("builtin") or vehicle.get("file") or "vehicle"
+        traj = self.data.get("trajectory", {}).get("type", type(self.trajectory).__name__)
+        extras = [k for k in ("current", "disturbance", "noise", "mismatch") if self.data.get(k)]
+        mc = ", Monte-Carlo" if self.montecarlo else ""
+        return (
+            f"Scenario({self.name!r}: Controller {self.controller_key} on the {traj} with {v}"
+            f"{', thrusters' if self.has_thrusters else ''}"
+            f"{', ' + ', '.join(extras) if extras else ''}{mc}; {self.duration:g} s at dt = "
+            f"{self.dt:g} s; from {self.source})"
+        )
 
     def make_controller(self) -> Controller:
         """A fresh controller of the scenario's type and gains."""
@@ -740,6 +754,26 @@ class ScenarioResult:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "u", self.u_applied)
+
+    def __repr__(self) -> str:
+        """Sizes, duration and outcome, not the arrays."""
+        n = len(self.t)
+        end = float(self.t[-1]) if n else 0.0
+        if self.diverged:
+            at = end if self.diverged_at is None else self.diverged_at
+            outcome = f"diverged at t = {at:.3f} s"
+        elif n:
+            outcome = (
+                f"final errors {float(self.position_error[-1]):.3g} m, "
+                f"{float(self.rotation_error[-1]):.3g} rad"
+            )
+        else:
+            outcome = "no samples"
+        return (
+            f"ScenarioResult({n} samples over {end:.4g} s, {self.f_applied.shape[-1]} "
+            f"thrusters, saturated {self.saturated_time:.3g} s, peak thrust "
+            f"{self.peak_thrust:.4g} N; {outcome})"
+        )
 
     def save_npz(self, path: Union[str, os.PathLike]) -> str:
         """Writes every array and scalar to a compressed ``.npz`` file; returns the path."""
