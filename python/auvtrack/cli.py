@@ -3,7 +3,8 @@
 Usage::
 
     auvtrack reproduce [--out DIR] [--dt DT] [--control-period T]
-                       [--vehicle identified|surrogate|FILE] [--quiet]
+                       [--vehicle identified|surrogate|FILE] [--format png|pdf|svg]
+                       [--dpi N] [--no-animation] [--quiet]
     auvtrack simulate SCENARIO.toml [--out DIR] [--seed N] [--format png|pdf|svg] [--dpi N]
                       [--no-plots] [--quiet]
     auvtrack montecarlo SCENARIO.toml [--runs N] [--seed N] [--out DIR] [--workers N]
@@ -113,6 +114,12 @@ def build_parser() -> argparse.ArgumentParser:
         "estimate of the model the paper simulated)",
     )
     rep.add_argument("--quiet", action="store_true", help="do not print progress")
+    _figure_options(rep)
+    rep.add_argument(
+        "--no-animation",
+        action="store_true",
+        help="do not write pitch_loop_all_controllers.gif (about a minute of CPU)",
+    )
 
     sim = sub.add_parser(
         "simulate",
@@ -518,6 +525,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                 control_period=args.control_period,
                 progress=None if args.quiet else print,
                 vehicle=args.vehicle,
+                fig_format=args.fig_format,
+                dpi=args.dpi,
+                animation=not args.no_animation,
             )
         except OSError as exc:
             print(

@@ -701,6 +701,9 @@ def run_paper(
     control_period: Optional[float] = None,
     vehicle: Union[str, os.PathLike[str]] = DEFAULT_VEHICLE,
     gains: Optional[Mapping[str, Mapping[str, Any]]] = None,
+    fig_format: str = "png",
+    dpi: Optional[float] = None,
+    animation: bool = False,
 ) -> dict[str, object]:
     """Run the paper's eight simulations and write the report, tables and figures.
 
@@ -728,6 +731,13 @@ def run_paper(
         Per controller key (``"1"``, ``"1+"``, ``"2"``, ``"2+"``), gain overrides of the
         paper's Section 5.1 values, applied on every vehicle (to study what the claim scores
         depend on). Default: the paper's gains.
+    fig_format : {"png", "pdf", "svg"}, optional
+        File format of the figures (default PNG).
+    dpi : float, optional
+        Resolution of the figures (default :data:`auvtrack.plotting.DPI`).
+    animation : bool, optional
+        Also write ``pitch_loop_all_controllers.gif`` (:func:`auvtrack.animate.paper_animation`,
+        about 40 s of CPU; ``auvtrack reproduce`` does unless ``--no-animation``).
 
     Returns
     -------
@@ -821,7 +831,12 @@ def run_paper(
     ev.write_csvs(out_dir, tables_by_vehicle, claims)
 
     rows = table_rows(results)
-    figures = plotting.paper_figures(results, out_dir)
+    figures = plotting.paper_figures(results, out_dir, fmt=fig_format, dpi=dpi)
+    animation_path = None
+    if animation:
+        from .animate import paper_animation
+
+        animation_path = paper_animation(results, out_dir)
     csv_path = os.path.join(out_dir, "tables.csv")
     _write_csv(csv_path, rows)
 
@@ -901,6 +916,14 @@ def run_paper(
     lines.append("")
     lines += [f"![{key}]({os.path.basename(p)})" for key, p in figures.items()]
     lines.append("")
+    if animation_path is not None:
+        lines += [
+            "The pitch loop with all four controllers, animated: the Euler-angle baselines fail "
+            "where the pitch of R_d passes -90 deg, the hierarchical controllers go through.",
+            "",
+            f"![pitch loop, all controllers]({os.path.basename(animation_path)})",
+            "",
+        ]
 
     report_path = os.path.join(out_dir, "report.md")
     with open(report_path, "w", encoding="utf-8") as fh:
@@ -912,6 +935,7 @@ def run_paper(
         "report": report_path,
         "tables_csv": csv_path,
         "figures": figures,
+        "animation": animation_path,
         "runs": entries,
         "tables": rows,
         "dt": dt,
