@@ -49,13 +49,14 @@ for version in "${versions[@]}"; do
   else
     builder="$work/py$version-build"
     [ -x "$builder/bin/python" ] || "$python" -m venv "$builder"
-    "$builder/bin/python" -m pip install "${pip_flags[@]}" scikit-build-core==1.2.0 pybind11==3.1.0 ninja
+    # scikit-build-core is not pinned here: requirements-dev.txt's 1.2.0 needs Python >= 3.10.
+    "$builder/bin/python" -m pip install "${pip_flags[@]}" "scikit-build-core>=0.10" pybind11==3.1.0 ninja
   fi
   rm -f "$work/wheels"/auvtrack-*-cp${version/./}-*.whl
   # The same CMake options as `make install`, so that the main Python's build directory
   # (build/<wheel tag>) is reused incrementally rather than rebuilt.
   CMAKE_BUILD_PARALLEL_LEVEL=${JOBS:-2} "$builder/bin/python" -m pip wheel "${pip_flags[@]}" \
-    --no-build-isolation --no-deps -Ccmake.define.AUVTRACK_WERROR=ON -w "$work/wheels" .
+    --no-build-isolation --no-deps --config-settings=cmake.define.AUVTRACK_WERROR=ON -w "$work/wheels" .
   wheel=$(ls "$work/wheels"/auvtrack-*-cp${version/./}-*.whl)
   for which in oldest newest; do
     if [ "$which" = oldest ]; then spec="numpy==$(oldest_numpy "$version")"; else spec=numpy; fi
