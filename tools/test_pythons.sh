@@ -15,7 +15,7 @@ root=$(pwd)
 versions=("$@")
 [ ${#versions[@]} -gt 0 ] || versions=(3.9 3.10 3.11 3.12 3.13)
 pyenv_versions=${PYENV_VERSIONS:-$HOME/.pyenv/versions}
-work=build/pythons
+work="$root/build/pythons"
 mkdir -p "$work/wheels"
 pip_flags=(--disable-pip-version-check -q --no-input)
 

@@ -114,7 +114,7 @@ DEPARTURES = (
     "A fifth regressor is available as an option (`EulerAdaptive(regressors=5)`: |φ_5| = "
     "|s| |η'|, mirroring Controller 1+'s |e| |V|, with the gains of term 4); the default stays "
     "at four because the original's list is unknown and the four-regressor reading is the one "
-    "fixed in the project's notes (the option's effect on Tables 1-2 is computed in the "
+    "auvtrack has used since 0.1 (the option's effect on Tables 1-2 is computed in the "
     "evidence section).",
     "**Discretisation.** The adaptive laws (θ_i, eq. 22) and the RISE integrals (eqs. 28, 29 "
     "and Controller 2) are integrated by explicit Euler at the control period, updated after "

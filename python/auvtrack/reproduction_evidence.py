@@ -905,8 +905,10 @@ def evidence_lines(evidence: Mapping[str, Any], label: str, dt: float) -> list[s
         "",
         "Controller 1 commands the linear velocity p_d' - σ e_p (σ = 1); Controller 1+ the "
         "virtual velocity v_r of eq. (12), whose corrective part k1 (1 - exp(-|e_p|)) is "
-        f"bounded by k1. With k1 = 4 the bound is barely below Controller 1's initial demand "
-        f"σ |e_p(0)| = {e0:.3g} m/s, and the bounded speed exceeds σ |e_p| for |e_p| < "
+        "bounded by k1. With k1 = 4 the bound is "
+        + ("below" if e0 > 4.0 else "not below")
+        + f" Controller 1's initial demand σ |e_p(0)| = {e0:.3g} m/s (ratio {4.0 / e0:.2f}), "
+        "and the bounded speed exceeds σ |e_p| for |e_p| < "
         f"{_g(xc, 3)} m, i.e. over the last {_g(xc, 3)} m of the {e0:.3g} m approach. The "
         "RISE pair uses k1 = 1, for which "
         + (
@@ -914,7 +916,12 @@ def evidence_lines(evidence: Mapping[str, Any], label: str, dt: float) -> list[s
             if xc2 is None
             else f"the crossover is {xc2:.3g} m"
         )
-        + " and the paper's claim holds: peak |u1| of Ctr 2+ "
+        + (
+            " and the paper's claim holds"
+            if k["peak_u1"]["2+"] < k["peak_u1"]["2"]
+            else " and yet the paper's claim does not hold"
+        )
+        + ": peak |u1| of Ctr 2+ "
         f"{k['peak_u1']['2+']:.3g} N against Ctr 2's {k['peak_u1']['2']:.3g} N; of Ctr 1+ "
         f"{k['peak_u1']['1+']:.3g} N against Ctr 1's {k['peak_u1']['1']:.3g} N "
         f"(vehicle: {label}). Along the runs (figure k1_mechanism.png):",
@@ -999,9 +1006,14 @@ def evidence_lines(evidence: Mapping[str, Any], label: str, dt: float) -> list[s
         paper = max(pv.paper_value(3, c, 4), pv.paper_value(3, c, 5))
         out.append(
             f"- Ctr {c}: max ∝ dt^{ch['slope'][c]:.2f}; the paper's {paper:g} N m would need "
-            f"dt ≈ {_g(ch['dt_for_paper'][c], 2)} s on this power law. u4 and u5 therefore "
-            "measure the discretisation, not the vehicle or the controller, and were left out "
-            "of the identification."
+            f"dt ≈ {_g(ch['dt_for_paper'][c], 2)} s on this power law."
+            + (
+                " u4 and u5 therefore measure the discretisation, not the vehicle or the "
+                "controller, and were left out of the identification."
+                if ch["slope"][c] > 0.25
+                else " They do not shrink with dt here, so the discretisation does not explain "
+                "them."
+            )
         )
     out.append("")
     # fifth regressor
@@ -1040,7 +1052,12 @@ def evidence_lines(evidence: Mapping[str, Any], label: str, dt: float) -> list[s
             f"- {v}: Table 1, Controller 1, u1-u3: RMS factor off the paper "
             f"{rms(f['max4']):.3g} with four regressors, {rms(f['max5']):.3g} with five; "
             f"u6: {f['max4'][5]:.3g} and {f['max5'][5]:.3g} N m against the paper's "
-            f"{p1[5]:g} (neither regressor set comes near it)"
+            f"{p1[5]:g}"
+            + (
+                " (neither regressor set comes within a factor 2 of it)"
+                if max(f["max4"][5], f["max5"][5]) < p1[5] / 2
+                else ""
+            )
             + (" (the 5-regressor run diverged)" if f["diverged"] else "")
             + "."
         )

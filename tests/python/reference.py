@@ -1,11 +1,12 @@
 """Pure-NumPy reference implementation of the auvtrack model, kinematic level and controllers.
 
 This module is an independent, deliberately straightforward transcription of the equations in
-the paper ("A Hierarchical Control Strategy for Underwater Vehicle") and of the project notes
-(``model-and-controllers.md``), which win where the two disagree. It is written for clarity,
+the paper ("A Hierarchical Control Strategy for Underwater Vehicle") and of auvtrack's stated
+departures from it (README, "Departures from the paper"), which win where the two disagree. It
+is written for clarity,
 not speed, and is used by ``test_against_reference.py`` to check the compiled library.
 
-Conventions (notes, section 1)
+Conventions (README, "From the paper's equations to the code")
 ------------------------------
 - World frame NED, body frame at the centre of gravity.
 - Pose ``(R, p)``: ``R`` maps body to world coordinates, ``p`` is the body origin in world.
@@ -65,7 +66,7 @@ def expm(w: np.ndarray) -> np.ndarray:
 def angle(R: np.ndarray) -> float:
     """Rotation angle of ``R`` in [0, pi].
 
-    Evaluated as ``atan2(|vee(R - R^T)| / 2, (tr R - 1) / 2)`` (notes, section 1), which keeps
+    Evaluated as ``atan2(|vee(R - R^T)| / 2, (tr R - 1) / 2)`` (the atan2 form of so3.hpp), which keeps
     full precision near 0 and near pi, unlike ``acos`` of the trace (eq. 4, 46).
     """
     s = 0.5 * float(np.linalg.norm(vee(R - R.T)))
@@ -122,7 +123,7 @@ def wrap(x):
 
 
 # ---------------------------------------------------------------------------------------------
-# Dynamics (eq. 3, notes section 2)
+# Dynamics (eq. 3, docs/vehicles.md)
 # ---------------------------------------------------------------------------------------------
 
 
@@ -186,7 +187,7 @@ def make_vehicle(M, D_linear, D_quadratic, W, B, r_g, r_b) -> dict:
 
 
 def odin_surrogate() -> dict:
-    """ODIN surrogate (notes, section 2): a neutrally buoyant sphere of radius 0.31 m.
+    """ODIN surrogate (docs/vehicles.md): a neutrally buoyant sphere of radius 0.31 m.
 
     Rigid mass 125 kg, rigid inertia 4.8 kg m^2, added mass 64 kg / 0.5 kg m^2 per axis,
     D_l = diag(35, 35, 35, 20, 20, 20), D_q = (77, 77, 77, 5, 5, 5), W = B = 125 g, r_g = r_b = 0.
@@ -199,7 +200,7 @@ def odin_surrogate() -> dict:
 
 
 def fossen1994() -> dict:
-    """Fjellstad & Fossen (1994) generic vehicle (notes, section 2)."""
+    """Fjellstad & Fossen (1994) generic vehicle (docs/vehicles.md)."""
     M = np.diag([215.0, 265.0, 265.0, 40.0, 80.0, 80.0])
     D_l = np.diag([70.0, 100.0, 200.0, 30.0, 50.0, 50.0])
     D_q = [100.0, 200.0, 50.0, 50.0, 100.0, 100.0]
@@ -208,7 +209,7 @@ def fossen1994() -> dict:
 
 
 def bluerov2_heavy() -> dict:
-    """BlueROV2 Heavy (von Benzon et al. 2022; notes, section 2).
+    """BlueROV2 Heavy (von Benzon et al. 2022; docs/vehicles.md).
 
     ``M = diag(m, m, m, Ix, Iy, Iz) + diag(added mass)`` (r_g = 0), ``W = m g``,
     ``B = rho g vol``, ``r_b = (0, 0, -0.01)`` m.
@@ -267,7 +268,7 @@ def rk4_step(params: dict, state: State, u, dt: float, d=None) -> State:
 
 
 # ---------------------------------------------------------------------------------------------
-# Desired trajectories (eq. 48, 49; notes section 3)
+# Desired trajectories (eq. 48, 49)
 # ---------------------------------------------------------------------------------------------
 
 
@@ -314,7 +315,7 @@ def pitch_loop(t: float) -> dict:
 
 
 # ---------------------------------------------------------------------------------------------
-# Kinematic level: the virtual velocity (eq. 12, 13; notes section 4)
+# Kinematic level: the virtual velocity (eq. 12, 13; README, departure 1)
 # ---------------------------------------------------------------------------------------------
 
 
@@ -339,7 +340,7 @@ def virtual_velocity(R, p, V, ref: dict, k1: float, k2: float, feedforward: str 
     """Virtual velocity ``V_r = (v_r, w_r)`` and its time derivative.
 
     eq. (12): ``v_r = R^T R_d v_d - k1 R^T e_p g(|e_p|)``, ``e_p = p - p_d``.
-    eq. (13), sign-corrected (notes section 4):
+    eq. (13), sign-corrected (README, departure 1):
     ``w_r = -(2 k2 / sqrt(1 + cos dtheta)) vee(E - E^T) + w_ff`` with ``E = R_d^T R``,
     ``w_ff = w_d`` ("paper") or ``R^T R_d w_d`` ("transported").
 
@@ -496,7 +497,7 @@ class HierarchicalRise:
 
 
 # ---------------------------------------------------------------------------------------------
-# Euler-angle kinematics and the baselines (notes section 5)
+# Euler-angle kinematics and the baselines (README, departure 3)
 # ---------------------------------------------------------------------------------------------
 
 
@@ -563,7 +564,7 @@ def _wrap_angles(x: np.ndarray) -> np.ndarray:
 
 
 class EulerAdaptive:
-    """Controller 1, the Euler-angle adaptive baseline (after Zhao & Yuh 2005; notes section 5).
+    """Controller 1, the Euler-angle adaptive baseline (after Zhao & Yuh 2005; README, departure 3).
 
     ``e = eta - eta_d`` (angles wrapped), ``s = (eta_d' - sigma e) - eta'``,
     ``phi`` norms ``(|eta_d'' - sigma (eta' - eta_d')|, |eta'|, 1, |s|)``,
@@ -608,7 +609,7 @@ class EulerAdaptive:
 
 
 class EulerRise:
-    """Controller 2, the Euler-angle RISE baseline (Fischer et al. 2014; notes section 5).
+    """Controller 2, the Euler-angle RISE baseline (Fischer et al. 2014; README, departure 3).
 
     ``e1 = eta_d - eta`` (angles wrapped), ``e2 = (eta_d' - eta') + alpha1 e1``,
     ``tau_eta = (ks + 1)(e2 - e2_0) + int [(ks + 1) alpha2 e2 + beta Sgn(e2)]``,
@@ -642,7 +643,7 @@ class EulerRise:
 
 
 # ---------------------------------------------------------------------------------------------
-# Closed-loop simulation (notes section 6)
+# Closed-loop simulation (README, "Sec. 5" row)
 # ---------------------------------------------------------------------------------------------
 
 

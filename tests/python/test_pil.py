@@ -142,7 +142,7 @@ def test_pitch_loop_in_the_emulator(controller: str, build_dir: Path, firmware_l
     assert not r.diverged and r.t[-1] == pytest.approx(DURATION) and r.t[-1] > CROSSING + 4
     assert qemu.frames_sent == qemu.frames_received == len(r.t) == 1001
     assert qemu.bad_frames == 0 and not np.any(qemu.fault)
-    # Converged: millimetres and well under 0.01 rad (notes section 7).
+    # Converged: millimetres and well under 0.01 rad.
     assert r.position_error[-1] < 5e-3
     assert r.rotation_error[-1] < 5e-3
     assert np.max(r.position_error[r.t > CROSSING]) < 0.05
