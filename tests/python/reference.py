@@ -66,7 +66,7 @@ def expm(w: np.ndarray) -> np.ndarray:
 def angle(R: np.ndarray) -> float:
     """Rotation angle of ``R`` in [0, pi].
 
-    Evaluated as ``atan2(|vee(R - R^T)| / 2, (tr R - 1) / 2)`` (the atan2 form of so3.hpp), which keeps
+    Evaluated as ``atan2(|vee(R - R^T)| / 2, (tr R - 1) / 2)`` (as so3.hpp does), which keeps
     full precision near 0 and near pi, unlike ``acos`` of the trace (eq. 4, 46).
     """
     s = 0.5 * float(np.linalg.norm(vee(R - R.T)))
