@@ -2,8 +2,9 @@
 # clang-tidy over auvtrack's public headers with the checks of .clang-tidy (bugprone, cert,
 # cppcoreguidelines, performance; the disabled ones and why are listed there and in
 # docs/embedded.md). One translation unit includes every header in cpp/include/auvtrack/ (a new
-# header is picked up automatically) and instantiates the firmware-facing class templates for
-# float and double, so their bodies are analysed, not only parsed. Findings are errors
+# header is picked up automatically) and instantiates the firmware-facing class templates (the
+# controllers inside FixedRateController, PidSE3, ComputedTorqueSE3, SampledTrajectory, Vehicle)
+# for float and double, so their bodies are analysed, not only parsed. Findings are errors
 # (WarningsAsErrors); only the public headers are reported (HeaderFilterRegex), never Eigen.
 #
 # Usage: tools/run_clang_tidy.sh            ($CLANG_TIDY, default clang-tidy-14 or clang-tidy)
@@ -30,6 +31,12 @@ template class FixedRateController<double, EulerAdaptive<double>, Helix<double>>
 template class FixedRateController<double, EulerRise<double>, PitchLoop<double>>;
 template class Vehicle<float>;
 template class Vehicle<double>;
+template class PidSE3<float>;
+template class PidSE3<double>;
+template class ComputedTorqueSE3<float>;
+template class ComputedTorqueSE3<double>;
+template class SampledTrajectory<float, 8>;
+template class SampledTrajectory<double, 8>;
 }  // namespace auvtrack
 
 double tidy_use(double t) noexcept {
@@ -40,7 +47,18 @@ double tidy_use(double t) noexcept {
   const Vehicle<float> vf(odin_surrogate<float>());
   State<float> xf;
   xf = rk4_step(vf, xf, Vector6<float>::Constant(1.0f), 1e-3f);
-  return x.p.sum() + double(xf.p.sum()) + so3::angle<double>(so3::exp<double>(Vector3<double>(t, t, t)));
+  // SampledTrajectory's member template assign() and at(), on four samples of a straight line.
+  SampledTrajectory<double, 8> sampled;
+  Eigen::Matrix<double, 4, 1> times(0.0, 1.0, 2.0, 3.0);
+  Eigen::Matrix<double, 4, 3> positions = Eigen::Matrix<double, 4, 3>::Zero();
+  positions.col(0) = times;
+  Eigen::Matrix<double, 4, 4> quaternions = Eigen::Matrix<double, 4, 4>::Zero();
+  quaternions.col(3).setOnes();
+  const char* error = sampled.assign(times, positions, quaternions, Vector6<double>::Zero(),
+                                     Vector6<double>::Zero());
+  const double sampled_x = error == nullptr ? sampled.at(t).p.x() : 0.0;
+  return x.p.sum() + double(xf.p.sum()) + sampled_x +
+         so3::angle<double>(so3::exp<double>(Vector3<double>(t, t, t)));
 }
 CPP
 } >"$tu"
