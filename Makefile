@@ -95,7 +95,7 @@ format: system-deps venv
 dev: system-deps venv $(VENV)/.editable
 $(VENV)/.editable:
 	$(PIP) install $(PIP_FLAGS) --no-build-isolation --no-deps -e . \
-	  -Ceditable.rebuild=true -Cbuild-dir=build/editable -Ccmake.define.AUVTRACK_WERROR=ON
+	  -Ceditable.rebuild=true -Ceditable.verbose=false -Cbuild-dir=build/editable -Ccmake.define.AUVTRACK_WERROR=ON
 	touch $@
 
 check: dev

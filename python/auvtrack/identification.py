@@ -6,9 +6,11 @@ helix the desired body velocity is constant, so those statistics are set by a fe
 parameters: the translational mass (with added mass) and damping during the approach, and the
 yaw damping once tracking. This module maps a small parameter vector to a vehicle, simulates the
 controllers of a set of published statistics on it and returns the statistics and the log
-misfit; ``tools/identify_vehicle.py`` minimises that misfit (scipy) and writes the vehicle file.
+misfit; the repository tool ``identify_vehicle.py`` (``make identify``) minimises that misfit
+(scipy) and writes the vehicle file.
 
-The vehicle is isotropic and neutrally buoyant, as the surrogate is (docs/vehicles.md):
+The vehicle is isotropic and neutrally buoyant, as the surrogate is (the *Vehicles* page of the
+documentation):
 ``M = diag(m, m, m, I, I, I)``, ``D_l = diag(d, d, d, d_r, d_r, d_r)``,
 ``D_q = (q, q, q, q_r, q_r, q_r)``, ``W = B``, ``r_g = r_b = 0``. The identified parameters are
 the five of :data:`PARAMETERS` (``m, q, d, I, d_r``); the rotational quadratic damping ``q_r``
@@ -306,7 +308,7 @@ def vehicle_toml(
     params: Mapping[str, float],
     header: Sequence[str],
     name: str = "ODIN identified from Tables 3-4",
-    source: str = "identified from the paper's Tables 3-4 (tools/identify_vehicle.py)",
+    source: str = "identified from the paper's Tables 3-4 (identify_vehicle.py, make identify)",
     thrusters_from: Optional[Union[str, os.PathLike[str]]] = None,
 ) -> str:
     """Text of a vehicle file for an identified parameter set.

@@ -6,7 +6,8 @@ machine (an STM32F405) and talks to this module over its USART1, which QEMU conn
 (``-serial stdio``). Each control period the host sends one navigation frame (the plant's state
 rounded to float) and waits for the wrench; the plant is auvtrack's RK4 (``auvtrack.rk4_step``,
 double, the same as ``simulate``) with u held over the period. The frames and the fault rules
-are in ``examples/pil/pil_link.hpp`` and docs/embedded.md ("Processor in the loop").
+are in ``examples/pil/pil_link.hpp`` and on the *Embedded* page of the documentation
+("Processor in the loop").
 
 The same link and task also build for the host (``examples/pil/pil_host_node.cpp``, ``target=
 "host"``), so a PIL run can be compared with the host float build under the same plant and the
@@ -897,7 +898,8 @@ def add_subparser(subparsers: Any) -> argparse.ArgumentParser:
         "pil",
         help="processor in the loop: the Cortex-M4F firmware in QEMU flies the simulated vehicle",
         description="Boot the Cortex-M4F PIL image on qemu-system-arm -M netduinoplus2 and fly "
-        "the simulated vehicle with it in lock-step over the emulated UART (docs/embedded.md).",
+        "the simulated vehicle with it in lock-step over the emulated UART (the documentation's "
+        "Embedded page).",
     )
     p.add_argument("--controller", choices=list(CONTROLLERS), default="2+")
     p.add_argument("--trajectory", choices=list(TRAJECTORIES), default="pitch_loop")

@@ -17,7 +17,7 @@ paper's gains and initial state, and writes into an output directory
     Controller 1+'s commanded speed against Controller 1's over the approach.
 
 The runs are made on two vehicles, reported side by side: the a-priori ODIN surrogate and the
-vehicle identified from the paper's Tables 3-4 (``tools/identify_vehicle.py``). On the
+vehicle identified from the paper's Tables 3-4 (``identify_vehicle.py``, ``make identify``). On the
 identified vehicle Tables 3-4 are in-sample (agreement there is by construction); Tables 1-2,
 the figures' time histories, the pitch-loop outcomes and the prediction of Table 4 from a fit to
 Table 3 alone are held out.
@@ -102,7 +102,7 @@ DEPARTURES = (
     "whose validated parameter table is not published. auvtrack reports two stand-ins side by "
     "side: the a-priori ODIN surrogate (sphere of radius 0.31 m, 125 kg, potential-flow added "
     "mass, neutrally buoyant, centres of gravity and buoyancy at the origin) and an isotropic "
-    "vehicle identified from the paper's Tables 3-4 by tools/identify_vehicle.py (a documented "
+    "vehicle identified from the paper's Tables 3-4 by identify_vehicle.py (a documented "
     "least-squares fit; see the vehicle section). On the identified vehicle Tables 3-4 are "
     "in-sample and are not evidence; only the held-out results are.",
     "**Baselines are faithful readings, not the originals.** Controller 1 follows Zhao & Yuh "
@@ -388,7 +388,7 @@ def _vehicle_lines(vehicle: Vehicle, label: str = "surrogate") -> list[str]:
     how = {
         "surrogate": "`--vehicle surrogate`, `auvtrack.Vehicle.odin()`: a-priori, not fitted",
         "identified": "`--vehicle identified`, the default: identified from Tables 3-4 by "
-        "`tools/identify_vehicle.py`",
+        "`identify_vehicle.py` (`make identify`)",
     }.get(label, f"`--vehicle {label}`")
     lines.append(
         f"- Report's vehicle: **{name or label}** ({how}); the ODIN model of the paper is not "

@@ -596,7 +596,7 @@ def compute_evidence(
 
 _VEHICLE_TEXT = {
     "surrogate": "a-priori ODIN surrogate (not fitted to the paper)",
-    "identified": "identified from Tables 3-4 (tools/identify_vehicle.py)",
+    "identified": "identified from Tables 3-4 (identify_vehicle.py, make identify)",
 }
 
 
@@ -643,7 +643,8 @@ def vehicles_lines(vehicles: Mapping[str, Any], order: Sequence[str], label: str
         keep = [h for h in header if h.strip().startswith(tuple(ident.PARAMETERS))]
         out += [
             f"The identified vehicle (`{ident.IDENTIFIED_FILE}`) was obtained offline by "
-            "`tools/identify_vehicle.py`: a least-squares fit of log(simulated / published) "
+            "`identify_vehicle.py` (`make identify`): a least-squares fit of "
+            "log(simulated / published) "
             "over the 16 entries u1-u3, u6 of Tables 3-4 (Controllers 2 and 2+), in log "
             "parameters, from several starting points. Its file header records the run; the "
             "identified values with their uncertainty (the spread of the refits) and how well "

@@ -34,10 +34,18 @@ def test_names_paths_and_errors():
     assert data_files.scenario_path("paper/helix_ctr2plus") == p
     with pytest.raises(ValueError, match="no shipped scenario named 'helix'.*paper-helix-2plus"):
         data_files.scenario_path("helix")
-    assert data_files.vehicle_names() == ["bluerov2_heavy", "fossen1994", "odin"]
+    assert data_files.vehicle_names() == [
+        "bluerov2_heavy",
+        "fossen1994",
+        "odin",
+        "odin_identified",
+        "odin_identified_maxima",
+    ]
     assert data_files.VEHICLES_DIR == DATA_DIR
     assert data_files.vehicle_path("odin.toml") == DATA_DIR / "odin.toml"
-    with pytest.raises(ValueError, match="the shipped ones: bluerov2_heavy, fossen1994, odin"):
+    with pytest.raises(
+        ValueError, match="the shipped ones: bluerov2_heavy, fossen1994, odin, odin_identified, "
+    ):
         data_files.vehicle_path("remus")
 
 
