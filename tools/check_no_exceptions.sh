@@ -43,16 +43,36 @@ template class PitchLoop<S>;
 template class VirtualVelocity<S>;
 template struct AdaptiveLawGains<S, 4>;
 template struct AdaptiveLawGains<S, 5>;
-template class HierarchicalAdaptive<S>;
-template class HierarchicalRise<S>;
-template class EulerAdaptive<S>;
-template class EulerRise<S>;
 template struct FixedRateConfig<S>;
-template class FixedRateController<S, HierarchicalAdaptive<S>, PitchLoop<S>>;
-template class FixedRateController<S, HierarchicalRise<S>, Helix<S>>;
-template class FixedRateController<S, EulerAdaptive<S>, Helix<S>>;
-template class FixedRateController<S, EulerRise<S>, PitchLoop<S>>;
+// Every registered controller (registry.hpp), and the firmware API over it on both trajectories.
+#define AUVTRACK_CHECK_CONTROLLER(Class, Key, Family)              \\
+  template class Class<S>;                                        \\
+  template class FixedRateController<S, Class<S>, Helix<S>>;      \\
+  template class FixedRateController<S, Class<S>, PitchLoop<S>>;
+AUVTRACK_BUILTIN_CONTROLLERS(AUVTRACK_CHECK_CONTROLLER)
 }  // namespace auvtrack
+
+// simulate() over every registered controller and trajectory.
+template <class C, class T>
+S run_one(const auvtrack::Vehicle<S>& vehicle, const T& trajectory) {
+  C controller;
+  auvtrack::SimulationOptions<S> options;
+  options.duration = S(0.002);
+  S sum = S(0);
+  const auto out = auvtrack::simulate(vehicle, controller, trajectory, auvtrack::State<S>(), options,
+                                      [&sum](std::int64_t, const auvtrack::Sample<S>& s) { sum += s.position_error; });
+  return sum + S(out.samples) + controller.internal_state().sum();
+}
+S run_registry() {
+  using namespace auvtrack;
+  const Vehicle<S> vehicle(odin_surrogate<S>());
+  S sum = S(0);
+  registry::for_each(registry::Controllers{}, [&](auto c) {
+    using C = typename decltype(c)::template type<S>;
+    sum += run_one<C>(vehicle, Helix<S>()) + run_one<C>(vehicle, PitchLoop<S>());
+  });
+  return sum;
+}
 
 // Calls of the function templates (free functions are instantiated only when used).
 S use_everything(S t) noexcept {
@@ -76,7 +96,7 @@ S use_everything(S t) noexcept {
                                             [&sum](std::int64_t, const Sample<S>& s) { sum += s.position_error; });
   FixedRateController fixed{PitchLoop<S>(), HierarchicalAdaptive<S>(), FixedRateConfig<S>()};
   sum += fixed.update(t, R, x.p, x.V).sum();
-  return sum + S(out.samples) + S(describe(fixed.fault())[0]);
+  return sum + S(out.samples) + S(describe(fixed.fault())[0]) + run_registry();
 }
 EOF
   } >"$tu"

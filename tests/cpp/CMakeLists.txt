@@ -25,3 +25,10 @@ target_link_libraries(readme_quickstart PRIVATE auvtrack::auvtrack auvtrack_warn
 add_test(NAME readme_quickstart COMMAND readme_quickstart)
 # Final position error of Controller 2+ on the helix after 20 s: a fraction of a millimetre.
 set_tests_properties(readme_quickstart PROPERTIES PASS_REGULAR_EXPRESSION "^0\\.000[0-9]+")
+
+# The "your own controller in C++" example of docs/controllers.md, compiled and run with simulate.
+add_executable(own_controller_example ${PROJECT_SOURCE_DIR}/examples/own_controller/own_controller.cpp)
+target_link_libraries(own_controller_example PRIVATE auvtrack::auvtrack auvtrack_warnings)
+add_test(NAME own_controller_example COMMAND own_controller_example)
+# It tracks the helix to well under a millimetre after 40 s.
+set_tests_properties(own_controller_example PROPERTIES PASS_REGULAR_EXPRESSION "diverged=0 final position error 0\\.000[0-9]+ m")

@@ -19,6 +19,7 @@
 #include "auvtrack/pitch_loop.hpp"
 #include "auvtrack/presets.hpp"
 #include "auvtrack/reference.hpp"
+#include "auvtrack/registry.hpp"
 #include "auvtrack/rk4.hpp"
 #include "auvtrack/simulate.hpp"
 #include "auvtrack/so3.hpp"
@@ -38,23 +39,11 @@ struct ScalarOf<C<S>> {
   using type = S;
 };
 
-// The internal state of each controller, all of it, is finite.
-template <typename S>
-bool state_finite(const HierarchicalAdaptive<S>& c) {
-  return c.theta().allFinite();
-}
-template <typename S>
-bool state_finite(const EulerAdaptive<S>& c) {
-  return c.theta().allFinite();
-}
-template <typename S>
-bool state_finite(const HierarchicalRise<S>& c) {
-  return c.e0().allFinite() && c.integral().allFinite() && std::isfinite(c.sign_integral()) &&
-         std::isfinite(c.beta());
-}
-template <typename S>
-bool state_finite(const EulerRise<S>& c) {
-  return c.e2_0().allFinite() && c.integral().allFinite();
+// The internal state of each controller, all of it, is finite (the contract's invariant; the
+// contents of internal_state() are checked against the accessors in test_controllers.cpp).
+template <class C>
+bool state_finite(const C& c) {
+  return internal_state_finite(c);
 }
 
 // Adaptive controllers start with theta = theta0 = 0, i.e. u = 0; these gains make u non-zero at
@@ -107,10 +96,10 @@ void expect_same_behaviour(C& c, C& before) {
 
 template <class C>
 class ControllerRobustness : public ::testing::Test {};
-using AllControllers =
-    ::testing::Types<HierarchicalAdaptive<double>, HierarchicalRise<double>, EulerAdaptive<double>,
-                     EulerRise<double>, HierarchicalAdaptive<float>, HierarchicalRise<float>,
-                     EulerAdaptive<float>, EulerRise<float>>;
+// Every registered controller (registry.hpp), in double and in float.
+using AllControllers = registry::apply_t<
+    registry::concat_t<registry::ControllerClasses<double>, registry::ControllerClasses<float>>,
+    ::testing::Types>;
 TYPED_TEST_SUITE(ControllerRobustness, AllControllers);
 
 // Case: NaN, +Inf or -Inf in any field of the state, of the reference, or in t.

@@ -27,6 +27,9 @@
 #include <cstring>
 #include <limits>
 
+#include <string>
+#include <tuple>
+
 #include "auvtrack/auvtrack.hpp"
 
 namespace {
@@ -136,40 +139,14 @@ class Bytes {
     if (!(cond)) violated(what, name, int(8 * sizeof(S))); \
   } while (0)
 
-template <typename S>
-bool state_finite(const HierarchicalAdaptive<S>& c) {
-  return c.theta().allFinite();
+// The contract's internal state (controller.hpp): finite, and unchanged by a faulted step.
+template <class C>
+bool state_finite(const C& c) {
+  return internal_state_finite(c);
 }
-template <typename S>
-bool state_finite(const EulerAdaptive<S>& c) {
-  return c.theta().allFinite();
-}
-template <typename S>
-bool state_finite(const HierarchicalRise<S>& c) {
-  return c.e0().allFinite() && c.integral().allFinite() && std::isfinite(c.sign_integral()) &&
-         std::isfinite(c.beta());
-}
-template <typename S>
-bool state_finite(const EulerRise<S>& c) {
-  return c.e2_0().allFinite() && c.integral().allFinite();
-}
-
-template <typename S>
-bool same_state(const HierarchicalAdaptive<S>& a, const HierarchicalAdaptive<S>& b) {
-  return a.theta() == b.theta();
-}
-template <typename S>
-bool same_state(const EulerAdaptive<S>& a, const EulerAdaptive<S>& b) {
-  return a.theta() == b.theta();
-}
-template <typename S>
-bool same_state(const HierarchicalRise<S>& a, const HierarchicalRise<S>& b) {
-  return a.e0() == b.e0() && a.integral() == b.integral() &&
-         (a.sign_integral() == b.sign_integral()) && (a.beta() == b.beta());
-}
-template <typename S>
-bool same_state(const EulerRise<S>& a, const EulerRise<S>& b) {
-  return a.e2_0() == b.e2_0() && a.integral() == b.integral();
+template <class C>
+bool same_state(const C& a, const C& b) {
+  return a.internal_state() == b.internal_state();
 }
 
 template <typename S, int N>
@@ -313,12 +290,51 @@ void check_fixed_rate(Bytes& in, const C& controller, const Traj& trajectory, co
   }
 }
 
+/// Fuzzed gains of a controller: the builders above for the paper's four, the defaults for a
+/// registered controller without one.
+template <class C>
+struct FuzzGains {
+  static typename C::Gains from(Bytes&) { return typename C::Gains(); }
+};
+template <typename S>
+struct FuzzGains<HierarchicalAdaptive<S>> {
+  static HierarchicalAdaptiveGains<S> from(Bytes& in) { return gains_1plus<S>(in); }
+};
+template <typename S>
+struct FuzzGains<HierarchicalRise<S>> {
+  static HierarchicalRiseGains<S> from(Bytes& in) { return gains_2plus<S>(in); }
+};
+template <typename S>
+struct FuzzGains<EulerAdaptive<S>> {
+  static EulerAdaptiveGains<S> from(Bytes& in) { return gains_1<S>(in); }
+};
+template <typename S>
+struct FuzzGains<EulerRise<S>> {
+  static EulerRiseGains<S> from(Bytes& in) { return gains_2<S>(in); }
+};
+
+template <class E>
+const char* registry_name() {
+  return E::name;
+}
+
+/// Calls f(controller, name) on each element of a tuple made by make_controllers().
+template <class Tuple, class... E, class F>
+void for_each_controller(Tuple& controllers, TypeList<E...>, F&& f) {
+  std::size_t i = 0;
+  std::apply([&](auto&... c) { ((void)(f(c, registry_name<E>()), ++i), ...); }, controllers);
+}
+
+/// Every registered controller (registry.hpp) with fuzzed gains, drawn in registry order.
+template <typename S, class... E>
+auto make_controllers(Bytes& in, TypeList<E...>) {
+  using Tuple = std::tuple<typename E::template type<S>...>;
+  return Tuple{typename E::template type<S>(FuzzGains<typename E::template type<S>>::from(in))...};
+}
+
 template <typename S>
 void run(Bytes& in) {
-  HierarchicalAdaptive<S> c1p(gains_1plus<S>(in));
-  HierarchicalRise<S> c2p(gains_2plus<S>(in));
-  EulerAdaptive<S> c1(gains_1<S>(in));
-  EulerRise<S> c2(gains_2<S>(in));
+  auto controllers = make_controllers<S>(in, registry::Controllers{});
   const S k1 = in.number<S>(), k2 = in.number<S>();
   const VirtualVelocity<S> vv(k1, k2,
                               (in.byte() & 1) ? Feedforward::transported : Feedforward::paper);
@@ -344,10 +360,8 @@ void run(Bytes& in) {
     }
     if (change & 64) t = in.number<S>();
     if (change & 128) dt = in.number<S>();
-    check_step<S>(c1p, "HierarchicalAdaptive", t, x, ref, dt);
-    check_step<S>(c2p, "HierarchicalRise", t, x, ref, dt);
-    check_step<S>(c1, "EulerAdaptive", t, x, ref, dt);
-    check_step<S>(c2, "EulerRise", t, x, ref, dt);
+    for_each_controller(controllers, registry::Controllers{},
+                        [&](auto& c, const char* name) { check_step<S>(c, name, t, x, ref, dt); });
     if (vv.check() == nullptr) {  // (VirtualVelocity's constructor has no precondition)
       const VirtualVelocityOutput<S> out = vv.evaluate(x, ref);
       const char* name = "VirtualVelocity";
@@ -372,20 +386,16 @@ void run_fixed_rate(Bytes& in) {
     else
       check_fixed_rate<S>(in, controller, Helix<S>(), name);
   };
-  switch (which % 4) {
-    case 0:
-      go(HierarchicalAdaptive<S>(gains_1plus<S>(in)), "FixedRate<HierarchicalAdaptive>");
-      break;
-    case 1:
-      go(HierarchicalRise<S>(gains_2plus<S>(in)), "FixedRate<HierarchicalRise>");
-      break;
-    case 2:
-      go(EulerAdaptive<S>(gains_1<S>(in)), "FixedRate<EulerAdaptive>");
-      break;
-    default:
-      go(EulerRise<S>(gains_2<S>(in)), "FixedRate<EulerRise>");
-      break;
-  }
+  // One registered controller, chosen by the fuzzer.
+  std::size_t index = 0;
+  const std::size_t chosen = which % registry::Controllers::size;
+  registry::for_each(registry::Controllers{}, [&](auto entry) {
+    using E = decltype(entry);
+    using C = typename E::template type<S>;
+    if (index++ != chosen) return;
+    static const std::string name = std::string("FixedRate<") + E::name + ">";
+    go(C(FuzzGains<C>::from(in)), name.c_str());
+  });
 }
 
 }  // namespace

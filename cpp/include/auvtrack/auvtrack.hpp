@@ -3,6 +3,7 @@
 /// Umbrella header: everything auvtrack's C++ core offers.
 
 #include "auvtrack/adaptive_law.hpp"
+#include "auvtrack/controller.hpp"
 #include "auvtrack/disturbances.hpp"
 #include "auvtrack/euler_adaptive.hpp"
 #include "auvtrack/euler_kinematics.hpp"
@@ -16,6 +17,7 @@
 #include "auvtrack/plant.hpp"
 #include "auvtrack/presets.hpp"
 #include "auvtrack/reference.hpp"
+#include "auvtrack/registry.hpp"
 #include "auvtrack/rk4.hpp"
 #include "auvtrack/scenario_loop.hpp"
 #include "auvtrack/se3.hpp"

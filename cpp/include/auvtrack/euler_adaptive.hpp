@@ -9,6 +9,7 @@
 /// and u = J(Theta)^T tau_eta. It is singular at pitch = +-90 deg by construction.
 
 #include "auvtrack/adaptive_law.hpp"
+#include "auvtrack/controller.hpp"
 #include "auvtrack/euler_kinematics.hpp"
 #include "auvtrack/fault.hpp"
 
@@ -34,7 +35,10 @@ struct EulerAdaptiveGains {
 template <typename S>
 class EulerAdaptive {
  public:
+  using Scalar = S;
   using Gains = EulerAdaptiveGains<S>;
+  /// internal_state() = theta (4).
+  static constexpr int kInternalSize = 4;
 
   /// Precondition: gains.check() == nullptr.
   explicit EulerAdaptive(const Gains& gains = Gains()) noexcept : gains_(gains) { reset(); }
@@ -51,41 +55,38 @@ class EulerAdaptive {
   /// Never throws, allocates or aborts.
   [[nodiscard]] Vector6<S> step(S t, const State<S>& state, const Reference<S>& ref,
                                 S dt) noexcept {
-    fault_ = detail::check_step_inputs(t, state, ref, dt);
-    if (fault_ != Fault::none) return Vector6<S>::Zero();
-    const EulerState<S> x = euler_state<S>(state);
-    const EulerReference<S> xd = euler_reference<S>(ref);
-    if (x.singular || xd.singular) {
-      fault_ = Fault::euler_singularity;
-      return Vector6<S>::Zero();
-    }
-    const S sigma = gains_.sigma;
-    const Vector6<S> e = wrap_eta_angles<S>(x.eta - xd.eta);
-    const Vector6<S> s = (xd.eta_dot - sigma * e) - x.eta_dot;
-    const Vector6<S> eta_r_ddot = xd.eta_ddot - sigma * (x.eta_dot - xd.eta_dot);
-    const S s_norm = s.norm();
-    Vector4<S> norms;
-    norms << eta_r_ddot.norm(), x.eta_dot.norm(), S(1), s_norm;
-    const Vector6<S> tau = detail::adaptive_control<S, 4>(theta_, norms, gains_.law.delta, s);
-    const Vector6<S> u = body_wrench<S>(state.R, x.T, tau);
-    if (!u.allFinite()) {
-      fault_ = Fault::non_finite_output;
-      return Vector6<S>::Zero();
-    }
-    const Vector4<S> next = detail::adaptive_update<S, 4>(
-        theta_, detail::adaptive_rate<S, 4>(gains_.law.f, norms, s_norm), gains_.law, dt);
-    if (!next.allFinite()) {
-      fault_ = Fault::state_overflow;
-      return Vector6<S>::Zero();
-    }
-    theta_ = next;
-    return u;
+    return step_contract<S>(
+        fault_, t, state, ref, dt,
+        [&]() noexcept {
+          StepProposal<S, Vector4<S>> out;
+          const EulerState<S> x = euler_state<S>(state);
+          const EulerReference<S> xd = euler_reference<S>(ref);
+          if (x.singular || xd.singular) {
+            out.fault = Fault::euler_singularity;
+            return out;
+          }
+          const S sigma = gains_.sigma;
+          const Vector6<S> e = wrap_eta_angles<S>(x.eta - xd.eta);
+          const Vector6<S> s = (xd.eta_dot - sigma * e) - x.eta_dot;
+          const Vector6<S> eta_r_ddot = xd.eta_ddot - sigma * (x.eta_dot - xd.eta_dot);
+          const S s_norm = s.norm();
+          Vector4<S> norms;
+          norms << eta_r_ddot.norm(), x.eta_dot.norm(), S(1), s_norm;
+          const Vector6<S> tau = detail::adaptive_control<S, 4>(theta_, norms, gains_.law.delta, s);
+          out.u = body_wrench<S>(state.R, x.T, tau);
+          out.next = detail::adaptive_update<S, 4>(
+              theta_, detail::adaptive_rate<S, 4>(gains_.law.f, norms, s_norm), gains_.law, dt);
+          return out;
+        },
+        [&](const Vector4<S>& next) noexcept { theta_ = next; });
   }
 
   /// The gains the controller was built with.
   [[nodiscard]] const Gains& gains() const noexcept { return gains_; }
   /// The adaptive gains theta_1..theta_4.
   [[nodiscard]] const Vector4<S>& theta() const noexcept { return theta_; }
+  /// The internal state of the contract (controller.hpp): theta.
+  [[nodiscard]] Vector4<S> internal_state() const noexcept { return theta_; }
   /// The fault of the last step (Fault::none when it succeeded).
   [[nodiscard]] Fault fault() const noexcept { return fault_; }
 

@@ -8,6 +8,7 @@
 /// with a constant beta (prior knowledge), unlike Controller 2+.
 
 #include "auvtrack/adaptive_law.hpp"
+#include "auvtrack/controller.hpp"
 #include "auvtrack/euler_kinematics.hpp"
 #include "auvtrack/fault.hpp"
 
@@ -36,7 +37,10 @@ struct EulerRiseGains {
 template <typename S>
 class EulerRise {
  public:
+  using Scalar = S;
   using Gains = EulerRiseGains<S>;
+  /// internal_state() = (e2(0) (6), integral (6)).
+  static constexpr int kInternalSize = 12;
 
   /// Precondition: gains.check() == nullptr.
   explicit EulerRise(const Gains& gains = Gains()) noexcept : gains_(gains) { reset(); }
@@ -55,34 +59,32 @@ class EulerRise {
   /// unchanged. Never throws, allocates or aborts.
   [[nodiscard]] Vector6<S> step(S t, const State<S>& state, const Reference<S>& ref,
                                 S dt) noexcept {
-    fault_ = detail::check_step_inputs(t, state, ref, dt);
-    if (fault_ != Fault::none) return Vector6<S>::Zero();
-    const EulerState<S> x = euler_state<S>(state);
-    const EulerReference<S> xd = euler_reference<S>(ref);
-    if (x.singular || xd.singular) {
-      fault_ = Fault::euler_singularity;
-      return Vector6<S>::Zero();
-    }
-    const Vector6<S> e1 = wrap_eta_angles<S>(xd.eta - x.eta);
-    const Vector6<S> e2 = (xd.eta_dot - x.eta_dot) + gains_.alpha1 * e1;
-    const Vector6<S> e2_0 = initialized_ ? e2_0_ : e2;
-    const S ks1 = gains_.ks + S(1);
-    const Vector6<S> tau = ks1 * (e2 - e2_0) + integral_;
-    const Vector6<S> u = body_wrench<S>(state.R, x.T, tau);
-    if (!u.allFinite()) {
-      fault_ = Fault::non_finite_output;
-      return Vector6<S>::Zero();
-    }
-    const Vector6<S> integral =
-        integral_ + dt * (ks1 * gains_.alpha2 * e2 + gains_.beta * detail::sgn<S>(e2));
-    if (!integral.allFinite()) {
-      fault_ = Fault::state_overflow;
-      return Vector6<S>::Zero();
-    }
-    e2_0_ = e2_0;
-    initialized_ = true;
-    integral_ = integral;
-    return u;
+    return step_contract<S>(
+        fault_, t, state, ref, dt,
+        [&]() noexcept {
+          StepProposal<S, Next> out;
+          const EulerState<S> x = euler_state<S>(state);
+          const EulerReference<S> xd = euler_reference<S>(ref);
+          if (x.singular || xd.singular) {
+            out.fault = Fault::euler_singularity;
+            return out;
+          }
+          const Vector6<S> e1 = wrap_eta_angles<S>(xd.eta - x.eta);
+          const Vector6<S> e2 = (xd.eta_dot - x.eta_dot) + gains_.alpha1 * e1;
+          const Vector6<S> e2_0 = initialized_ ? e2_0_ : e2;
+          const S ks1 = gains_.ks + S(1);
+          const Vector6<S> tau = ks1 * (e2 - e2_0) + integral_;
+          out.u = body_wrench<S>(state.R, x.T, tau);
+          out.next.e2_0 = e2_0;
+          out.next.integral =
+              integral_ + dt * (ks1 * gains_.alpha2 * e2 + gains_.beta * detail::sgn<S>(e2));
+          return out;
+        },
+        [&](const Next& next) noexcept {
+          e2_0_ = next.e2_0;
+          initialized_ = true;
+          integral_ = next.integral;
+        });
   }
 
   /// The gains the controller was built with.
@@ -91,10 +93,22 @@ class EulerRise {
   [[nodiscard]] const Vector6<S>& e2_0() const noexcept { return e2_0_; }
   /// int_0^t [(ks + 1) alpha2 e2 + beta Sgn(e2)] dtau.
   [[nodiscard]] const Vector6<S>& integral() const noexcept { return integral_; }
+  /// The internal state of the contract (controller.hpp): (e2_0, integral).
+  [[nodiscard]] Eigen::Matrix<S, 12, 1> internal_state() const noexcept {
+    Eigen::Matrix<S, 12, 1> x;
+    x << e2_0_, integral_;
+    return x;
+  }
   /// The fault of the last step (Fault::none when it succeeded).
   [[nodiscard]] Fault fault() const noexcept { return fault_; }
 
  private:
+  /// The internal state a step proposes (committed only when finite).
+  struct Next {
+    Vector6<S> e2_0, integral;
+    [[nodiscard]] bool finite() const noexcept { return integral.allFinite(); }
+  };
+
   Gains gains_;
   Vector6<S> e2_0_, integral_;
   bool initialized_ = false;

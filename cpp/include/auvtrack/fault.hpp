@@ -24,6 +24,8 @@ enum class Fault : std::uint8_t {
                               ///< error too large); the state was left as it was
   euler_singularity = 7,      ///< Euler baselines only: |cos(pitch)| of the state or the reference
                               ///< is below sqrt(epsilon), where the ZYX representation is singular
+  callback_error = 8,         ///< a user controller reached through the C ABI (c_controller.hpp),
+                              ///< e.g. a Python one, reported an error or an unknown fault code
 };
 
 /// A short, static, human-readable description of a fault code.
@@ -47,6 +49,8 @@ enum class Fault : std::uint8_t {
     case Fault::euler_singularity:
       return "Euler-angle singularity: pitch of the state or the reference within sqrt(epsilon) "
              "of +-90 deg";
+    case Fault::callback_error:
+      return "the user controller (C ABI or Python) reported an error";
   }
   return "unknown fault";
 }

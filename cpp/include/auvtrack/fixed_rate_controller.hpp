@@ -17,6 +17,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "auvtrack/controller.hpp"
 #include "auvtrack/fault.hpp"
 #include "auvtrack/reference.hpp"
 #include "auvtrack/so3.hpp"
@@ -87,15 +88,9 @@ struct FixedRateStatus {
 template <typename S, class Controller, class Traj>
 class FixedRateController {
   static_assert(std::is_floating_point_v<S>, "S must be float or double");
-  static_assert(std::is_same_v<decltype(std::declval<Controller&>().step(
-                                   S(), std::declval<const State<S>&>(),
-                                   std::declval<const Reference<S>&>(), S())),
-                               Vector6<S>>,
-                "Controller::step(t, state, reference, dt) must return Vector6<S>");
-  static_assert(noexcept(std::declval<Controller&>().step(S(), std::declval<const State<S>&>(),
-                                                          std::declval<const Reference<S>&>(),
-                                                          S())),
-                "Controller::step must be noexcept: the firmware hot path never throws");
+  AUVTRACK_ASSERT_CONTROLLER(Controller);
+  static_assert(std::is_same_v<typename Controller::Scalar, S>,
+                "the controller's Scalar must be the firmware loop's scalar S");
   static_assert(std::is_same_v<decltype(std::declval<const Traj&>().at(S())), Reference<S>>,
                 "Traj::at(t) must return Reference<S>");
   static_assert(noexcept(std::declval<const Traj&>().at(S())),

@@ -5,6 +5,7 @@
 ///   phi = (V_r', V, 1, e, |e| |V| (1, 0, 0, 0, 0)),   e = V_r - V.
 
 #include "auvtrack/adaptive_law.hpp"
+#include "auvtrack/controller.hpp"
 #include "auvtrack/fault.hpp"
 #include "auvtrack/virtual_velocity.hpp"
 
@@ -33,7 +34,10 @@ struct HierarchicalAdaptiveGains {
 template <typename S>
 class HierarchicalAdaptive {
  public:
+  using Scalar = S;
   using Gains = HierarchicalAdaptiveGains<S>;
+  /// internal_state() = theta (5).
+  static constexpr int kInternalSize = 5;
 
   /// Precondition: gains.check() == nullptr.
   explicit HierarchicalAdaptive(const Gains& gains = Gains()) noexcept
@@ -54,33 +58,30 @@ class HierarchicalAdaptive {
   /// theta unchanged. Never throws, allocates or aborts.
   [[nodiscard]] Vector6<S> step(S t, const State<S>& state, const Reference<S>& ref,
                                 S dt) noexcept {
-    fault_ = detail::check_step_inputs(t, state, ref, dt);
-    if (fault_ != Fault::none) return Vector6<S>::Zero();
-    last_ = kinematics_.evaluate(state, ref);
-    const Vector6<S> e = last_.V_r - state.V;
-    const S e_norm = e.norm();
-    const S V_norm = state.V.norm();
-    Vector5<S> norms;
-    norms << last_.V_r_dot.norm(), V_norm, S(1), e_norm, e_norm * V_norm;
-    const Vector6<S> u = detail::adaptive_control<S, 5>(theta_, norms, gains_.law.delta, e);
-    if (!u.allFinite()) {
-      fault_ = Fault::non_finite_output;
-      return Vector6<S>::Zero();
-    }
-    // eq. (22), explicit Euler (plus the optional leakage and projection)
-    const Vector5<S> next = detail::adaptive_update<S, 5>(
-        theta_, detail::adaptive_rate<S, 5>(gains_.law.f, norms, e_norm), gains_.law, dt);
-    if (!next.allFinite()) {
-      fault_ = Fault::state_overflow;
-      return Vector6<S>::Zero();
-    }
-    theta_ = next;
-    return u;
+    return step_contract<S>(
+        fault_, t, state, ref, dt,
+        [&]() noexcept {
+          StepProposal<S, Vector5<S>> out;
+          last_ = kinematics_.evaluate(state, ref);
+          const Vector6<S> e = last_.V_r - state.V;
+          const S e_norm = e.norm();
+          const S V_norm = state.V.norm();
+          Vector5<S> norms;
+          norms << last_.V_r_dot.norm(), V_norm, S(1), e_norm, e_norm * V_norm;
+          out.u = detail::adaptive_control<S, 5>(theta_, norms, gains_.law.delta, e);
+          // eq. (22), explicit Euler (plus the optional leakage and projection)
+          out.next = detail::adaptive_update<S, 5>(
+              theta_, detail::adaptive_rate<S, 5>(gains_.law.f, norms, e_norm), gains_.law, dt);
+          return out;
+        },
+        [&](const Vector5<S>& next) noexcept { theta_ = next; });
   }
 
   [[nodiscard]] const Gains& gains() const noexcept { return gains_; }
   /// The adaptive gains theta_1..theta_5 (eq. 22).
   [[nodiscard]] const Vector5<S>& theta() const noexcept { return theta_; }
+  /// The internal state of the contract (controller.hpp): theta.
+  [[nodiscard]] Vector5<S> internal_state() const noexcept { return theta_; }
   /// The kinematic level's output at the last successful step.
   [[nodiscard]] const VirtualVelocityOutput<S>& virtual_velocity() const noexcept { return last_; }
   /// The fault of the last step (Fault::none when it succeeded).

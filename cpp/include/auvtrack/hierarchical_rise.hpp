@@ -7,6 +7,7 @@
 /// with e = V_r - V and e(0) captured at the first step after reset().
 
 #include "auvtrack/adaptive_law.hpp"
+#include "auvtrack/controller.hpp"
 #include "auvtrack/fault.hpp"
 #include "auvtrack/virtual_velocity.hpp"
 
@@ -36,7 +37,10 @@ struct HierarchicalRiseGains {
 template <typename S>
 class HierarchicalRise {
  public:
+  using Scalar = S;
   using Gains = HierarchicalRiseGains<S>;
+  /// internal_state() = (e(0) (6), integral (6), sign_integral, beta).
+  static constexpr int kInternalSize = 14;
 
   /// Precondition: gains.check() == nullptr.
   explicit HierarchicalRise(const Gains& gains = Gains()) noexcept
@@ -59,31 +63,34 @@ class HierarchicalRise {
   /// sets fault() and leaves the internal state unchanged. Never throws, allocates or aborts.
   [[nodiscard]] Vector6<S> step(S t, const State<S>& state, const Reference<S>& ref,
                                 S dt) noexcept {
-    fault_ = detail::check_step_inputs(t, state, ref, dt);
-    if (fault_ != Fault::none) return Vector6<S>::Zero();
-    last_ = kinematics_.evaluate(state, ref);
-    const Vector6<S> e = last_.V_r - state.V;
-    const Vector6<S> sgn_e = detail::sgn<S>(e);
-    const bool first = !initialized_;
-    const Vector6<S> e0 = first ? e : e0_;
-    const S beta = gains_.beta0 + e.dot(sgn_e) - e0.dot(detail::sgn<S>(e0)) + sign_integral_;
-    const Vector6<S> u = gains_.k * (e - e0) + integral_;
-    if (!u.allFinite() || !std::isfinite(beta)) {
-      fault_ = Fault::non_finite_output;
-      return Vector6<S>::Zero();
-    }
-    const Vector6<S> integral = integral_ + dt * (gains_.k * e + beta * sgn_e);
-    const S sign_integral = sign_integral_ + dt * e.dot(sgn_e);
-    if (!integral.allFinite() || !std::isfinite(sign_integral)) {
-      fault_ = Fault::state_overflow;
-      return Vector6<S>::Zero();
-    }
-    e0_ = e0;
-    initialized_ = true;
-    beta_ = beta;
-    integral_ = integral;
-    sign_integral_ = sign_integral;
-    return u;
+    return step_contract<S>(
+        fault_, t, state, ref, dt,
+        [&]() noexcept {
+          StepProposal<S, Next> out;
+          last_ = kinematics_.evaluate(state, ref);
+          const Vector6<S> e = last_.V_r - state.V;
+          const Vector6<S> sgn_e = detail::sgn<S>(e);
+          const bool first = !initialized_;
+          const Vector6<S> e0 = first ? e : e0_;
+          const S beta = gains_.beta0 + e.dot(sgn_e) - e0.dot(detail::sgn<S>(e0)) + sign_integral_;
+          out.u = gains_.k * (e - e0) + integral_;
+          if (!std::isfinite(beta)) {  // beta is part of the output (eq. 29)
+            out.fault = Fault::non_finite_output;
+            return out;
+          }
+          out.next.e0 = e0;
+          out.next.beta = beta;
+          out.next.integral = integral_ + dt * (gains_.k * e + beta * sgn_e);
+          out.next.sign_integral = sign_integral_ + dt * e.dot(sgn_e);
+          return out;
+        },
+        [&](const Next& next) noexcept {
+          e0_ = next.e0;
+          initialized_ = true;
+          beta_ = next.beta;
+          integral_ = next.integral;
+          sign_integral_ = next.sign_integral;
+        });
   }
 
   [[nodiscard]] const Gains& gains() const noexcept { return gains_; }
@@ -95,12 +102,27 @@ class HierarchicalRise {
   [[nodiscard]] S sign_integral() const noexcept { return sign_integral_; }
   /// beta of the last step (beta0 before the first).
   [[nodiscard]] S beta() const noexcept { return beta_; }
+  /// The internal state of the contract (controller.hpp): (e0, integral, sign_integral, beta).
+  [[nodiscard]] Eigen::Matrix<S, 14, 1> internal_state() const noexcept {
+    Eigen::Matrix<S, 14, 1> x;
+    x << e0_, integral_, sign_integral_, beta_;
+    return x;
+  }
   /// The kinematic level's output at the last successful step.
   [[nodiscard]] const VirtualVelocityOutput<S>& virtual_velocity() const noexcept { return last_; }
   /// The fault of the last step.
   [[nodiscard]] Fault fault() const noexcept { return fault_; }
 
  private:
+  /// The internal state a step proposes (committed only when finite).
+  struct Next {
+    Vector6<S> e0, integral;
+    S sign_integral = S(0), beta = S(0);
+    [[nodiscard]] bool finite() const noexcept {
+      return integral.allFinite() && std::isfinite(sign_integral);
+    }
+  };
+
   Gains gains_;
   VirtualVelocity<S> kinematics_;
   Vector6<S> e0_, integral_;

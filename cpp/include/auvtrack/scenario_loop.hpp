@@ -19,6 +19,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "auvtrack/disturbances.hpp"
 #include "auvtrack/fault.hpp"
@@ -73,95 +74,112 @@ struct ScenarioOutcome {
   S peak_command = S(0);      ///< max_t max_i |(B^+ u_c)_i| before the limits, N
 };
 
-/// Runs a scenario from `initial` for options.duration seconds (see the file comment for the
-/// order of a step). `plant_vehicle` is the true plant (the nominal one scaled for a model
-/// mismatch; the controllers never see it); `thrusters` is copied and reset to zero force;
-/// `gen` supplies every random draw, in a fixed order (measurement noise at control steps, then
-/// the current's and the disturbance's processes at every step, only for the random parts).
-/// Preconditions: validated options, conditions and thrusters.
-template <typename S, int N, class Controller, class Traj, class Gen, class Recorder>
-ScenarioOutcome<S> run_scenario(const Vehicle<S>& plant_vehicle, Controller& controller,
-                                const Traj& trajectory, const Thrusters<S, N>& thrusters,
-                                const ScenarioConditions<S>& conditions, const State<S>& initial,
-                                const SimulationOptions<S>& options, Gen& gen, Recorder&& record) {
-  using VectorN = Eigen::Matrix<S, N, 1>;
-  ScenarioOutcome<S> outcome;
-  const std::int64_t n = options.steps();
-  const S dt = options.dt;
-  const S control_dt = dt * static_cast<S>(options.control_every);
-  Plant<S> plant(plant_vehicle);
-  Thrusters<S, N> actuators = thrusters;
-  actuators.reset();
-  GaussMarkov<S, 3> current = conditions.current.process();
-  GaussMarkov<S, 6> wrench_noise = conditions.wrench.process();
-  const bool random_wrench = wrench_noise.random();
+namespace detail {
 
-  State<S> state = initial, measured = initial;
-  QuaternionState<S> plant_state = QuaternionState<S>::from(initial);  // carried like simulate()
+/// run_scenario()'s hooks for the skeleton of simulate.hpp (detail::closed_loop).
+template <typename S, int N, class Gen, class Recorder>
+struct ScenarioLoop {
+  using VectorN = Eigen::Matrix<S, N, 1>;
+  const ScenarioConditions<S>& conditions;
+  S dt;
+  Gen& gen;
+  Recorder& record_fn;
+  ScenarioOutcome<S>& outcome;
+  Plant<S> plant;
+  Thrusters<S, N> actuators;
+  GaussMarkov<S, 3> current;
+  GaussMarkov<S, 6> wrench_noise;
+  bool random_wrench;
+  State<S> measured, next;
+  QuaternionState<S> plant_state;  // carried like simulate()
   Vector6<S> u_command = Vector6<S>::Zero();
   VectorN f_command = VectorN::Zero();
   bool limited = false;
-  for (std::int64_t k = 0;; ++k) {
-    const S t = static_cast<S>(k) * dt;
-    const Reference<S> ref = trajectory.at(t);
-    const S position_error = (state.p - ref.p).norm();
-    if (detail::diverged(state, position_error, options)) {
-      outcome.diverged = true;
-      outcome.diverged_at = t;
-      break;
-    }
-    if (k % options.control_every == 0) {
-      measured = conditions.noise.measure(state, gen);
-      u_command = controller.step(t, measured, ref, control_dt);
-      if (controller.fault() != Fault::none) {
-        outcome.diverged = true;
-        outcome.diverged_at = t;
-        outcome.fault = controller.fault();
-        break;
-      }
-      const ThrusterCommand<S, N> c = actuators.command(u_command);
-      f_command = c.allocated;
-      limited = c.limited;
-      outcome.peak_command = std::fmax(outcome.peak_command, f_command.cwiseAbs().maxCoeff());
-    }
+  Vector6<S> wrench_random = Vector6<S>::Zero();
+
+  [[nodiscard]] const State<S>& measure(const State<S>& state) {
+    measured = conditions.noise.measure(state, gen);
+    return measured;
+  }
+  void command(const Vector6<S>& u) noexcept {
+    u_command = u;
+    const ThrusterCommand<S, N> c = actuators.command(u_command);
+    f_command = c.allocated;
+    limited = c.limited;
+    outcome.peak_command = std::fmax(outcome.peak_command, f_command.cwiseAbs().maxCoeff());
+  }
+  void prepare(S) noexcept {
     plant.set_current(current.value());
+    outcome.peak_thrust = std::fmax(outcome.peak_thrust, actuators.force().cwiseAbs().maxCoeff());
+    wrench_random = random_wrench ? wrench_noise.value() : Vector6<S>::Zero();
+  }
+  void record(std::int64_t index, S t, const State<S>& state, const Reference<S>& ref,
+              const Vector6<S>&, S position_error, S rotation_error) {
     const VectorN& f_applied = actuators.force();
-    outcome.peak_thrust = std::fmax(outcome.peak_thrust, f_applied.cwiseAbs().maxCoeff());
-    const Vector6<S> wrench_random = random_wrench ? wrench_noise.value() : Vector6<S>::Zero();
-    if (k % options.record_every == 0) {
-      const Vector6<S> u_applied = actuators.wrench(f_applied);
-      const Vector6<S> d = conditions.wrench.deterministic(t) + wrench_random;
-      const ScenarioSample<S, N> sample{t,
-                                        state,
-                                        measured,
-                                        ref,
-                                        u_command,
-                                        u_applied,
-                                        f_command,
-                                        f_applied,
-                                        limited,
-                                        plant.current(),
-                                        d,
-                                        position_error,
-                                        so3::angle_between<S>(ref.R, state.R)};
-      record(outcome.samples, sample);
-      ++outcome.samples;
-    }
-    if (k >= n) break;  // >=: also ends a run whose options were not validated (n < 0)
+    const Vector6<S> u_applied = actuators.wrench(f_applied);
+    const Vector6<S> d = conditions.wrench.deterministic(t) + wrench_random;
+    const ScenarioSample<S, N> sample{
+        t,         state,   measured,        ref, u_command,      u_applied,     f_command,
+        f_applied, limited, plant.current(), d,   position_error, rotation_error};
+    record_fn(index, sample);
+  }
+  [[nodiscard]] const State<S>& advance(S t, const Vector6<S>&) {
     plant_state = plant.step(plant_state, dt, [&](S s) {
       Forcing<S> f;
       f.tau = actuators.wrench_at(s);
       f.d = conditions.wrench.deterministic(t + s) + wrench_random;
       return f;
     });
-    state.R = Eigen::Quaternion<S>(plant_state.q).toRotationMatrix();
-    state.p = plant_state.p;
-    state.V = plant_state.V;
+    next.R = Eigen::Quaternion<S>(plant_state.q).toRotationMatrix();
+    next.p = plant_state.p;
+    next.V = plant_state.V;
     if (limited) outcome.saturated_time += dt;
     actuators.advance(dt);
     current.step(dt, gen);
     wrench_noise.step(dt, gen);
+    return next;
   }
+};
+
+}  // namespace detail
+
+/// Runs a scenario from `initial` for options.duration seconds (see the file comment for the
+/// order of a step; the skeleton is simulate.hpp's detail::closed_loop). `plant_vehicle` is the
+/// true plant (the nominal one scaled for a model mismatch; the controllers never see it);
+/// `thrusters` is copied and reset to zero force; `gen` supplies every random draw, in a fixed
+/// order (measurement noise at control steps, then the current's and the disturbance's
+/// processes at every step, only for the random parts). Controller must satisfy the contract of
+/// controller.hpp. Preconditions: validated options, conditions and thrusters.
+template <typename S, int N, class Controller, class Traj, class Gen, class Recorder>
+ScenarioOutcome<S> run_scenario(const Vehicle<S>& plant_vehicle, Controller& controller,
+                                const Traj& trajectory, const Thrusters<S, N>& thrusters,
+                                const ScenarioConditions<S>& conditions, const State<S>& initial,
+                                const SimulationOptions<S>& options, Gen& gen, Recorder&& record) {
+  ScenarioOutcome<S> outcome;
+  Thrusters<S, N> actuators = thrusters;
+  actuators.reset();
+  GaussMarkov<S, 6> wrench_noise = conditions.wrench.process();
+  const bool random_wrench = wrench_noise.random();
+  detail::ScenarioLoop<S, N, Gen, std::remove_reference_t<Recorder>> loop{
+      conditions,
+      options.dt,
+      gen,
+      record,
+      outcome,
+      Plant<S>(plant_vehicle),
+      actuators,
+      conditions.current.process(),
+      wrench_noise,
+      random_wrench,
+      initial,
+      initial,
+      QuaternionState<S>::from(initial)};
+  const SimulationOutcome<S> run =
+      detail::closed_loop(controller, trajectory, initial, options, loop);
+  outcome.samples = run.samples;
+  outcome.diverged = run.diverged;
+  outcome.diverged_at = run.diverged_at;
+  outcome.fault = run.fault;
   return outcome;
 }
 

@@ -7,7 +7,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
+#include "auvtrack/controller.hpp"
 #include "auvtrack/rk4.hpp"
 #include "auvtrack/so3.hpp"
 
@@ -62,12 +64,105 @@ struct SimulationOutcome {
   Fault fault = Fault::none;  ///< the controller's fault if that is what stopped the run
 };
 
+namespace detail {
+
+/// The closed-loop skeleton shared by simulate() and run_scenario(): the one place where the
+/// stop checks, the control period, the fault stop and the recording cadence live. At step k
+/// (t = k dt):
+///  1. ref = trajectory.at(t); stop as diverged on a non-finite state, |V| > max_speed or
+///     |p - p_d| > max_position_error;
+///  2. when k is a multiple of control_every: u = controller.step(t, loop.measure(state), ref,
+///     control_every dt); stop on a fault; loop.command(u);
+///  3. loop.prepare(t) (per-step bookkeeping before recording);
+///  4. when k is a multiple of record_every: loop.record(index, t, state, ref, u,
+///     position_error, rotation_error);
+///  5. after the last step (k = steps()) stop; otherwise state = loop.advance(t, u).
+/// Loop supplies those hooks (see simulate() and run_scenario() for the two loops). No heap.
+template <typename S, class Controller, class Traj, class Loop>
+SimulationOutcome<S> closed_loop(Controller& controller, const Traj& trajectory,
+                                 const State<S>& initial, const SimulationOptions<S>& options,
+                                 Loop& loop) {
+  AUVTRACK_ASSERT_CONTROLLER(Controller);
+  static_assert(std::is_same_v<typename Controller::Scalar, S>,
+                "the controller's Scalar must be the simulation's scalar");
+  SimulationOutcome<S> outcome;
+  const std::int64_t n = options.steps();
+  const S control_dt = options.dt * static_cast<S>(options.control_every);
+  State<S> state = initial;
+  Vector6<S> u = Vector6<S>::Zero();
+  // Steps left until the controller runs and until the next sample: k % *_every == 0 without
+  // an integer division per step.
+  std::int64_t until_control = 0, until_record = 0;
+  for (std::int64_t k = 0;; ++k) {
+    const S t = static_cast<S>(k) * options.dt;
+    const Reference<S> ref = trajectory.at(t);
+    const S position_error = (state.p - ref.p).norm();
+    if (diverged(state, position_error, options)) {
+      outcome.diverged = true;
+      outcome.diverged_at = t;
+      break;
+    }
+    if (until_control == 0) {
+      u = controller.step(t, loop.measure(state), ref, control_dt);
+      if (controller.fault() != Fault::none) {
+        outcome.diverged = true;
+        outcome.diverged_at = t;
+        outcome.fault = controller.fault();
+        break;
+      }
+      loop.command(u);
+      until_control = options.control_every;
+    }
+    --until_control;
+    loop.prepare(t);
+    if (until_record == 0) {
+      loop.record(outcome.samples, t, state, ref, u, position_error,
+                  so3::angle_between<S>(ref.R, state.R));
+      ++outcome.samples;
+      until_record = options.record_every;
+    }
+    --until_record;
+    if (k >= n) break;  // >=: also ends a run whose options were not validated (n < 0)
+    state = loop.advance(t, u);
+  }
+  return outcome;
+}
+
+/// simulate()'s hooks: the true state is measured, u is applied as it is, RK4 on the vehicle.
+template <typename S, class Recorder>
+struct NominalLoop {
+  const Vehicle<S>& vehicle;
+  S dt;
+  Recorder& record_fn;
+  QuaternionState<S> plant;
+  State<S> next;
+
+  [[nodiscard]] const State<S>& measure(const State<S>& state) const noexcept { return state; }
+  void command(const Vector6<S>&) const noexcept {}
+  void prepare(S) const noexcept {}
+  void record(std::int64_t index, S t, const State<S>& state, const Reference<S>& ref,
+              const Vector6<S>& u, S position_error, S rotation_error) {
+    const Sample<S> sample{t, state, ref, u, position_error, rotation_error};
+    record_fn(index, sample);
+  }
+  [[nodiscard]] const State<S>& advance(S, const Vector6<S>& u) noexcept {
+    plant = rk4_step(vehicle, plant, u, dt);
+    next.R = Eigen::Quaternion<S>(plant.q).toRotationMatrix();
+    next.p = plant.p;
+    next.V = plant.V;
+    return next;
+  }
+};
+
+}  // namespace detail
+
 /// Runs the closed loop from `initial` for options.duration seconds. At step k (t = k dt) it
 /// evaluates the reference, runs the controller when k is a multiple of control_every (with its
 /// dt = control_every * dt), records the sample when k is a multiple of record_every by calling
 /// record(index, sample), and advances the plant by one RK4 step with u held. The run stops
 /// as diverged when the state is non-finite, |V| > max_speed, |p - p_d| > max_position_error or
 /// the controller reports a fault. Precondition: validated options (dt > 0, *_every >= 1).
+/// Controller must satisfy the contract of controller.hpp (checked at compile time).
 ///
 /// The plant is stepped as a QuaternionState (see rk4.hpp) carried from step to step; the State
 /// that the controller and the recorder see has R rebuilt from that unit quaternion. This equals
@@ -77,50 +172,9 @@ template <typename S, class Controller, class Traj, class Recorder>
 SimulationOutcome<S> simulate(const Vehicle<S>& vehicle, Controller& controller,
                               const Traj& trajectory, const State<S>& initial,
                               const SimulationOptions<S>& options, Recorder&& record) {
-  SimulationOutcome<S> outcome;
-  const std::int64_t n = options.steps();
-  const S control_dt = options.dt * static_cast<S>(options.control_every);
-  State<S> state = initial;
-  QuaternionState<S> plant = QuaternionState<S>::from(initial);
-  Vector6<S> u = Vector6<S>::Zero();
-  // Steps left until the controller runs and until the next sample: k % *_every == 0 without
-  // an integer division per step.
-  std::int64_t until_control = 0, until_record = 0;
-  for (std::int64_t k = 0;; ++k) {
-    const S t = static_cast<S>(k) * options.dt;
-    const Reference<S> ref = trajectory.at(t);
-    const S position_error = (state.p - ref.p).norm();
-    if (detail::diverged(state, position_error, options)) {
-      outcome.diverged = true;
-      outcome.diverged_at = t;
-      break;
-    }
-    if (until_control == 0) {
-      u = controller.step(t, state, ref, control_dt);
-      if (controller.fault() != Fault::none) {
-        outcome.diverged = true;
-        outcome.diverged_at = t;
-        outcome.fault = controller.fault();
-        break;
-      }
-      until_control = options.control_every;
-    }
-    --until_control;
-    if (until_record == 0) {
-      const Sample<S> sample{t, state,          ref,
-                             u, position_error, so3::angle_between<S>(ref.R, state.R)};
-      record(outcome.samples, sample);
-      ++outcome.samples;
-      until_record = options.record_every;
-    }
-    --until_record;
-    if (k >= n) break;  // >=: also ends a run whose options were not validated (n < 0)
-    plant = rk4_step(vehicle, plant, u, options.dt);
-    state.R = Eigen::Quaternion<S>(plant.q).toRotationMatrix();
-    state.p = plant.p;
-    state.V = plant.V;
-  }
-  return outcome;
+  detail::NominalLoop<S, std::remove_reference_t<Recorder>> loop{
+      vehicle, options.dt, record, QuaternionState<S>::from(initial), initial};
+  return detail::closed_loop(controller, trajectory, initial, options, loop);
 }
 
 }  // namespace auvtrack
