@@ -1,8 +1,9 @@
 // Python binding of many independent closed-loop runs (auvtrack/simulate.hpp) on C++ threads.
 // Every argument is copied into C++ objects while the GIL is held; then the GIL is released and
 // std::threads take runs from a shared counter until none is left, each run writing its own rows
-// of the stacked numpy arrays. No Python object is touched inside the threads, which is why only
-// the built-in (C++) trajectories are accepted; the Python wrapper auvtrack.simulate_batch says so.
+// of the stacked numpy arrays. The controller types come from the registry (each registered
+// controller's binding unit registers its job factory); a Python controller or trajectory takes
+// the GIL for each of its calls (user_callbacks.hpp), so such runs are serialised on the GIL.
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -13,16 +14,10 @@
 #include <string>
 #include <system_error>
 #include <thread>
-#include <variant>
 #include <vector>
 
-#include "auvtrack/euler_adaptive.hpp"
-#include "auvtrack/euler_rise.hpp"
-#include "auvtrack/helix.hpp"
-#include "auvtrack/hierarchical_adaptive.hpp"
-#include "auvtrack/hierarchical_rise.hpp"
-#include "auvtrack/pitch_loop.hpp"
 #include "auvtrack/simulate.hpp"
+#include "closed_loop.hpp"
 #include "convert.hpp"
 #include "recording.hpp"
 
@@ -32,42 +27,26 @@ using namespace pybind11::literals;
 
 namespace {
 
-using AnyController = std::variant<HierarchicalAdaptive<double>, HierarchicalRise<double>,
-                                   EulerAdaptive<double>, EulerRise<double>>;
-using AnyTrajectory = std::variant<Helix<double>, PitchLoop<double>>;
-
-/// One run of the batch: its own copies of everything it reads or changes. Cache-line aligned, so
-/// that a thread updating its controller never shares a line with another thread's run.
-struct alignas(64) Job {
-  Vehicle<double> vehicle;
-  AnyController controller;
-  AnyTrajectory trajectory;
-  State<double> initial;
-};
+std::vector<std::pair<py::type, BatchJobFactory>>& factories() {
+  static std::vector<std::pair<py::type, BatchJobFactory>> table;
+  return table;
+}
 
 std::string item(const char* name, std::size_t i) {
   return std::string(name) + "[" + std::to_string(i) + "]";
 }
 
-AnyController controller_arg(const py::handle& obj, std::size_t i) {
-  if (py::isinstance<HierarchicalAdaptive<double>>(obj))
-    return obj.cast<HierarchicalAdaptive<double>>();
-  if (py::isinstance<HierarchicalRise<double>>(obj)) return obj.cast<HierarchicalRise<double>>();
-  if (py::isinstance<EulerAdaptive<double>>(obj)) return obj.cast<EulerAdaptive<double>>();
-  if (py::isinstance<EulerRise<double>>(obj)) return obj.cast<EulerRise<double>>();
+std::unique_ptr<BatchJob> job_arg(const py::handle& controller, const Vehicle<double>& vehicle,
+                                  const py::handle& trajectory, const State<double>& initial,
+                                  std::size_t i) {
+  const std::string where = "[" + std::to_string(i) + "]";
+  for (const auto& [type, factory] : factories())
+    if (py::type::handle_of(controller).is(type))
+      return factory(controller, vehicle, trajectory, initial, where);
   fail(item("controllers", i) +
-       " must be one of auvtrack.controllers (HierarchicalAdaptive, HierarchicalRise, "
-       "EulerAdaptive, EulerRise), got " +
-       std::string(py::str(py::type::of(obj).attr("__name__"))));
-}
-
-AnyTrajectory trajectory_arg(const py::handle& obj, std::size_t i) {
-  if (py::isinstance<Helix<double>>(obj)) return obj.cast<Helix<double>>();
-  if (py::isinstance<PitchLoop<double>>(obj)) return obj.cast<PitchLoop<double>>();
-  fail(item("trajectories", i) +
-       " must be a built-in trajectory (Helix or PitchLoop): a trajectory defined in "
-       "Python cannot run without the GIL; use auvtrack.simulate for it, got " +
-       std::string(py::str(py::type::of(obj).attr("__name__"))));
+       " must be a controller of auvtrack.controllers (auvtrack.controllers.ALL, or a "
+       "Controller or CFunction handle), got " +
+       type_name(controller));
 }
 
 template <class T>
@@ -95,12 +74,12 @@ py::dict run_batch(const py::list& vehicles, const py::list& controllers,
   if (controllers.size() != runs || trajectories.size() != runs || initials.size() != runs)
     fail("vehicles, controllers, trajectories and initials must have the same length");
 
-  std::vector<Job> jobs;
+  std::vector<std::unique_ptr<BatchJob>> jobs;
   jobs.reserve(runs);
   for (std::size_t i = 0; i < runs; ++i) {
-    jobs.push_back(Job{value_arg<Vehicle<double>>(vehicles[i], "vehicles", "Vehicle", i),
-                       controller_arg(controllers[i], i), trajectory_arg(trajectories[i], i),
-                       value_arg<State<double>>(initials[i], "initials", "State", i)});
+    jobs.push_back(
+        job_arg(controllers[i], value_arg<Vehicle<double>>(vehicles[i], "vehicles", "Vehicle", i),
+                trajectories[i], value_arg<State<double>>(initials[i], "initials", "State", i), i));
   }
   const std::int64_t samples = options.samples();
   Recording rec(static_cast<std::int64_t>(runs), samples);
@@ -113,14 +92,7 @@ py::dict run_batch(const py::list& vehicles, const py::list& controllers,
   std::atomic<std::size_t> next{0};
   const auto work = [&]() noexcept {
     for (std::size_t i; (i = next.fetch_add(1, std::memory_order_relaxed)) < runs;) {
-      Job& job = jobs[i];
-      std::visit(
-          [&](auto& controller, const auto& trajectory) {
-            controller.reset();
-            outcomes[i] =
-                simulate(job.vehicle, controller, trajectory, job.initial, options, writers[i]);
-          },
-          job.controller, job.trajectory);
+      outcomes[i] = jobs[i]->run(options, writers[i]);
       writers[i].fill_nan(outcomes[i].samples, samples);
     }
   };
@@ -138,6 +110,7 @@ py::dict run_batch(const py::list& vehicles, const py::list& controllers,
     for (std::thread& thread : pool) thread.join();
   }
 
+  for (const auto& job : jobs) job->rethrow();
   py::dict d = rec.arrays();
   py::array_t<std::int64_t> n_samples(static_cast<py::ssize_t>(runs));
   py::array_t<bool> diverged(static_cast<py::ssize_t>(runs));
@@ -158,6 +131,10 @@ py::dict run_batch(const py::list& vehicles, const py::list& controllers,
 }
 
 }  // namespace
+
+void register_batch_controller(const py::type& type, BatchJobFactory factory) {
+  factories().emplace_back(type, factory);
+}
 
 void bind_batch(py::module_& m) {
   m.def("_simulate_batch", &run_batch, "vehicles"_a, "controllers"_a, "trajectories"_a,

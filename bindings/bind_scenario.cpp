@@ -7,16 +7,10 @@
 #include <pybind11/pybind11.h>
 
 #include <cstdint>
-#include <random>
 #include <string>
 
-#include "auvtrack/euler_adaptive.hpp"
-#include "auvtrack/euler_rise.hpp"
-#include "auvtrack/hierarchical_adaptive.hpp"
-#include "auvtrack/hierarchical_rise.hpp"
 #include "auvtrack/scenario_loop.hpp"
 #include "convert.hpp"
-#include "trajectory_trampoline.hpp"
 
 namespace auvtrack::bindings {
 
@@ -29,153 +23,6 @@ Vector3<double> vec3(const py::object& x, const char* name) {
 }
 Vector6<double> vec6(const py::object& x, const char* name) {
   return broadcast_arg<6>(x, name);
-}
-
-/// Preallocated output arrays of a scenario run and the recorder that fills them.
-template <int N>
-struct ScenarioRecording {
-  explicit ScenarioRecording(std::int64_t n)
-      : t({n}),
-        p({n, std::int64_t(3)}),
-        R({n, std::int64_t(3), std::int64_t(3)}),
-        V({n, std::int64_t(6)}),
-        measured_p({n, std::int64_t(3)}),
-        measured_V({n, std::int64_t(6)}),
-        p_d({n, std::int64_t(3)}),
-        R_d({n, std::int64_t(3), std::int64_t(3)}),
-        u_command({n, std::int64_t(6)}),
-        u_applied({n, std::int64_t(6)}),
-        f_command({n, std::int64_t(N)}),
-        f_applied({n, std::int64_t(N)}),
-        limited({n}),
-        current({n, std::int64_t(3)}),
-        disturbance({n, std::int64_t(6)}),
-        position_error({n}),
-        rotation_error({n}) {}
-
-  py::array_t<double> t, p, R, V, measured_p, measured_V, p_d, R_d, u_command, u_applied, f_command,
-      f_applied;
-  py::array_t<bool> limited;
-  py::array_t<double> current, disturbance, position_error, rotation_error;
-
-  /// Raw pointers, taken while holding the GIL.
-  struct Pointers {
-    double *t, *p, *R, *V, *mp, *mV, *p_d, *R_d, *uc, *ua, *fc, *fa;
-    bool* lim;
-    double *cur, *dist, *ep, *er;
-  };
-  Pointers pointers() {
-    return {t.mutable_data(),
-            p.mutable_data(),
-            R.mutable_data(),
-            V.mutable_data(),
-            measured_p.mutable_data(),
-            measured_V.mutable_data(),
-            p_d.mutable_data(),
-            R_d.mutable_data(),
-            u_command.mutable_data(),
-            u_applied.mutable_data(),
-            f_command.mutable_data(),
-            f_applied.mutable_data(),
-            limited.mutable_data(),
-            current.mutable_data(),
-            disturbance.mutable_data(),
-            position_error.mutable_data(),
-            rotation_error.mutable_data()};
-  }
-};
-
-template <int N>
-struct ScenarioRecorder {
-  typename ScenarioRecording<N>::Pointers d;
-  void operator()(std::int64_t i, const ScenarioSample<double, N>& s) const noexcept {
-    d.t[i] = s.t;
-    for (int r = 0; r < 3; ++r) {
-      d.p[3 * i + r] = s.state.p[r];
-      d.mp[3 * i + r] = s.measured.p[r];
-      d.p_d[3 * i + r] = s.reference.p[r];
-      d.cur[3 * i + r] = s.current[r];
-      for (int c = 0; c < 3; ++c) {  // row-major (numpy) layout
-        d.R[9 * i + 3 * r + c] = s.state.R(r, c);
-        d.R_d[9 * i + 3 * r + c] = s.reference.R(r, c);
-      }
-    }
-    for (int j = 0; j < 6; ++j) {
-      d.V[6 * i + j] = s.state.V[j];
-      d.mV[6 * i + j] = s.measured.V[j];
-      d.uc[6 * i + j] = s.u_command[j];
-      d.ua[6 * i + j] = s.u_applied[j];
-      d.dist[6 * i + j] = s.disturbance[j];
-    }
-    for (int j = 0; j < N; ++j) {
-      d.fc[N * i + j] = s.f_command[j];
-      d.fa[N * i + j] = s.f_applied[j];
-    }
-    d.lim[i] = s.limited;
-    d.ep[i] = s.position_error;
-    d.er[i] = s.rotation_error;
-  }
-};
-
-template <class Controller, int N>
-py::dict run(const Vehicle<double>& vehicle, Controller& controller,
-             const Trajectory<double>& trajectory, const Thrusters<double, N>& thrusters,
-             const State<double>& initial, double duration, double dt, std::int64_t control_every,
-             std::int64_t record_every, const CurrentParameters<double>& current,
-             const WrenchDisturbanceParameters<double>& wrench, const SensorNoise<double>& noise,
-             std::uint64_t seed) {
-  SimulationOptions<double> options;
-  options.duration = positive_arg(duration, "duration", /*allow_zero=*/true);
-  options.dt = positive_arg(dt, "dt");
-  if (control_every < 1) fail("control_every must be >= 1");
-  if (record_every < 1) fail("record_every must be >= 1");
-  options.control_every = control_every;
-  options.record_every = record_every;
-  ScenarioConditions<double> conditions{current, wrench, noise};
-  check_or_raise(conditions.check());
-  ScenarioRecording<N> rec(options.samples());
-  const ScenarioRecorder<N> recorder{rec.pointers()};
-  controller.reset();
-  std::mt19937_64 gen(seed);
-  ScenarioOutcome<double> out;
-  if (dynamic_cast<const PyTrajectory*>(&trajectory) == nullptr) {
-    py::gil_scoped_release release;
-    out = run_scenario(vehicle, controller, trajectory, thrusters, conditions, initial, options,
-                       gen, recorder);
-  } else {  // a Python trajectory calls back into Python at every step
-    out = run_scenario(vehicle, controller, trajectory, thrusters, conditions, initial, options,
-                       gen, recorder);
-  }
-  py::dict d("t"_a = rec.t, "p"_a = rec.p, "R"_a = rec.R, "V"_a = rec.V,
-             "measured_p"_a = rec.measured_p, "measured_V"_a = rec.measured_V, "p_d"_a = rec.p_d,
-             "R_d"_a = rec.R_d, "u_command"_a = rec.u_command, "u_applied"_a = rec.u_applied,
-             "f_command"_a = rec.f_command, "f_applied"_a = rec.f_applied,
-             "limited"_a = rec.limited, "current"_a = rec.current,
-             "disturbance"_a = rec.disturbance, "position_error"_a = rec.position_error,
-             "rotation_error"_a = rec.rotation_error);
-  d["samples"] = out.samples;
-  d["diverged"] = out.diverged;
-  d["diverged_at"] =
-      out.diverged ? py::object(py::float_(out.diverged_at)) : py::object(py::none());
-  d["fault"] = describe(out.fault);
-  d["saturated_time"] = out.saturated_time;
-  d["peak_thrust"] = out.peak_thrust;
-  d["peak_command"] = out.peak_command;
-  return d;
-}
-
-template <class Controller, int N>
-void def_run(py::module_& m) {
-  m.def("_run_scenario", &run<Controller, N>, "vehicle"_a, "controller"_a, "trajectory"_a,
-        "thrusters"_a, "initial"_a, "duration"_a, "dt"_a, "control_every"_a, "record_every"_a,
-        "current"_a, "wrench"_a, "noise"_a, "seed"_a,
-        "Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.");
-}
-
-template <class Controller>
-void def_runs(py::module_& m) {
-  def_run<Controller, 6>(m);
-  def_run<Controller, 8>(m);
 }
 
 }  // namespace
@@ -295,10 +142,7 @@ void bind_scenario(py::module_& m) {
           },
           "vehicle"_a, "The plant: a new Vehicle with the scaled parameters.");
 
-  def_runs<HierarchicalAdaptive<double>>(sm);
-  def_runs<HierarchicalRise<double>>(sm);
-  def_runs<EulerAdaptive<double>>(sm);
-  def_runs<EulerRise<double>>(sm);
+  // _run_scenario is defined for each controller by controller_binding.hpp.
 }
 
 }  // namespace auvtrack::bindings

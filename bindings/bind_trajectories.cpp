@@ -7,6 +7,7 @@
 #include "auvtrack/pitch_loop.hpp"
 #include "convert.hpp"
 #include "trajectory_trampoline.hpp"
+#include "user_callbacks.hpp"
 
 namespace auvtrack::bindings {
 
@@ -75,6 +76,13 @@ void bind_trajectories(py::module_& m) {
       .def("at", &checked_at<Trajectory<double>>, "t"_a,
            "The reference at time t (s), finite. Raises ValueError for a non-finite t or "
            "reference.");
+
+  py::class_<PythonTrajectory, Trajectory<double>>(
+      tm, "_PythonTrajectory",
+      "The handle that runs a Python trajectory's at() inside the C++ loops (taking the GIL for\n"
+      "each call). auvtrack.simulate and simulate_batch make it; users never need to.")
+      .def(py::init<py::object>(), "trajectory"_a)
+      .def_property_readonly("trajectory", &PythonTrajectory::object);
 
   py::class_<Helix<double>, Trajectory<double>>(
       tm, "Helix",

@@ -1,6 +1,8 @@
 // auvtrack._core: the compiled core of auvtrack. Concepts are registered in dependency order.
 #include <pybind11/pybind11.h>
 
+#include "auvtrack/registry.hpp"
+
 namespace py = pybind11;
 
 namespace auvtrack::bindings {
@@ -8,7 +10,11 @@ void bind_so3(py::module_& m);
 void bind_vehicle(py::module_& m);
 void bind_trajectories(py::module_& m);
 void bind_controllers(py::module_& m);
-void bind_simulate(py::module_& m);
+void bind_user_controllers(py::module_& m);
+// One per registered controller (bind_controller_<Class>.cpp, generated from registry.hpp).
+#define AUVTRACK_DECLARE_BINDING(Class, Key) void bind_controller_##Class(py::module_& m);
+AUVTRACK_BUILTIN_CONTROLLERS(AUVTRACK_DECLARE_BINDING)
+#undef AUVTRACK_DECLARE_BINDING
 void bind_thrusters(py::module_& m);
 void bind_waypoints(py::module_& m);
 void bind_scenario(py::module_& m);
@@ -23,9 +29,19 @@ PYBIND11_MODULE(_core, m) {
   bind_vehicle(m);
   bind_trajectories(m);
   bind_controllers(m);
-  bind_simulate(m);
   bind_thrusters(m);
   bind_waypoints(m);
   bind_scenario(m);
   bind_batch(m);
+  // The controllers' closed loops need the scenario submodule and the thrusters' classes.
+#define AUVTRACK_CALL_BINDING(Class, Key) bind_controller_##Class(m);
+  AUVTRACK_BUILTIN_CONTROLLERS(AUVTRACK_CALL_BINDING)
+#undef AUVTRACK_CALL_BINDING
+  bind_user_controllers(m);
+  // The registry's order and short names, for auvtrack.controllers.ALL.
+  py::list registry;
+#define AUVTRACK_REGISTRY_ITEM(Class, Key) registry.append(py::make_tuple(Key, #Class));
+  AUVTRACK_BUILTIN_CONTROLLERS(AUVTRACK_REGISTRY_ITEM)
+#undef AUVTRACK_REGISTRY_ITEM
+  m.attr("controllers").attr("REGISTRY") = py::tuple(registry);
 }

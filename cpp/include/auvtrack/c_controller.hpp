@@ -32,7 +32,7 @@ class CController {
     initial_.n = std::clamp(n_, 0, kInternalSize);
     if (initial_state != nullptr)
       std::copy(initial_state, initial_state + initial_.n, initial_.data.begin());
-    reset();
+    state_ = initial_;  // (reset_fn is left for the loops' reset())
   }
 
   /// nullptr when valid, otherwise what is wrong.
@@ -74,6 +74,7 @@ class CController {
   }
   [[nodiscard]] int state_size() const noexcept { return n_; }
   [[nodiscard]] void* user_data() const noexcept { return user_data_; }
+  [[nodiscard]] auvtrack_reset_fn reset_function() const noexcept { return reset_fn_; }
 
   /// The input layout of c_abi.h.
   static void pack(std::array<double, kInputSize>& in, double t, const State<double>& x,

@@ -23,14 +23,14 @@
 #include "auvtrack/pitch_loop.hpp"
 #include "auvtrack/waypoints.hpp"
 
-/// X(Class, key, family): the class template auvtrack::Class<S>, its short name (the paper's
-/// "1+", ... as used by scenario files and the CLI) and its family (the bindings compile one
-/// translation unit per family, to keep them small).
-#define AUVTRACK_BUILTIN_CONTROLLERS(X)       \
-  X(HierarchicalAdaptive, "1+", hierarchical) \
-  X(HierarchicalRise, "2+", hierarchical)     \
-  X(EulerAdaptive, "1", euler)                \
-  X(EulerRise, "2", euler)
+/// X(Class, key): the class template auvtrack::Class<S> and its short name (the paper's "1+",
+/// ... as used by scenario files and the CLI). bindings/CMakeLists.txt reads these lines and
+/// compiles one binding translation unit per controller, to keep them small.
+#define AUVTRACK_BUILTIN_CONTROLLERS(X) \
+  X(HierarchicalAdaptive, "1+")         \
+  X(HierarchicalRise, "2+")             \
+  X(EulerAdaptive, "1")                 \
+  X(EulerRise, "2")
 
 /// X(Name, key, Template): the Python class name, the `type` of a scenario file's [trajectory]
 /// table and the class template auvtrack::Template<S> (a final Trajectory<S>).
@@ -55,13 +55,12 @@ namespace registry {
 
 /// One entry per built-in: `type<S>` is the class, `name` its C++ / Python class name, `key`
 /// its short name.
-#define AUVTRACK_REGISTRY_CONTROLLER_ENTRY(Class, Key, Family) \
-  struct Class {                                               \
-    template <typename S>                                      \
-    using type = ::auvtrack::Class<S>;                         \
-    static constexpr const char* name = #Class;                \
-    static constexpr const char* key = Key;                    \
-    static constexpr const char* family = #Family;             \
+#define AUVTRACK_REGISTRY_CONTROLLER_ENTRY(Class, Key) \
+  struct Class {                                       \
+    template <typename S>                              \
+    using type = ::auvtrack::Class<S>;                 \
+    static constexpr const char* name = #Class;        \
+    static constexpr const char* key = Key;            \
   };
 #define AUVTRACK_REGISTRY_TRAJECTORY_ENTRY(Name, Key, Template) \
   struct Name {                                                 \
@@ -87,7 +86,7 @@ struct tail<TypeList<First, Rest...>> {
 };
 }  // namespace detail
 
-#define AUVTRACK_REGISTRY_CONTROLLER_ITEM(Class, Key, Family) , controllers::Class
+#define AUVTRACK_REGISTRY_CONTROLLER_ITEM(Class, Key) , controllers::Class
 #define AUVTRACK_REGISTRY_TRAJECTORY_ITEM(Name, Key, Template) , trajectories::Name
 /// The entries of the built-in controllers and trajectories, in registry order.
 using Controllers = typename detail::tail<

@@ -2,6 +2,7 @@
 auvtrack's compiled core: SO(3), vehicle dynamics, RK4, trajectories, controllers.
 """
 from __future__ import annotations
+import collections.abc
 import numpy
 import numpy.typing
 import typing
@@ -236,22 +237,27 @@ class VirtualVelocity:
     def k2(self) -> float:
         ...
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers.HierarchicalAdaptive, trajectory: trajectories.Trajectory, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers.HierarchicalAdaptive, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
     """
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers.HierarchicalRise, trajectory: trajectories.Trajectory, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers.HierarchicalRise, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
     """
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers.EulerAdaptive, trajectory: trajectories.Trajectory, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers.EulerAdaptive, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
     """
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers.EulerRise, trajectory: trajectories.Trajectory, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers.EulerRise, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+    """
+    Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
+    """
+@typing.overload
+def _simulate(vehicle: Vehicle, controller: controllers._UserController, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
     """

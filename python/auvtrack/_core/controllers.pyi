@@ -1,5 +1,5 @@
 """
-The dynamic level: controllers 1+, 2+, 1 and 2.
+The dynamic level: the registered controllers (registry.hpp) and user controllers.
 """
 from __future__ import annotations
 import auvtrack._core
@@ -7,12 +7,15 @@ import auvtrack._core.trajectories
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['EulerAdaptive', 'EulerRise', 'HierarchicalAdaptive', 'HierarchicalRise']
+__all__: list[str] = ['EulerAdaptive', 'EulerRise', 'HierarchicalAdaptive', 'HierarchicalRise', 'REGISTRY']
 class HierarchicalAdaptive:
     """
     Controller 1+ (paper eqs. 12, 13, 20, 22, 27): the virtual velocity tracked by the
     model-free adaptive law with regressors (V_r', V, 1, e, |e||V| e_1).
     """
+    GAINS: typing.ClassVar[tuple] = ('k1', 'k2', 'f', 'delta', 'theta0', 'feedforward', 'leakage', 'theta_max')
+    KEY: typing.ClassVar[str] = '1+'
+    @typing.overload
     def __init__(self, k1: typing.SupportsFloat | typing.SupportsIndex = 4.0, k2: typing.SupportsFloat | typing.SupportsIndex = 1.4142135623730951, f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 1.0, delta: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.1, theta0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, feedforward: str = 'paper', *, leakage: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, theta_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ...) -> None:
         """
         Parameters (the paper's values are the defaults)
@@ -30,6 +33,11 @@ class HierarchicalAdaptive:
         theta_max : float or (N,)
             Projection bound, theta <= theta_max, > 0 and >= theta0. +inf (the default) is the
             paper's eq. (22). See docs/robustness.md.
+        """
+    @typing.overload
+    def __init__(self, *args: typing.Any, **kwargs: typing.Any) -> None:
+        """
+        Any other call: raises ValueError naming the unknown gain and listing the allowed.
         """
     def reset(self) -> None:
         """
@@ -68,8 +76,18 @@ class HierarchicalAdaptive:
     def f(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[5, 1]"]:
         ...
     @property
+    def fault(self) -> str:
+        """
+        The fault of the last step ('none' when it succeeded).
+        """
+    @property
     def feedforward(self) -> str:
         ...
+    @property
+    def internal_state(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[5, 1]"]:
+        """
+        The internal state as one vector (what simulate(record=('internal',)) records).
+        """
     @property
     def k1(self) -> float:
         ...
@@ -104,6 +122,9 @@ class HierarchicalRise:
     Controller 2+ (paper eqs. 12, 13, 28, 29): the virtual velocity tracked by a RISE law
     with the time-varying gain beta.
     """
+    GAINS: typing.ClassVar[tuple] = ('k1', 'k2', 'k', 'beta0', 'feedforward')
+    KEY: typing.ClassVar[str] = '2+'
+    @typing.overload
     def __init__(self, k1: typing.SupportsFloat | typing.SupportsIndex = 1.0, k2: typing.SupportsFloat | typing.SupportsIndex = 0.7071067811865476, k: typing.SupportsFloat | typing.SupportsIndex = 200.0, beta0: typing.SupportsFloat | typing.SupportsIndex = 20.0, feedforward: str = 'paper') -> None:
         """
         Parameters (the paper's values are the defaults)
@@ -115,6 +136,11 @@ class HierarchicalRise:
         beta0 : float
             > 1 (eq. 29).
         feedforward : {'paper', 'transported'}
+        """
+    @typing.overload
+    def __init__(self, *args: typing.Any, **kwargs: typing.Any) -> None:
+        """
+        Any other call: raises ValueError naming the unknown gain and listing the allowed.
         """
     def reset(self) -> None:
         """
@@ -160,12 +186,22 @@ class HierarchicalRise:
         e(0) = V_r - V at the first step after reset.
         """
     @property
+    def fault(self) -> str:
+        """
+        The fault of the last step ('none' when it succeeded).
+        """
+    @property
     def feedforward(self) -> str:
         ...
     @property
     def integral(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
         """
         int (k e + beta Sgn(e)) dt (6,).
+        """
+    @property
+    def internal_state(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[14, 1]"]:
+        """
+        The internal state as one vector (what simulate(record=('internal',)) records).
         """
     @property
     def k(self) -> float:
@@ -191,6 +227,9 @@ class EulerAdaptive:
     Controller 1, the Euler-angle adaptive baseline (after Zhao & Yuh 2005; see the docs for
     the reading used). Singular at pitch = +-90 deg by construction.
     """
+    GAINS: typing.ClassVar[tuple] = ('sigma', 'f', 'delta', 'theta0', 'leakage', 'theta_max')
+    KEY: typing.ClassVar[str] = '1'
+    @typing.overload
     def __init__(self, sigma: typing.SupportsFloat | typing.SupportsIndex = 1.0, f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 1.0, delta: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.1, theta0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, *, leakage: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, theta_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ...) -> None:
         """
         Parameters (the paper's values are the defaults)
@@ -207,6 +246,11 @@ class EulerAdaptive:
         theta_max : float or (N,)
             Projection bound, theta <= theta_max, > 0 and >= theta0. +inf (the default) is the
             paper's eq. (22). See docs/robustness.md.
+        """
+    @typing.overload
+    def __init__(self, *args: typing.Any, **kwargs: typing.Any) -> None:
+        """
+        Any other call: raises ValueError naming the unknown gain and listing the allowed.
         """
     def reset(self) -> None:
         """
@@ -245,6 +289,16 @@ class EulerAdaptive:
     def f(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         ...
     @property
+    def fault(self) -> str:
+        """
+        The fault of the last step ('none' when it succeeded).
+        """
+    @property
+    def internal_state(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        The internal state as one vector (what simulate(record=('internal',)) records).
+        """
+    @property
     def leakage(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         """
         sigma-modification rates (4,), 1/s (0: the paper's eq. 22).
@@ -270,6 +324,9 @@ class EulerRise:
     Controller 2, the Euler-angle RISE baseline (Fischer et al., IEEE T-RO 2014) with a constant
     beta. Singular at pitch = +-90 deg by construction.
     """
+    GAINS: typing.ClassVar[tuple] = ('alpha1', 'alpha2', 'ks', 'beta')
+    KEY: typing.ClassVar[str] = '2'
+    @typing.overload
     def __init__(self, alpha1: typing.SupportsFloat | typing.SupportsIndex = 1.0, alpha2: typing.SupportsFloat | typing.SupportsIndex = 1.0, ks: typing.SupportsFloat | typing.SupportsIndex = 200.0, beta: typing.SupportsFloat | typing.SupportsIndex = 20.0) -> None:
         """
         Parameters (the paper's values are the defaults)
@@ -280,6 +337,11 @@ class EulerRise:
             > 0.
         beta : float
             >= 0.
+        """
+    @typing.overload
+    def __init__(self, *args: typing.Any, **kwargs: typing.Any) -> None:
+        """
+        Any other call: raises ValueError naming the unknown gain and listing the allowed.
         """
     def reset(self) -> None:
         """
@@ -326,10 +388,76 @@ class EulerRise:
         e2(0), captured at the first step after reset.
         """
     @property
+    def fault(self) -> str:
+        """
+        The fault of the last step ('none' when it succeeded).
+        """
+    @property
     def integral(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
         """
         int [(ks + 1) alpha2 e2 + beta Sgn(e2)] dt (6,).
         """
     @property
+    def internal_state(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        The internal state as one vector (what simulate(record=('internal',)) records).
+        """
+    @property
     def ks(self) -> float:
         ...
+class _UserController:
+    """
+    A user controller as the C++ loops run it (use auvtrack.controllers.Controller or
+    auvtrack.controllers.CFunction rather than this class).
+    """
+    @staticmethod
+    def from_address(address: typing.SupportsInt | typing.SupportsIndex, state_size: typing.SupportsInt | typing.SupportsIndex = 0, initial_state: typing.Any = None, user_data: typing.SupportsInt | typing.SupportsIndex = 0, keep_alive: typing.Any = None) -> _UserController:
+        """
+        A C-ABI controller from its function's address (auvtrack/c_abi.h).
+        """
+    @staticmethod
+    def from_python(obj: typing.Any) -> _UserController:
+        """
+        A Python controller: obj.step(t, state, reference, dt) -> u, obj.reset().
+        """
+    def reset(self) -> None:
+        """
+        Restores the initial state (and calls the Python controller's reset()).
+        """
+    def step(self, t: typing.SupportsFloat | typing.SupportsIndex, state: auvtrack._core.State, reference: auvtrack._core.trajectories.Reference, dt: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        The control input u (6,): body-frame force (N) and torque (N m) at time t.
+        
+        Parameters
+        ----------
+        t : float
+            Time, s.
+        state : State
+            Measured state.
+        reference : Reference
+            Desired pose and velocities at t.
+        dt : float
+            Control period, s, > 0: the step over which the internal state is integrated.
+        
+        Returns
+        -------
+        ndarray, shape (6,)
+        
+        Raises
+        ------
+        ValueError
+            On bad arguments (non-finite t, dt <= 0), or when the C++ step reports a fault: u not
+            finite, the internal state would overflow, or (Euler baselines) the attitude is within
+            sqrt(epsilon) of the pitch singularity. The internal state is then left unchanged.
+        """
+    @property
+    def fault(self) -> str:
+        """
+        The fault of the last step ('none' when it succeeded).
+        """
+    @property
+    def internal_state(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        The state buffer (state_size,).
+        """
+REGISTRY: tuple = (('1+', 'HierarchicalAdaptive'), ('2+', 'HierarchicalRise'), ('1', 'EulerAdaptive'), ('2', 'EulerRise'))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import auvtrack._core
 import auvtrack._core.controllers
 import auvtrack._core.thrusters
-import auvtrack._core.trajectories
+import collections.abc
 import numpy
 import numpy.typing
 import typing
@@ -122,42 +122,52 @@ class ParameterScaling:
     def weight(self) -> float:
         ...
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.HierarchicalAdaptive, trajectory: auvtrack._core.trajectories.Trajectory, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.HierarchicalAdaptive, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.HierarchicalAdaptive, trajectory: auvtrack._core.trajectories.Trajectory, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.HierarchicalAdaptive, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.HierarchicalRise, trajectory: auvtrack._core.trajectories.Trajectory, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.HierarchicalRise, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.HierarchicalRise, trajectory: auvtrack._core.trajectories.Trajectory, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.HierarchicalRise, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.EulerAdaptive, trajectory: auvtrack._core.trajectories.Trajectory, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.EulerAdaptive, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.EulerAdaptive, trajectory: auvtrack._core.trajectories.Trajectory, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.EulerAdaptive, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.EulerRise, trajectory: auvtrack._core.trajectories.Trajectory, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.EulerRise, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.EulerRise, trajectory: auvtrack._core.trajectories.Trajectory, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.EulerRise, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+    """
+    Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
+    """
+@typing.overload
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers._UserController, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+    """
+    Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
+    """
+@typing.overload
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers._UserController, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """

@@ -72,6 +72,16 @@ class Trajectory:
         """
         The reference at time t (s), finite. Raises ValueError for a non-finite t or reference.
         """
+class _PythonTrajectory(Trajectory):
+    """
+    The handle that runs a Python trajectory's at() inside the C++ loops (taking the GIL for
+    each call). auvtrack.simulate and simulate_batch make it; users never need to.
+    """
+    def __init__(self, trajectory: typing.Any) -> None:
+        ...
+    @property
+    def trajectory(self) -> typing.Any:
+        ...
 class Helix(Trajectory):
     """
     The paper's first trajectory (eq. 48): R_d = R_z(-rate t),
