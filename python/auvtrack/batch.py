@@ -2,13 +2,15 @@
 
 Each run may have its own vehicle, controller (gains), trajectory and initial state; the time
 grid (duration, dt, control period, record_every) is shared, so the results stack into arrays
-with a leading run axis. Inside the threads no Python object is touched, so only the built-in
-trajectories (``Helix``, ``PitchLoop``) are accepted: run a Python-defined trajectory with
-``auvtrack.simulate``.
+with a leading run axis. Built-in controllers and trajectories, ``Waypoints`` and C-ABI
+controllers (``CFunction``) run in the threads without the GIL. Python controllers and
+trajectories work too: each of their calls takes the GIL, so those runs are serialised on it
+(docs/controllers.md gives the cost).
 """
 
 from __future__ import annotations
 
+import copy
 import math
 import os
 from collections.abc import Mapping, Sequence
@@ -18,9 +20,11 @@ from typing import Any, Optional, Union
 import numpy as np
 
 from . import _core
+from . import controllers as _controllers
+from . import trajectories as _trajectories
 from .controllers import ALL
 from .simulation import SimulationResult, _positive, paper_initial_state
-from .trajectories import Helix, PitchLoop, Trajectory
+from .trajectories import Trajectory
 
 __all__ = ["BatchResult", "simulate_batch"]
 
@@ -97,22 +101,6 @@ def _is_many(x: Any) -> bool:
     return isinstance(x, (list, tuple))
 
 
-def _check_trajectory(traj: Any, name: str) -> None:
-    if not isinstance(traj, Trajectory):
-        raise ValueError(
-            f"{name} must be an auvtrack.trajectories.Trajectory, got {type(traj).__name__}"
-        )
-    builtin = isinstance(traj, (Helix, PitchLoop))
-    if not builtin or type(traj).at not in (Helix.at, PitchLoop.at):
-        raise ValueError(
-            f"{name} is a trajectory defined in Python ({type(traj).__name__}); "
-            "simulate_batch runs "
-            "without the GIL and accepts only the built-in Helix and PitchLoop: use "
-            "auvtrack.simulate "
-            "for Python-defined trajectories"
-        )
-
-
 def simulate_batch(
     vehicle: Union[_core.Vehicle, Sequence[_core.Vehicle]],
     controller: Any,
@@ -141,11 +129,11 @@ def simulate_batch(
     vehicle : Vehicle or list of Vehicle
         The plant(s).
     controller : controller, list of controllers, or controller class
-        One of auvtrack.controllers (or a list of them, e.g. with different gains). With
-        ``gains``, a controller class instead, e.g. ``HierarchicalAdaptive``.
+        A built-in controller, a ``Controller`` subclass or a ``CFunction`` (or a list of them,
+        e.g. with different gains). With ``gains``, a controller class instead, e.g.
+        ``HierarchicalAdaptive``. Python controllers are deep-copied for each run.
     trajectory : Trajectory or list of Trajectory
-        Built-in trajectories only (``Helix``, ``PitchLoop``); Python-defined ones raise
-        ValueError (run them with ``auvtrack.simulate``).
+        Any trajectory; Python-defined ones take the GIL for each ``at`` call.
     duration : float
         Length of every run, s, >= 0.
     dt : float
@@ -196,7 +184,10 @@ def simulate_batch(
         raise ValueError(f"threads must be an integer >= 1 or None, got {threads!r}")
 
     if gains is not None:
-        if not (isinstance(controller, type) and issubclass(controller, _CONTROLLERS)):
+        if not (
+            isinstance(controller, type)
+            and issubclass(controller, _CONTROLLERS + (_controllers.Controller,))
+        ):
             raise ValueError(
                 "with gains, controller must be a controller class (e.g. HierarchicalAdaptive), "
                 f"got {controller!r}"
@@ -205,6 +196,9 @@ def simulate_batch(
             raise ValueError("gains must be a list of dicts of constructor keyword arguments")
         built = []
         for i, g in enumerate(gains):
+            unknown = _controllers.gains_error(controller, dict(g))
+            if unknown:
+                raise ValueError(f"gains[{i}] for {controller.__name__}: {unknown}")
             try:
                 built.append(controller(**g))
             except (TypeError, ValueError) as e:
@@ -237,14 +231,23 @@ def simulate_batch(
             where = f"{name}[{i}]" if _is_many(args[name]) else name
             if name == "vehicle" and not isinstance(x, _core.Vehicle):
                 raise ValueError(f"{where} must be an auvtrack.Vehicle, got {type(x).__name__}")
-            if name == "controller" and not isinstance(x, _CONTROLLERS):
-                raise ValueError(
-                    f"{where} must be one of auvtrack.controllers (HierarchicalAdaptive, "
-                    "HierarchicalRise, "
-                    f"EulerAdaptive, EulerRise), got {type(x).__name__}"
-                )
+            if name == "controller":
+                handle = _controllers.native(x, where)
+                if handle is not x and isinstance(x, (_controllers.Controller,) + _CONTROLLERS):
+                    # A Python controller: each run gets its own copy, as the built-ins do.
+                    try:
+                        handle = _controllers.native(copy.deepcopy(x), where)
+                    except Exception as e:  # noqa: BLE001 - any failure of a user's __deepcopy__
+                        many = args[name]
+                        shared = sum(v is x for v in many) > 1 if _is_many(many) else runs > 1
+                        if shared:
+                            raise ValueError(
+                                f"{where}: {type(x).__name__} cannot be copied for each run "
+                                f"({e}); pass a list with one controller object per run"
+                            ) from None
+                values[i] = handle
             if name == "trajectory":
-                _check_trajectory(x, where)
+                values[i] = _trajectories.native(x, where)
             if name == "initial" and not isinstance(x, _core.State):
                 raise ValueError(
                     f"{where} must be an auvtrack.State or None, got {type(x).__name__}"

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import copy
 import csv
+import importlib
 import json
 import math
 import os
@@ -33,9 +34,11 @@ from typing import Any, Optional, Union
 import numpy as np
 
 from . import _core, metrics, so3
+from . import controllers as _controllers
 from . import thrusters as thr
+from . import trajectories as _trajectories
 from .controllers import ALL as CONTROLLERS
-from .controllers import Controller
+from .controllers import AnyController as Controller
 from .trajectories import Helix, PitchLoop, Trajectory, Waypoints
 from .vehicles import DATA_DIR, Vehicle, thrusters_from_mapping
 
@@ -83,7 +86,7 @@ SECTIONS: dict[str, set] = {
         "note",
     },
     "trajectory": {"type", "radius", "rate", "climb", "points"},
-    "controller": {"type", "gains"},
+    "controller": {"type", "gains", "class"},
     "initial": {"position", "rpy_deg", "R", "velocity"},
     "current": {"mean", "sigma", "time_constant"},
     "disturbance": {"constant", "amplitude", "frequency", "phase", "sigma", "time_constant"},
@@ -190,7 +193,8 @@ class Scenario:
     has_thrusters : bool
     trajectory : auvtrack.trajectories.Trajectory
     controller_key : str
-        "1", "1+", "2" or "2+".
+        A key of auvtrack.controllers.ALL ("1", "1+", "2", "2+", ...), or
+        "python:package.module:Class" for a Python controller (``[controller] type = "python"``).
     controller_gains : dict
     initial : auvtrack.State
     current, disturbance, noise, mismatch
@@ -512,29 +516,58 @@ def _trajectory(t: Mapping, where: _Where) -> Trajectory:
 
 def _controller_spec(t: Mapping, where: _Where) -> tuple[str, dict[str, Any]]:
     key = t.get("type")
-    if key not in CONTROLLERS:
+    if key == "python":
+        path = t.get("class")
+        if not isinstance(path, str) or ":" not in path:
+            raise ValueError(
+                f"{where('controller', 'class')} must be 'package.module:Class' (a subclass of "
+                f"auvtrack.controllers.Controller) for type = 'python', got {path!r}"
+            )
+        key = "python:" + path
+    elif key not in CONTROLLERS:
         raise ValueError(
             f"{where('controller', 'type')} must be one of {sorted(CONTROLLERS)} "
-            f"(1+ and 2+ the paper's hierarchical ones), got {key!r}"
+            f"(1+ and 2+ the paper's hierarchical ones) or 'python', got {key!r}"
         )
+    elif "class" in t:
+        raise ValueError(f"{where('controller', 'class')} applies only to type = 'python'")
     gains = t.get("gains", {})
     if not isinstance(gains, Mapping):
         raise ValueError(f"{where('controller', 'gains')} must be a table of keyword arguments")
     return key, dict(gains)
 
 
+def _python_class(path: str, where: str) -> type:
+    module_name, _, name = path.partition(":")
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as e:
+        raise ValueError(f"{where}: cannot import {module_name!r} ({e})") from None
+    cls = getattr(module, name, None)
+    if not (isinstance(cls, type) and issubclass(cls, _controllers.Controller)):
+        raise ValueError(
+            f"{where}: {path!r} must name a subclass of auvtrack.controllers.Controller, got "
+            f"{type(cls).__name__ if cls is not None else 'nothing'}"
+        )
+    return cls
+
+
 def _make_controller(key: str, gains: Mapping, where: _Where) -> Controller:
+    if key.startswith("python:"):
+        cls = _python_class(key[len("python:") :], where("controller", "class"))
+        try:
+            return cls(**gains)
+        except TypeError as e:
+            raise ValueError(f"{where('controller', 'gains')}: {cls.__name__}: {e}") from None
     cls = CONTROLLERS[key]
+    unknown = _controllers.gains_error(cls, dict(gains))
+    if unknown:
+        raise ValueError(
+            f"{where('controller', 'gains')}: {sorted(gains)} not all accepted by "
+            f"{cls.__name__}: {unknown}"
+        )
     try:
         return cls(**gains)
-    except TypeError:
-        doc = (cls.__init__.__doc__ or "").strip().splitlines()
-
-        signature = doc[0] if doc else cls.__name__
-        raise ValueError(
-            f"{where('controller', 'gains')}: {sorted(gains)} not all accepted by {cls.__name__}; "
-            f"its signature is {signature}"
-        ) from None
     except ValueError as e:
         raise ValueError(f"{where('controller', 'gains')}: {e}") from None
 
@@ -771,11 +804,11 @@ def _run_raw(
     record_every: Optional[int] = None,
     seed: Optional[int] = None,
 ) -> dict:
-    controller = sc.make_controller()
+    controller = _controllers.native(sc.make_controller())
     return _core.scenario._run_scenario(
         sc.plant if plant is None else plant,
         controller,
-        sc.trajectory,
+        _trajectories.native(sc.trajectory),
         sc.thrusters if thrusters is None else thrusters,
         sc.initial if initial is None else initial,
         sc.duration,

@@ -6,12 +6,14 @@ import math
 import numbers
 import os
 from dataclasses import dataclass
-from typing import Optional
+from typing import Any, Optional, Union
 
 import numpy as np
 
 from . import _core
-from .controllers import ALL, Controller
+from . import controllers as _controllers
+from . import trajectories as _trajectories
+from .controllers import AnyController
 from .trajectories import Trajectory
 
 __all__ = ["SimulationResult", "paper_initial_state", "simulate"]
@@ -48,6 +50,22 @@ class SimulationResult:
         The controller's fault when it stopped the run ("none" otherwise).
     dt, control_period : float
         Integration step and control period, s.
+    actuators : str
+        What turned the controller's u into the applied wrench: "ideal" (u applied as it is; the
+        vehicle's declared thrusters, if any, were not used) or "thrusters" (allocation,
+        saturation and lag of the thrusters given to ``simulate``; ``u`` is then the applied
+        wrench B f(t) and ``u_command`` the controller's).
+    u_command : ndarray (n, 6) or None
+        The controller's wrench (held), when thrusters were simulated.
+    f_applied : ndarray (n, N) or None
+        The thruster forces, N, when thrusters were simulated.
+    V_r, V_r_dot : ndarray (n, 6) or None
+        Recorded with ``record=("virtual_velocity",)``: the kinematic level's output of the
+        control step at or before t (eqs. 12, 13 and the analytic derivative).
+    internal : ndarray (n, k) or None
+        Recorded with ``record=("internal",)``: the controller's internal state after the
+        control step at or before t (``controller.internal_state``: theta of 1+, the RISE
+        integrals and beta of 2+, ...).
     """
 
     t: np.ndarray
@@ -64,6 +82,56 @@ class SimulationResult:
     fault: str
     dt: float
     control_period: float
+    actuators: str = "ideal"
+    u_command: Optional[np.ndarray] = None
+    f_applied: Optional[np.ndarray] = None
+    V_r: Optional[np.ndarray] = None
+    V_r_dot: Optional[np.ndarray] = None
+    internal: Optional[np.ndarray] = None
+
+
+#: What ``record=`` accepts.
+RECORDINGS = ("virtual_velocity", "internal")
+
+
+def _record_arg(record: Any) -> tuple[str, ...]:
+    if isinstance(record, str):
+        record = (record,)
+    try:
+        items = tuple(record)
+    except TypeError:
+        raise ValueError(
+            f"record must be a tuple of names from {RECORDINGS}, got {record!r}"
+        ) from None
+    for x in items:
+        if x not in RECORDINGS:
+            raise ValueError(f"record entries must be among {RECORDINGS}, got {x!r}")
+    return items
+
+
+def _thrusters_arg(thrusters: Any, vehicle: _core.Vehicle) -> Any:
+    """None (ideal actuators), the vehicle's own ("vehicle") or an explicit thruster set."""
+    if thrusters is None:
+        return None
+    if isinstance(thrusters, str):
+        if thrusters != "vehicle":
+            raise ValueError(
+                f"thrusters must be None (ideal actuators), 'vehicle' (the vehicle file's own) or "
+                f"an auvtrack.thrusters set, got {thrusters!r}"
+            )
+        own = getattr(vehicle, "thrusters", None)
+        if own is None:
+            raise ValueError(
+                "thrusters='vehicle', but the vehicle declares no thrusters (its file has no "
+                "[thrusters] section)"
+            )
+        return own
+    if not isinstance(thrusters, (_core.thrusters.Thrusters6, _core.thrusters.Thrusters8)):
+        raise ValueError(
+            "thrusters must be None, 'vehicle' or an auvtrack.thrusters.Thrusters6/Thrusters8, got "
+            f"{type(thrusters).__name__}"
+        )
+    return thrusters
 
 
 #: Largest number of integration steps a run may have: the step index k and t_k = k dt stay exact
@@ -100,13 +168,16 @@ def _positive(value: object, name: str, allow_zero: bool = False) -> float:
 
 def simulate(
     vehicle: _core.Vehicle,
-    controller: Controller,
+    controller: AnyController,
     trajectory: Trajectory,
     duration: float,
     dt: float = 1e-3,
     initial: Optional[_core.State] = None,
     control_period: Optional[float] = None,
     record_every: int = 1,
+    *,
+    thrusters: Union[None, str, Any] = None,
+    record: Any = (),
 ) -> SimulationResult:
     """Runs the closed loop in C++ and returns the recorded samples.
 
@@ -117,11 +188,13 @@ def simulate(
     ----------
     vehicle : Vehicle
         The plant.
-    controller : one of auvtrack.controllers
-        The controller (its internal state is reset at the start).
+    controller : a built-in controller, a Controller subclass or a CFunction
+        The controller (its internal state is reset at the start). Built-ins and CFunction run
+        without the GIL; a Python controller (a ``Controller`` subclass, or a subclass of a
+        built-in that overrides ``step`` or ``reset``) takes it for each call.
     trajectory : auvtrack.trajectories.Trajectory
         The desired trajectory. The built-in ones run without the GIL; Python subclasses work
-        too but call back into Python at every step.
+        too but call back into Python at every step (an override of a built-in's ``at`` runs).
     duration : float
         Length of the run, s, >= 0.
     dt : float
@@ -133,6 +206,15 @@ def simulate(
     record_every : int
         Keep every ``record_every``-th step (>= 1): memory is ``duration / (dt record_every)``
         samples of 39 doubles.
+    thrusters : None, 'vehicle' or Thrusters6/Thrusters8
+        The actuators, chosen explicitly: None applies u as it is (ideal actuators, whatever the
+        vehicle declares: ``result.actuators`` says "ideal"); 'vehicle' the vehicle file's own
+        ``[thrusters]``; or a thruster set of ``auvtrack.thrusters``. With thrusters, u goes
+        through allocation, saturation and the thrusters' lag (the scenario loop with no
+        current, disturbance or noise) and ``result.u`` is the applied wrench.
+    record : tuple of str
+        Optional recordings: "virtual_velocity" (V_r, V_r' of 1+ and 2+) and "internal" (the
+        controller's internal state); see SimulationResult.
 
     Returns
     -------
@@ -188,43 +270,59 @@ def simulate(
         )
     if not isinstance(vehicle, _core.Vehicle):
         raise ValueError(f"vehicle must be an auvtrack.Vehicle, got {type(vehicle).__name__}")
-    if not isinstance(trajectory, Trajectory):
-        raise ValueError(
-            "trajectory must be an auvtrack.trajectories.Trajectory, got "
-            f"{type(trajectory).__name__}"
-        )
     if initial is None:
         initial = paper_initial_state()
     elif not isinstance(initial, _core.State):
         raise ValueError(f"initial must be an auvtrack.State or None, got {type(initial).__name__}")
-    if not isinstance(controller, tuple(ALL.values())):
-        raise ValueError(
-            "controller must be one of auvtrack.controllers (HierarchicalAdaptive, "
-            "HierarchicalRise, "
-            f"EulerAdaptive, EulerRise), got {type(controller).__name__}"
+    native_controller = _controllers.native(controller)
+    native_trajectory = _trajectories.native(trajectory)
+    recordings = _record_arg(record)
+    thruster_set = _thrusters_arg(thrusters, vehicle)
+    if thruster_set is None:
+        raw = _core._simulate(
+            vehicle,
+            native_controller,
+            native_trajectory,
+            initial,
+            duration,
+            dt,
+            control_every,
+            int(record_every),
+            list(recordings),
         )
-    if not isinstance(trajectory, (_core.trajectories.Helix, _core.trajectories.PitchLoop)):
-        # A Python trajectory: catch the commonest mistake (an at() that returns nothing) here,
-        # with a clear message, rather than as a TypeError from inside the C++ loop.
-        first = trajectory.at(0.0)
-        if not isinstance(first, _core.trajectories.Reference):
-            raise ValueError(
-                f"trajectory.at(t) must return an auvtrack.trajectories.Reference, but "
-                f"{type(trajectory).__name__}.at(0.0) returned {type(first).__name__}"
-            )
-    raw = _core._simulate(
-        vehicle, controller, trajectory, initial, duration, dt, control_every, int(record_every)
-    )
+        u_key = "u"
+    else:
+        raw = _core.scenario._run_scenario(
+            vehicle,
+            native_controller,
+            native_trajectory,
+            thruster_set,
+            initial,
+            duration,
+            dt,
+            control_every,
+            int(record_every),
+            _core.scenario.Current(),
+            _core.scenario.WrenchDisturbance(),
+            _core.scenario.SensorNoise(),
+            0,
+            list(recordings),
+        )
+        u_key = "u_applied"
     n = raw["samples"]
-    arrays = {
-        k: raw[k][:n]
-        for k in ("t", "p", "R", "V", "u", "p_d", "R_d", "position_error", "rotation_error")
-    }
+    names = ("t", "p", "R", "V", "p_d", "R_d", "position_error", "rotation_error")
+    arrays = {k: raw[k][:n] for k in names}
+    extra = {k: raw[k][:n] for k in ("V_r", "V_r_dot", "internal") if k in raw}
+    if thruster_set is not None:
+        extra.update(u_command=raw["u_command"][:n], f_applied=raw["f_applied"][:n])
     return SimulationResult(
         **arrays,
+        u=raw[u_key][:n],
         diverged=bool(raw["diverged"]),
         diverged_at=raw["diverged_at"],
         fault=raw["fault"],
         dt=dt,
         control_period=dt * control_every,
+        actuators="ideal" if thruster_set is None else "thrusters",
+        **extra,
     )

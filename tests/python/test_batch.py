@@ -164,13 +164,13 @@ class HelixSubclass(Helix):
     pass
 
 
-def test_python_trajectories_are_rejected(odin):
-    with pytest.raises(
-        ValueError, match=r"trajectory is a trajectory defined in Python.*auvtrack.simulate"
-    ):
-        simulate_batch(odin, HierarchicalAdaptive(), PyHelix(), 1.0)
-    with pytest.raises(ValueError, match=r"trajectory\[1\] is a trajectory defined in Python"):
-        simulate_batch(odin, HierarchicalAdaptive(), [Helix(), HelixOverride()], 1.0)
+def test_python_trajectories_run_in_the_batch(odin):
+    # Python trajectories (and overrides of a built-in's at()) run, taking the GIL per call, and
+    # give exactly what simulate gives.
+    batch = simulate_batch(odin, HierarchicalAdaptive(), [PyHelix(), HelixOverride()], 0.2)
+    assert_same_run(batch.run(0), simulate(odin, HierarchicalAdaptive(), PyHelix(), 0.2))
+    assert_same_run(batch.run(1), simulate(odin, HierarchicalAdaptive(), HelixOverride(), 0.2))
+    assert not np.array_equal(batch.run(1).p_d, batch.run(0).p_d)  # the override ran
     # A subclass that does not override at() is still the C++ helix.
     batch = simulate_batch(odin, HierarchicalAdaptive(), HelixSubclass(), 0.2)
     assert_same_run(batch.run(0), simulate(odin, HierarchicalAdaptive(), Helix(), 0.2))
