@@ -30,7 +30,7 @@ from . import metrics
 from . import paper_values as pv
 
 if TYPE_CHECKING:
-    from .controllers import Controller
+    from .controllers import AnyController as Controller
     from .trajectories import Trajectory
     from .vehicles import Vehicle
 
