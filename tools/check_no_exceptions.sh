@@ -45,7 +45,7 @@ template struct AdaptiveLawGains<S, 4>;
 template struct AdaptiveLawGains<S, 5>;
 template struct FixedRateConfig<S>;
 // Every registered controller (registry.hpp), and the firmware API over it on both trajectories.
-#define AUVTRACK_CHECK_CONTROLLER(Class, Key, Family)              \\
+#define AUVTRACK_CHECK_CONTROLLER(Class, Key)                      \\
   template class Class<S>;                                        \\
   template class FixedRateController<S, Class<S>, Helix<S>>;      \\
   template class FixedRateController<S, Class<S>, PitchLoop<S>>;
