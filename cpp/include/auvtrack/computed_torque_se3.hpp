@@ -68,6 +68,8 @@ class ComputedTorqueSE3 {
  public:
   using Scalar = S;
   using Gains = ComputedTorqueSE3Gains<S>;
+  /// No internal state besides the diagnostics (controller.hpp's contract: an empty vector).
+  static constexpr int kInternalSize = 0;
 
   /// Precondition: gains.check() == nullptr.
   explicit ComputedTorqueSE3(const Gains& gains = Gains()) noexcept
@@ -121,6 +123,10 @@ class ComputedTorqueSE3 {
   [[nodiscard]] const VirtualVelocityOutput<S>& virtual_velocity() const noexcept { return last_; }
   /// The fault of the last step.
   [[nodiscard]] Fault fault() const noexcept { return fault_; }
+  /// The (empty) internal state of the contract (controller.hpp).
+  [[nodiscard]] Eigen::Matrix<S, 0, 1> internal_state() const noexcept {
+    return Eigen::Matrix<S, 0, 1>();
+  }
 
  private:
   Gains gains_;

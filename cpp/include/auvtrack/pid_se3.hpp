@@ -104,6 +104,8 @@ class PidSE3 {
  public:
   using Scalar = S;
   using Gains = PidSE3Gains<S>;
+  /// internal_state() = the integral I (6), for the contract of controller.hpp.
+  static constexpr int kInternalSize = 6;
 
   /// Precondition: gains.check() == nullptr.
   explicit PidSE3(const Gains& gains = Gains()) noexcept : gains_(gains) { reset(); }
@@ -159,6 +161,8 @@ class PidSE3 {
   [[nodiscard]] const Gains& gains() const noexcept { return gains_; }
   /// The integral I = int Ki e dt (N, N m), clamped to the integral limits.
   [[nodiscard]] const Vector6<S>& integral() const noexcept { return integral_; }
+  /// The internal state of the contract (controller.hpp): the integral.
+  [[nodiscard]] Vector6<S> internal_state() const noexcept { return integral_; }
   /// The errors of the last successful step (zero before the first).
   [[nodiscard]] const PidSE3Error<S>& error() const noexcept { return last_; }
   /// The fault of the last step.
