@@ -27,6 +27,7 @@ pybind11_add_module(_core
   bind_user_controllers.cpp
   bind_thrusters.cpp
   bind_waypoints.cpp
+  bind_sampled_trajectory.cpp
   bind_scenario.cpp
   bind_batch.cpp
   ${controller_sources})

@@ -35,9 +35,26 @@ struct VirtualTrajectory {
   [[nodiscard]] Reference<double> at(double t) const { return trajectory->at(t); }
 };
 
-/// The registered trajectories by value, or any other one by pointer.
+/// A registered trajectory, by pointer to the Python-owned object (alive for the whole call;
+/// at() is const, so the batch's threads may share it). at() is resolved statically (the
+/// registered trajectories are final).
+template <class T>
+struct TrajectoryPtr {
+  const T* trajectory;
+  [[nodiscard]] Reference<double> at(double t) const noexcept { return trajectory->at(t); }
+};
+
+template <class List>
+struct pointers;
+template <class... T>
+struct pointers<TypeList<T...>> {
+  using type = TypeList<TrajectoryPtr<T>...>;
+};
+
+/// The registered trajectories, or any other one through its virtual at().
 using AnyTrajectory = registry::apply_t<
-    registry::concat_t<registry::TrajectoryClasses<double>, TypeList<VirtualTrajectory>>,
+    registry::concat_t<typename pointers<registry::TrajectoryClasses<double>>::type,
+                       TypeList<VirtualTrajectory>>,
     std::variant>;
 
 /// A trajectory argument: a copy of a registered (C++) trajectory (or of a Python subclass of
@@ -56,7 +73,7 @@ inline AnyTrajectory trajectory_arg(const py::handle& obj, const std::string& na
     if (!type.is(py::type::of<T>()) && !type.attr("at").is(py::type::of<T>().attr("at")))
       overridden = true;
     else
-      out = obj.cast<T>();
+      out = TrajectoryPtr<T>{obj.cast<const T*>()};
   });
   if (out) return *out;
   if (!py::isinstance<Trajectory<double>>(obj))
@@ -225,14 +242,8 @@ py::dict run_scenario_loop(const Vehicle<double>& vehicle, C& controller,
     py::gil_scoped_release release;
     // The scenario loop calls trajectories through Trajectory<double> (one instantiation per
     // controller and thruster count): at() is a small part of a scenario step.
-    const Trajectory<double>* base = std::visit(
-        [](const auto& t) -> const Trajectory<double>* {
-          if constexpr (std::is_same_v<std::decay_t<decltype(t)>, VirtualTrajectory>)
-            return t.trajectory;
-          else
-            return &t;
-        },
-        traj);
+    const Trajectory<double>* base =
+        std::visit([](const auto& t) -> const Trajectory<double>* { return t.trajectory; }, traj);
     out = run_scenario(vehicle, controller, *base, thrusters, conditions, initial, options, gen,
                        [&](std::int64_t i, const ScenarioSample<double, N>& s) {
                          recorder(i, s);

@@ -13,6 +13,7 @@
 #include <limits>
 #include <string>
 
+#include "auvtrack/disturbances.hpp"
 #include "auvtrack/registry.hpp"
 #include "convert.hpp"
 
@@ -230,6 +231,104 @@ struct ControllerParams<EulerRise<double>> {
         .def_property_readonly("alpha2", [](const ER& c) { return c.gains().alpha2; })
         .def_property_readonly("ks", [](const ER& c) { return c.gains().ks; })
         .def_property_readonly("beta", [](const ER& c) { return c.gains().beta; });
+  }
+};
+
+template <>
+struct ControllerParams<PidSE3<double>> {
+  using PID = PidSE3<double>;
+  static constexpr const char* doc =
+      "PidSE3, a model-free PID baseline on the body-frame SE(3) error (quaternion attitude\n"
+      "error), with integral clamping, conditional integration and per-axis output limits\n"
+      "(docs/controllers-baselines.md).";
+  static constexpr const char* reset_doc = "Zeroes the integral.";
+  static constexpr std::array<const char*, 5> gains{"kp", "ki", "kd", "integral_limit",
+                                                    "output_limit"};
+  static void define(py::class_<PID>& cls) {
+    const PID::Gains d;
+    cls.def(py::init([](const ArrayLike& kp, const ArrayLike& ki, const ArrayLike& kd,
+                        const ArrayLike& integral_limit, const ArrayLike& output_limit) {
+              PID::Gains g;
+              g.Kp = broadcast_arg<6>(kp, "kp");
+              g.Ki = broadcast_arg<6>(ki, "ki");
+              g.Kd = broadcast_arg<6>(kd, "kd");
+              g.integral_limit = broadcast_arg<6>(integral_limit, "integral_limit", true);
+              g.output_limit = broadcast_arg<6>(output_limit, "output_limit", true);
+              check_or_raise(g.check());
+              return PID(g);
+            }),
+            "kp"_a = ArrayLike{py::cast(Vector6<double>(d.Kp))},
+            "ki"_a = ArrayLike{py::cast(Vector6<double>(d.Ki))},
+            "kd"_a = ArrayLike{py::cast(Vector6<double>(d.Kd))}, "integral_limit"_a = kInf,
+            "output_limit"_a = kInf,
+            "Parameters (each a float or (6,): force axes then torque axes)\n----------\n"
+            "kp, ki, kd : proportional, integral and derivative gains, >= 0.\n"
+            "integral_limit : bound of the integral (N, N m), > 0 (+inf: none).\n"
+            "output_limit : bound of |u_i|, > 0 (+inf: none).")
+        .def_property_readonly("integral", &PID::integral, "The integral I (6,), N and N m.")
+        .def_property_readonly(
+            "pose_error", [](const PID& c) { return c.error().pose; },
+            "(e_p, e_R) of the last step (6,).")
+        .def_property_readonly(
+            "velocity_error", [](const PID& c) { return c.error().velocity; },
+            "e_v of the last step (6,).")
+        .def_property_readonly("kp", [](const PID& c) { return c.gains().Kp; })
+        .def_property_readonly("ki", [](const PID& c) { return c.gains().Ki; })
+        .def_property_readonly("kd", [](const PID& c) { return c.gains().Kd; })
+        .def_property_readonly("integral_limit",
+                               [](const PID& c) { return c.gains().integral_limit; })
+        .def_property_readonly("output_limit", [](const PID& c) { return c.gains().output_limit; });
+  }
+};
+
+template <>
+struct ControllerParams<ComputedTorqueSE3<double>> {
+  using CT = ComputedTorqueSE3<double>;
+  static constexpr const char* doc =
+      "ComputedTorqueSE3, a Slotine-Li computed-torque baseline on the paper's virtual velocity\n"
+      "with its own (optionally scaled) vehicle model (docs/controllers-baselines.md).";
+  static constexpr const char* reset_doc = "Clears the diagnostics (the law has no state).";
+  static constexpr std::array<const char*, 6> gains{"k1",          "k2",      "k",
+                                                    "feedforward", "vehicle", "model_scaling"};
+  static void define(py::class_<CT>& cls) {
+    cls.def(
+           py::init([](const Real& k1, const Real& k2, const ArrayLike& k,
+                       const std::string& feedforward, const py::object& vehicle,
+                       const py::object& model_scaling) {
+             CT::Gains g;
+             g.k1 = real(k1, "k1");
+             g.k2 = real(k2, "k2");
+             g.K = broadcast_arg<6>(k, "k");
+             g.feedforward = feedforward_arg(feedforward);
+             if (!vehicle.is_none()) {
+               if (!py::isinstance<Vehicle<double>>(vehicle))
+                 fail("vehicle must be an auvtrack.Vehicle (the controller's model) or None, got " +
+                      type_name(vehicle));
+               g.model = vehicle.cast<const Vehicle<double>&>().parameters();
+             }
+             if (!model_scaling.is_none()) {
+               if (!py::isinstance<ParameterScaling<double>>(model_scaling))
+                 fail(
+                     "model_scaling must be an auvtrack._core.scenario.ParameterScaling or None, "
+                     "got " +
+                     type_name(model_scaling));
+               g.model_scaling = model_scaling.cast<ParameterScaling<double>>();
+             }
+             check_or_raise(g.check());
+             return CT(g);
+           }),
+           "k1"_a = 4.0, "k2"_a = 1.4142135623730951, "k"_a = 200.0, "feedforward"_a = "paper",
+           "vehicle"_a = py::none(), "model_scaling"_a = py::none(),
+           "Parameters\n----------\nk1, k2 : float\n    Kinematic gains, > 0 (eqs. 12, 13).\n"
+           "k : float or (6,)\n    Feedback gain on e = V_r - V, > 0.\n"
+           "feedforward : {'paper', 'transported'}\nvehicle : Vehicle, optional\n"
+           "    The controller's model (the ODIN surrogate if omitted).\n"
+           "model_scaling : ParameterScaling, optional\n    Mismatch applied to the model.")
+        .def_property_readonly("k1", [](const CT& c) { return c.gains().k1; })
+        .def_property_readonly("k2", [](const CT& c) { return c.gains().k2; })
+        .def_property_readonly("k", [](const CT& c) { return c.gains().K; })
+        .def_property_readonly("feedforward",
+                               [](const CT& c) { return feedforward_name(c.gains().feedforward); });
   }
 };
 

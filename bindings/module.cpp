@@ -17,6 +17,7 @@ AUVTRACK_BUILTIN_CONTROLLERS(AUVTRACK_DECLARE_BINDING)
 #undef AUVTRACK_DECLARE_BINDING
 void bind_thrusters(py::module_& m);
 void bind_waypoints(py::module_& m);
+void bind_sampled_trajectory(py::module_& m);
 void bind_scenario(py::module_& m);
 void bind_batch(py::module_& m);
 }  // namespace auvtrack::bindings
@@ -31,6 +32,7 @@ PYBIND11_MODULE(_core, m) {
   bind_controllers(m);
   bind_thrusters(m);
   bind_waypoints(m);
+  bind_sampled_trajectory(m);
   bind_scenario(m);
   bind_batch(m);
   // The controllers' closed loops need the scenario submodule and the thrusters' classes.
@@ -44,4 +46,9 @@ PYBIND11_MODULE(_core, m) {
   AUVTRACK_BUILTIN_CONTROLLERS(AUVTRACK_REGISTRY_ITEM)
 #undef AUVTRACK_REGISTRY_ITEM
   m.attr("controllers").attr("REGISTRY") = py::tuple(registry);
+  py::list trajectories;
+#define AUVTRACK_REGISTRY_ITEM(Name, Key, Template) trajectories.append(py::make_tuple(Key, #Name));
+  AUVTRACK_BUILTIN_TRAJECTORIES(AUVTRACK_REGISTRY_ITEM)
+#undef AUVTRACK_REGISTRY_ITEM
+  m.attr("trajectories").attr("REGISTRY") = py::tuple(trajectories);
 }

@@ -51,8 +51,13 @@ def _registry() -> dict[str, type]:
 
 
 ALL: dict[str, type] = _registry()
-"""The short names of the built-in controllers (the paper's "1+", "2+", "1", "2"), mapped to
-their classes, in registry order (``auvtrack/registry.hpp``)."""
+"""The short names of the built-in controllers (the paper's "1+", "2+", "1", "2", and the
+baselines "pid", "computed_torque"), mapped to their classes, in registry order
+(``auvtrack/registry.hpp``)."""
+
+# Every registered controller is importable from here (auvtrack.controllers.PidSE3, ...), so that
+# a new built-in needs no edit of this module.
+globals().update({cls.__name__: cls for cls in ALL.values()})
 
 
 class Controller:

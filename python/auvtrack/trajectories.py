@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from . import _core
 from ._core.trajectories import (
     Helix,
     PitchLoop,
@@ -22,7 +23,10 @@ from ._core.trajectories import (
 )
 
 #: The built-in trajectories (registry.hpp), which the C++ loops run without the GIL.
-BUILTIN: tuple[type, ...] = (Helix, PitchLoop, Waypoints)
+BUILTIN: tuple[type, ...] = tuple(
+    getattr(_core.trajectories, name) for _, name in _core.trajectories.REGISTRY
+)
+globals().update({cls.__name__: cls for cls in BUILTIN})
 
 
 def is_builtin(trajectory: Any) -> bool:

@@ -175,6 +175,9 @@ TYPED_TEST(ControllerRobustness, InvalidPeriodGivesZeroAndFault) {
 TYPED_TEST(ControllerRobustness, HugePeriodThatWouldOverflowTheStateIsAFault) {
   using C = TypeParam;
   using S = typename ScalarOf<C>::type;
+  if constexpr (C::kInternalSize == 0) {
+    GTEST_SKIP() << "a stateless controller (kInternalSize = 0) has no state to overflow";
+  }
   const State<S> x = offset_state<S>();  // 1.6 m and 0.5 rad off the helix: a non-zero error
   const Reference<S> ref = Helix<S>().at(S(0.005));
   C c = primed_controller<C>();

@@ -14,13 +14,16 @@
 #include <type_traits>
 #include <variant>
 
+#include "auvtrack/computed_torque_se3.hpp"
 #include "auvtrack/controller.hpp"
 #include "auvtrack/euler_adaptive.hpp"
 #include "auvtrack/euler_rise.hpp"
 #include "auvtrack/helix.hpp"
 #include "auvtrack/hierarchical_adaptive.hpp"
 #include "auvtrack/hierarchical_rise.hpp"
+#include "auvtrack/pid_se3.hpp"
 #include "auvtrack/pitch_loop.hpp"
+#include "auvtrack/sampled_trajectory.hpp"
 #include "auvtrack/waypoints.hpp"
 
 /// X(Class, key): the class template auvtrack::Class<S> and its short name (the paper's "1+",
@@ -30,20 +33,28 @@
   X(HierarchicalAdaptive, "1+")         \
   X(HierarchicalRise, "2+")             \
   X(EulerAdaptive, "1")                 \
-  X(EulerRise, "2")
+  X(EulerRise, "2")                     \
+  X(PidSE3, "pid")                      \
+  X(ComputedTorqueSE3, "computed_torque")
 
 /// X(Name, key, Template): the Python class name, the `type` of a scenario file's [trajectory]
 /// table and the class template auvtrack::Template<S> (a final Trajectory<S>).
-#define AUVTRACK_BUILTIN_TRAJECTORIES(X) \
-  X(Helix, "helix", Helix)               \
-  X(PitchLoop, "pitch_loop", PitchLoop)  \
-  X(Waypoints, "waypoints", WaypointsDefault)
+#define AUVTRACK_BUILTIN_TRAJECTORIES(X)      \
+  X(Helix, "helix", Helix)                    \
+  X(PitchLoop, "pitch_loop", PitchLoop)       \
+  X(Waypoints, "waypoints", WaypointsDefault) \
+  X(SampledTrajectory, "sampled", SampledTrajectoryDefault)
 
 namespace auvtrack {
 
 /// The Waypoints of the bindings and scenario files: up to kMaxWaypoints waypoints.
 template <typename S>
 using WaypointsDefault = Waypoints<S, kMaxWaypoints>;
+
+/// The SampledTrajectory of the bindings and scenario files: up to
+/// kMaxSampledTrajectorySamples samples.
+template <typename S>
+using SampledTrajectoryDefault = SampledTrajectory<S, kMaxSampledTrajectorySamples>;
 
 /// A list of types.
 template <class... Ts>

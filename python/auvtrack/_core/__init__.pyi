@@ -257,6 +257,16 @@ def _simulate(vehicle: Vehicle, controller: controllers.EulerRise, trajectory: t
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
     """
 @typing.overload
+def _simulate(vehicle: Vehicle, controller: controllers.PidSE3, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+    """
+    Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
+    """
+@typing.overload
+def _simulate(vehicle: Vehicle, controller: controllers.ComputedTorqueSE3, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+    """
+    Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
+    """
+@typing.overload
 def _simulate(vehicle: Vehicle, controller: controllers._UserController, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.

@@ -7,7 +7,7 @@ import auvtrack._core.trajectories
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['EulerAdaptive', 'EulerRise', 'HierarchicalAdaptive', 'HierarchicalRise', 'REGISTRY']
+__all__: list[str] = ['ComputedTorqueSE3', 'EulerAdaptive', 'EulerRise', 'HierarchicalAdaptive', 'HierarchicalRise', 'PidSE3', 'REGISTRY']
 class HierarchicalAdaptive:
     """
     Controller 1+ (paper eqs. 12, 13, 20, 22, 27): the virtual velocity tracked by the
@@ -405,6 +405,182 @@ class EulerRise:
     @property
     def ks(self) -> float:
         ...
+class PidSE3:
+    """
+    PidSE3, a model-free PID baseline on the body-frame SE(3) error (quaternion attitude
+    error), with integral clamping, conditional integration and per-axis output limits
+    (docs/controllers-baselines.md).
+    """
+    GAINS: typing.ClassVar[tuple] = ('kp', 'ki', 'kd', 'integral_limit', 'output_limit')
+    KEY: typing.ClassVar[str] = 'pid'
+    @typing.overload
+    def __init__(self, kp: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ..., ki: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ..., kd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ..., integral_limit: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ..., output_limit: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ...) -> None:
+        """
+        Parameters (each a float or (6,): force axes then torque axes)
+        ----------
+        kp, ki, kd : proportional, integral and derivative gains, >= 0.
+        integral_limit : bound of the integral (N, N m), > 0 (+inf: none).
+        output_limit : bound of |u_i|, > 0 (+inf: none).
+        """
+    @typing.overload
+    def __init__(self, *args: typing.Any, **kwargs: typing.Any) -> None:
+        """
+        Any other call: raises ValueError naming the unknown gain and listing the allowed.
+        """
+    def reset(self) -> None:
+        """
+        Zeroes the integral.
+        """
+    def step(self, t: typing.SupportsFloat | typing.SupportsIndex, state: auvtrack._core.State, reference: auvtrack._core.trajectories.Reference, dt: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        The control input u (6,): body-frame force (N) and torque (N m) at time t.
+        
+        Parameters
+        ----------
+        t : float
+            Time, s.
+        state : State
+            Measured state.
+        reference : Reference
+            Desired pose and velocities at t.
+        dt : float
+            Control period, s, > 0: the step over which the internal state is integrated.
+        
+        Returns
+        -------
+        ndarray, shape (6,)
+        
+        Raises
+        ------
+        ValueError
+            On bad arguments (non-finite t, dt <= 0), or when the C++ step reports a fault: u not
+            finite, the internal state would overflow, or (Euler baselines) the attitude is within
+            sqrt(epsilon) of the pitch singularity. The internal state is then left unchanged.
+        """
+    @property
+    def fault(self) -> str:
+        """
+        The fault of the last step ('none' when it succeeded).
+        """
+    @property
+    def integral(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        The integral I (6,), N and N m.
+        """
+    @property
+    def integral_limit(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        ...
+    @property
+    def internal_state(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        The internal state as one vector (what simulate(record=('internal',)) records).
+        """
+    @property
+    def kd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        ...
+    @property
+    def ki(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        ...
+    @property
+    def kp(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        ...
+    @property
+    def output_limit(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        ...
+    @property
+    def pose_error(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        (e_p, e_R) of the last step (6,).
+        """
+    @property
+    def velocity_error(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        e_v of the last step (6,).
+        """
+class ComputedTorqueSE3:
+    """
+    ComputedTorqueSE3, a Slotine-Li computed-torque baseline on the paper's virtual velocity
+    with its own (optionally scaled) vehicle model (docs/controllers-baselines.md).
+    """
+    GAINS: typing.ClassVar[tuple] = ('k1', 'k2', 'k', 'feedforward', 'vehicle', 'model_scaling')
+    KEY: typing.ClassVar[str] = 'computed_torque'
+    @typing.overload
+    def __init__(self, k1: typing.SupportsFloat | typing.SupportsIndex = 4.0, k2: typing.SupportsFloat | typing.SupportsIndex = 1.4142135623730951, k: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 200.0, feedforward: str = 'paper', vehicle: typing.Any = None, model_scaling: typing.Any = None) -> None:
+        """
+        Parameters
+        ----------
+        k1, k2 : float
+            Kinematic gains, > 0 (eqs. 12, 13).
+        k : float or (6,)
+            Feedback gain on e = V_r - V, > 0.
+        feedforward : {'paper', 'transported'}
+        vehicle : Vehicle, optional
+            The controller's model (the ODIN surrogate if omitted).
+        model_scaling : ParameterScaling, optional
+            Mismatch applied to the model.
+        """
+    @typing.overload
+    def __init__(self, *args: typing.Any, **kwargs: typing.Any) -> None:
+        """
+        Any other call: raises ValueError naming the unknown gain and listing the allowed.
+        """
+    def reset(self) -> None:
+        """
+        Clears the diagnostics (the law has no state).
+        """
+    def step(self, t: typing.SupportsFloat | typing.SupportsIndex, state: auvtrack._core.State, reference: auvtrack._core.trajectories.Reference, dt: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        The control input u (6,): body-frame force (N) and torque (N m) at time t.
+        
+        Parameters
+        ----------
+        t : float
+            Time, s.
+        state : State
+            Measured state.
+        reference : Reference
+            Desired pose and velocities at t.
+        dt : float
+            Control period, s, > 0: the step over which the internal state is integrated.
+        
+        Returns
+        -------
+        ndarray, shape (6,)
+        
+        Raises
+        ------
+        ValueError
+            On bad arguments (non-finite t, dt <= 0), or when the C++ step reports a fault: u not
+            finite, the internal state would overflow, or (Euler baselines) the attitude is within
+            sqrt(epsilon) of the pitch singularity. The internal state is then left unchanged.
+        """
+    @property
+    def fault(self) -> str:
+        """
+        The fault of the last step ('none' when it succeeded).
+        """
+    @property
+    def feedforward(self) -> str:
+        ...
+    @property
+    def internal_state(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[0, 1]"]:
+        """
+        The internal state as one vector (what simulate(record=('internal',)) records).
+        """
+    @property
+    def k(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        ...
+    @property
+    def k1(self) -> float:
+        ...
+    @property
+    def k2(self) -> float:
+        ...
+    @property
+    def virtual_velocity(self) -> auvtrack._core.VirtualVelocityOutput:
+        """
+        Kinematic-level output of the last step.
+        """
 class _UserController:
     """
     A user controller as the C++ loops run it (use auvtrack.controllers.Controller or
@@ -460,4 +636,4 @@ class _UserController:
         """
         The state buffer (state_size,).
         """
-REGISTRY: tuple = (('1+', 'HierarchicalAdaptive'), ('2+', 'HierarchicalRise'), ('1', 'EulerAdaptive'), ('2', 'EulerRise'))
+REGISTRY: tuple = (('1+', 'HierarchicalAdaptive'), ('2+', 'HierarchicalRise'), ('1', 'EulerAdaptive'), ('2', 'EulerRise'), ('pid', 'PidSE3'), ('computed_torque', 'ComputedTorqueSE3'))

@@ -162,6 +162,26 @@ def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.co
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.PidSE3, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+    """
+    Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
+    """
+@typing.overload
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.PidSE3, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+    """
+    Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
+    """
+@typing.overload
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.ComputedTorqueSE3, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+    """
+    Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
+    """
+@typing.overload
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.ComputedTorqueSE3, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+    """
+    Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
+    """
+@typing.overload
 def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers._UserController, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.

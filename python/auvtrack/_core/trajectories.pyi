@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Helix', 'PitchLoop', 'Reference', 'Trajectory', 'Waypoints']
+__all__: list[str] = ['Helix', 'PitchLoop', 'REGISTRY', 'Reference', 'SampledTrajectory', 'Trajectory', 'Waypoints']
 class Reference:
     """
     The desired pose and body-frame velocities at one instant.
@@ -180,3 +180,28 @@ class Waypoints(Trajectory):
         """
         Waypoint times, s (n,).
         """
+class SampledTrajectory(Trajectory):
+    """
+    Timed pose samples (t_i, p_i, q_i) interpolated by clamped cubic splines in position and
+    in the normalised quaternion components (C2, O(h^4)), with analytic body-frame velocities
+    and accelerations; holds the end poses outside [t_0, t_{n-1}]. At most 1024 samples
+    (docs/controllers-baselines.md).
+    """
+    def __init__(self, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], quaternions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], start_velocity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, end_velocity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> None:
+        """
+        Parameters
+        ----------
+        times : (n,)
+            s, strictly increasing, n >= 2.
+        positions : (n, 3)
+            World (NED) positions, m.
+        quaternions : (n, 4)
+            Body -> world attitudes, x-y-z-w, unit to 1e-6 (q and -q are the same sample).
+        start_velocity, end_velocity : (6,), optional
+            Body velocities (v, w) that clamp the splines at the ends (zero if omitted).
+        """
+    def at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> Reference:
+        """
+        The reference at time t.
+        """
+REGISTRY: tuple = (('helix', 'Helix'), ('pitch_loop', 'PitchLoop'), ('waypoints', 'Waypoints'), ('sampled', 'SampledTrajectory'))
