@@ -85,7 +85,7 @@ SECTIONS: dict[str, set] = {
         "source",
         "note",
     },
-    "trajectory": {"type", "radius", "rate", "climb", "points"},
+    "trajectory": {"type", "radius", "rate", "climb", "points", "file"},
     "controller": {"type", "gains", "class"},
     "initial": {"position", "rpy_deg", "R", "velocity"},
     "current": {"mean", "sigma", "time_constant"},
@@ -103,6 +103,7 @@ _TRAJECTORY_KEYS = {
     "helix": {"radius", "rate", "climb"},
     "pitch_loop": {"rate", "climb"},
     "waypoints": {"points"},
+    "sampled": {"file"},
 }
 
 
@@ -302,7 +303,7 @@ def from_mapping(
     base_dir = str(base_dir)
 
     vehicle = _vehicle(tables["vehicle"], base_dir, where)
-    trajectory = _trajectory(tables["trajectory"], where)
+    trajectory = _trajectory(tables["trajectory"], where, base_dir)
     key, gains = _controller_spec(tables["controller"], where)
     _make_controller(key, gains, where)  # validates the gains now
     initial = _initial(tables["initial"], where)
@@ -478,7 +479,46 @@ def _limits(value: Any, n: int, where: str) -> np.ndarray:
     return np.array(value, dtype=float)
 
 
-def _trajectory(t: Mapping, where: _Where) -> Trajectory:
+def _sampled(t: Mapping, where: _Where, base_dir: str) -> Trajectory:
+    """A SampledTrajectory from a CSV (t, x, y, z, qx, qy, qz, qw per row; '#' comments and
+    one header line allowed) or an npz file (arrays times, positions, quaternions)."""
+    w = where("trajectory", "file")
+    name = t.get("file")
+    if not isinstance(name, str):
+        raise ValueError(f"{w} must be the path of a .csv or .npz file of samples")
+    path = Path(base_dir) / name
+    try:
+        if path.suffix == ".npz":
+            with np.load(path) as data:
+                times, positions, quaternions = (
+                    np.asarray(data[k], dtype=float) for k in ("times", "positions", "quaternions")
+                )
+        else:
+            with open(path, newline="") as f:
+                rows = [r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
+            if rows and not _is_number(rows[0][0]):
+                rows = rows[1:]  # a header line
+            table = np.array([[float(x) for x in r] for r in rows])
+            if table.ndim != 2 or table.shape[1] != 8:
+                raise ValueError("each row must hold t, x, y, z, qx, qy, qz, qw")
+            times, positions, quaternions = table[:, 0], table[:, 1:4], table[:, 4:8]
+    except (OSError, KeyError, ValueError) as e:
+        raise ValueError(f"{w}: cannot read samples from {path}: {e}") from None
+    try:
+        return _core.trajectories.SampledTrajectory(times, positions, quaternions)
+    except ValueError as e:
+        raise ValueError(f"{w}: {e}") from None
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _trajectory(t: Mapping, where: _Where, base_dir: str = ".") -> Trajectory:
     kind = t.get("type")
     if kind not in _TRAJECTORY_KEYS:
         raise ValueError(
@@ -501,6 +541,8 @@ def _trajectory(t: Mapping, where: _Where) -> Trajectory:
             rate=_num(t.get("rate", 0.1), where("trajectory", "rate")),
             climb=_num(t.get("climb", 0.05), where("trajectory", "climb")),
         )
+    if kind == "sampled":
+        return _sampled(t, where, base_dir)
     points = t.get("points")
     w = where("trajectory", "points")
     if not isinstance(points, list) or not points:
@@ -750,6 +792,11 @@ class ScenarioResult:
     control_period: float
     # None only until __post_init__, which sets it to u_applied.
     u: np.ndarray = field(repr=False, default=None)  # type: ignore[arg-type]
+    #: Optional recordings (run(..., record=...)): the kinematic level's V_r, V_r' and the
+    #: controller's internal state after each control step (see SimulationResult).
+    V_r: Optional[np.ndarray] = field(repr=False, default=None)
+    V_r_dot: Optional[np.ndarray] = field(repr=False, default=None)
+    internal: Optional[np.ndarray] = field(repr=False, default=None)
 
     ARRAYS = (
         "t",
@@ -803,6 +850,7 @@ def _run_raw(
     initial: Optional[_core.State] = None,
     record_every: Optional[int] = None,
     seed: Optional[int] = None,
+    record: tuple[str, ...] = (),
 ) -> dict:
     controller = _controllers.native(sc.make_controller())
     return _core.scenario._run_scenario(
@@ -819,11 +867,16 @@ def _run_raw(
         sc.disturbance if disturbance is None else disturbance,
         sc.noise if noise is None else noise,
         int(sc.seed if seed is None else seed),
+        list(record),
     )
 
 
 def run(
-    sc: Scenario, *, seed: Optional[int] = None, record_every: Optional[int] = None
+    sc: Scenario,
+    *,
+    seed: Optional[int] = None,
+    record_every: Optional[int] = None,
+    record: Any = (),
 ) -> ScenarioResult:
     """Runs a scenario in C++ (the GIL is released) and returns the recorded samples.
 
@@ -835,6 +888,9 @@ def run(
         the same run.
     record_every : int, optional
         Overrides ``[simulation] record_every``.
+    record : tuple of str
+        Optional recordings, as for ``auvtrack.simulate``: "virtual_velocity" (V_r, V_r_dot)
+        and "internal" (the controller's internal state).
     """
     if seed is not None and (
         isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0
@@ -846,7 +902,9 @@ def run(
         or record_every < 1
     ):
         raise ValueError(f"record_every must be an integer >= 1, got {record_every!r}")
-    raw = _run_raw(sc, seed=seed, record_every=record_every)
+    from .simulation import _record_arg
+
+    raw = _run_raw(sc, seed=seed, record_every=record_every, record=_record_arg(record))
     n = raw["samples"]
     return ScenarioResult(
         **{k: raw[k][:n] for k in ScenarioResult.ARRAYS},
@@ -858,6 +916,7 @@ def run(
         peak_command=float(raw["peak_command"]),
         dt=sc.dt,
         control_period=sc.control_period,
+        **{k: raw[k][:n] for k in ("V_r", "V_r_dot", "internal") if k in raw},
     )
 
 

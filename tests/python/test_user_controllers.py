@@ -244,7 +244,7 @@ def test_unknown_gain_names_the_key_and_lists_the_allowed(cls):
 
 
 def test_registry_drives_all():
-    assert list(ALL) == ["1+", "2+", "1", "2"]
+    assert list(ALL)[:4] == ["1+", "2+", "1", "2"]  # the paper's, then the baselines
     assert ALL["2+"] is HierarchicalRise and ALL["1"] is EulerAdaptive and ALL["2"] is EulerRise
     for key, cls in ALL.items():
         assert key == cls.KEY
@@ -337,3 +337,60 @@ def test_recorded_internal_state_equals_the_controllers(odin):
         simulate(odin, rise, Helix(), 0.05, record=("theta",))
     with pytest.raises(ValueError, match="kinematic level"):
         simulate(odin, EulerRise(), Helix(), 0.05, record=("virtual_velocity",))
+
+
+def _helix_samples(step=0.05, end=5.0):
+    helix = Helix()
+    ts = np.arange(0.0, end + 1e-12, step)
+    P = np.array([np.asarray(helix.at(t).p) for t in ts])
+    a = -0.1 * ts  # R_d = R_z(-t/10): q = (0, 0, sin(a/2), cos(a/2)), x-y-z-w
+    Q = np.stack([np.zeros_like(a), np.zeros_like(a), np.sin(a / 2), np.cos(a / 2)], axis=1)
+    V = np.array([0.2, 0.0, 0.05, 0.0, 0.0, -0.1])
+    return ts, P, Q, V
+
+
+def test_sampled_trajectory_runs_everywhere(odin, tmp_path):
+    from auvtrack import scenario
+    from auvtrack.trajectories import SampledTrajectory
+
+    ts, P, Q, V = _helix_samples()
+    sampled = SampledTrajectory(ts, P, Q, start_velocity=V, end_velocity=V)
+    result = simulate(odin, HierarchicalRise(), sampled, 4.0)
+    analytic = simulate(odin, HierarchicalRise(), Helix(), 4.0)
+    assert np.abs(result.p_d - analytic.p_d).max() < 1e-5  # the spline's error at h = 0.05 s
+    assert np.abs(result.p - analytic.p).max() < 1e-4
+    batch = simulate_batch(odin, HierarchicalRise(), [sampled, Helix()], 4.0, threads=2)
+    np.testing.assert_array_equal(batch.run(0).p, result.p)
+    rows = np.column_stack([ts, P, Q])
+    np.savetxt(tmp_path / "helix.csv", rows, delimiter=",", header="t,x,y,z,qx,qy,qz,qw")
+    (tmp_path / "s.toml").write_text(
+        '[vehicle]\nbuiltin = "odin"\n[trajectory]\ntype = "sampled"\nfile = "helix.csv"\n'
+        '[controller]\ntype = "2+"\n[simulation]\nduration = 1.0\n'
+    )
+    run = scenario.run(scenario.load(tmp_path / "s.toml"))
+    assert not run.diverged and run.position_error[-1] < run.position_error[0]
+
+
+def test_scenario_records_the_internal_state(tmp_path):
+    from auvtrack import scenario
+
+    (tmp_path / "s.toml").write_text(
+        '[vehicle]\nbuiltin = "odin"\n[trajectory]\ntype = "helix"\n'
+        '[controller]\ntype = "1+"\n[simulation]\nduration = 0.5\n'
+    )
+    sc = scenario.load(tmp_path / "s.toml")
+    result = scenario.run(sc, record=("internal", "virtual_velocity"))
+    assert result.internal.shape == (len(result.t), 5)  # theta of 1+
+    assert result.V_r.shape == (len(result.t), 6)
+    # The scenario without noise is simulate with the vehicle's thrusters: the same theta.
+    direct = simulate(
+        sc.plant,
+        sc.make_controller(),
+        sc.trajectory,
+        0.5,
+        initial=sc.initial,
+        thrusters=sc.thrusters,
+        record=("internal",),
+    )
+    np.testing.assert_array_equal(direct.internal, result.internal)
+    assert scenario.run(sc).internal is None
