@@ -394,3 +394,30 @@ def test_scenario_records_the_internal_state(tmp_path):
     )
     np.testing.assert_array_equal(direct.internal, result.internal)
     assert scenario.run(sc).internal is None
+
+
+def test_montecarlo_runs_a_python_controller_in_threads_and_processes(tmp_path, monkeypatch):
+    import concurrent.futures as cf
+
+    from auvtrack import montecarlo, scenario
+
+    (tmp_path / "mc_controllers.py").write_text(
+        "from auvtrack.controllers import Controller\n"
+        "class Damper(Controller):\n"
+        "    def __init__(self, gain=100.0):\n        self.gain = gain\n"
+        "    def step(self, t, state, reference, dt):\n        return -self.gain * state.V\n"
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+    (tmp_path / "mc.toml").write_text(
+        '[vehicle]\nbuiltin = "odin"\n[trajectory]\ntype = "helix"\n'
+        '[controller]\ntype = "python"\nclass = "mc_controllers:Damper"\n'
+        "[controller.gains]\ngain = 80.0\n"
+        "[simulation]\nduration = 0.5\ndt = 0.002\n[montecarlo]\nruns = 3\nseed = 5\n"
+        "envelope_points = 10\n[montecarlo.initial]\nposition_offset = { uniform = [-0.5, 0.5] }\n"
+    )
+    sc = scenario.load(tmp_path / "mc.toml")
+    threads = montecarlo.run(sc, progress=False, max_workers=2)
+    with cf.ProcessPoolExecutor(max_workers=2) as pool:
+        processes = montecarlo.run(sc, executor=pool, progress=False)
+    np.testing.assert_array_equal(threads.position_error, processes.position_error)
+    assert threads.summary["runs"] == 3
