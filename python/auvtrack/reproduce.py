@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Any, Callable, Optional, Union
 
 import numpy as np
 
-from . import metrics
+from . import gain_plots, metrics
 from . import paper_values as pv
 
 if TYPE_CHECKING:
@@ -737,7 +737,13 @@ def run_paper(
         trajectory = make_trajectory(traj)
         t0 = time.perf_counter()
         res = auvtrack.simulate(
-            vehicle, controller, trajectory, duration, dt=dt, control_period=control_period
+            vehicle,
+            controller,
+            trajectory,
+            duration,
+            dt=dt,
+            control_period=control_period,
+            record=("internal",),
         )
         wall = time.perf_counter() - t0
         results[(ctr, traj)] = res
@@ -751,6 +757,7 @@ def run_paper(
 
     rows = table_rows(results)
     figures = plotting.paper_figures(results, out_dir)
+    gain_figures = gain_plots.adaptive_gain_figures(results, out_dir)
     csv_path = os.path.join(out_dir, "tables.csv")
     _write_csv(csv_path, rows)
 
@@ -821,6 +828,7 @@ def run_paper(
     lines.append("")
     lines += [f"![{key}]({os.path.basename(p)})" for key, p in figures.items()]
     lines.append("")
+    lines += gain_plots.report_lines(gain_figures)
 
     report_path = os.path.join(out_dir, "report.md")
     with open(report_path, "w", encoding="utf-8") as fh:
