@@ -304,7 +304,14 @@ def write_results(path: Path, meta: dict, cpp: dict, ir: dict, py: dict) -> None
             f"{cell['max']} | "
             f"{e['unit']}{extra} |"
         )
-    path.write_text("\n".join(lines) + "\n")
+    # The section of bench/bench_user_controllers.py is measured and written by hand (its figures
+    # need a quiet machine and a note on the load): keep it across regenerations.
+    kept = ""
+    marker = "\n## User controllers and trajectories"
+    if path.exists() and marker in path.read_text():
+        old = path.read_text()
+        kept = old[old.index(marker) :]
+    path.write_text("\n".join(lines) + "\n" + kept)
     print(f"wrote {path}")
 
 
