@@ -421,3 +421,18 @@ def test_montecarlo_runs_a_python_controller_in_threads_and_processes(tmp_path, 
         processes = montecarlo.run(sc, executor=pool, progress=False)
     np.testing.assert_array_equal(threads.position_error, processes.position_error)
     assert threads.summary["runs"] == 3
+
+
+def test_docs_cpp_example_is_the_compiled_example():
+    """docs/controllers.md prints the class of examples/own_controller/own_controller.cpp, which
+    tests/cpp/CMakeLists.txt compiles and runs with simulate."""
+    root = Path(__file__).resolve().parents[2]
+    docs = (root / "docs" / "controllers.md").read_text()
+    block = re.search(r"### Your own controller in C\+\+.*?```cpp\n(.*?)```", docs, flags=re.S)
+    assert block is not None
+    example = (root / "examples" / "own_controller" / "own_controller.cpp").read_text()
+
+    def squash(text):
+        return " ".join(text.split())
+
+    assert squash(block.group(1)) in squash(example)
