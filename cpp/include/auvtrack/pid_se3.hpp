@@ -86,7 +86,8 @@ template <typename S>
   const Matrix3<S> Rt = state.R.transpose();
   const Matrix3<S> RtRd = Rt * ref.R;
   // Shepperd's method on E = R_d^T R; |q| = 1 to rounding for rotations.
-  Eigen::Quaternion<S> q(Matrix3<S>(RtRd.transpose()));
+  const Matrix3<S> E = RtRd.transpose();  // a named matrix: GCC -O1 warns on the temporary
+  const Eigen::Quaternion<S> q(E);
   const S sign = q.w() < S(0) ? S(-1) : S(1);
   PidSE3Error<S> e;
   e.pose.template head<3>() = Rt * (state.p - ref.p);
