@@ -38,11 +38,11 @@ from typing import TYPE_CHECKING, Any, Callable, Optional, Union
 
 import numpy as np
 
-from . import metrics
+from . import gain_plots, metrics
 from . import paper_values as pv
 
 if TYPE_CHECKING:
-    from .controllers import Controller
+    from .controllers import AnyController as Controller
     from .trajectories import Trajectory
     from .vehicles import Vehicle
 
@@ -798,7 +798,13 @@ def run_paper(
         trajectory = make_trajectory(traj)
         t0 = time.perf_counter()
         res = auvtrack.simulate(
-            vehicle_obj, controller, trajectory, duration, dt=dt, control_period=control_period
+            vehicle_obj,
+            controller,
+            trajectory,
+            duration,
+            dt=dt,
+            control_period=control_period,
+            record=("internal",),
         )
         wall = time.perf_counter() - t0
         results[(ctr, traj)] = res
@@ -832,6 +838,7 @@ def run_paper(
 
     rows = table_rows(results)
     figures = plotting.paper_figures(results, out_dir, fmt=fig_format, dpi=dpi)
+    gain_figures = gain_plots.adaptive_gain_figures(results, out_dir)
     animation_path = None
     if animation:
         from .animate import paper_animation
@@ -916,6 +923,7 @@ def run_paper(
     lines.append("")
     lines += [f"![{key}]({os.path.basename(p)})" for key, p in figures.items()]
     lines.append("")
+    lines += gain_plots.report_lines(gain_figures)
     if animation_path is not None:
         lines += [
             "The pitch loop with all four controllers, animated: the Euler-angle baselines fail "

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import copy
 import csv
+import importlib
 import json
 import math
 import os
@@ -33,9 +34,11 @@ from typing import Any, Optional, Union
 import numpy as np
 
 from . import _core, metrics, so3
+from . import controllers as _controllers
 from . import thrusters as thr
+from . import trajectories as _trajectories
 from .controllers import ALL as CONTROLLERS
-from .controllers import Controller
+from .controllers import AnyController as Controller
 from .trajectories import Helix, PitchLoop, Trajectory, Waypoints
 from .vehicles import DATA_DIR, Vehicle, thrusters_from_mapping
 
@@ -82,8 +85,8 @@ SECTIONS: dict[str, set] = {
         "source",
         "note",
     },
-    "trajectory": {"type", "radius", "rate", "climb", "points"},
-    "controller": {"type", "gains"},
+    "trajectory": {"type", "radius", "rate", "climb", "points", "file"},
+    "controller": {"type", "gains", "class"},
     "initial": {"position", "rpy_deg", "R", "velocity"},
     "current": {"mean", "sigma", "time_constant"},
     "disturbance": {"constant", "amplitude", "frequency", "phase", "sigma", "time_constant"},
@@ -100,6 +103,7 @@ _TRAJECTORY_KEYS = {
     "helix": {"radius", "rate", "climb"},
     "pitch_loop": {"rate", "climb"},
     "waypoints": {"points"},
+    "sampled": {"file"},
 }
 
 
@@ -190,7 +194,8 @@ class Scenario:
     has_thrusters : bool
     trajectory : auvtrack.trajectories.Trajectory
     controller_key : str
-        "1", "1+", "2" or "2+".
+        A key of auvtrack.controllers.ALL ("1", "1+", "2", "2+", ...), or
+        "python:package.module:Class" for a Python controller (``[controller] type = "python"``).
     controller_gains : dict
     initial : auvtrack.State
     current, disturbance, noise, mismatch
@@ -312,7 +317,7 @@ def from_mapping(
     base_dir = str(base_dir)
 
     vehicle = _vehicle(tables["vehicle"], base_dir, where)
-    trajectory = _trajectory(tables["trajectory"], where)
+    trajectory = _trajectory(tables["trajectory"], where, base_dir)
     key, gains = _controller_spec(tables["controller"], where)
     _make_controller(key, gains, where)  # validates the gains now
     initial = _initial(tables["initial"], where)
@@ -488,7 +493,46 @@ def _limits(value: Any, n: int, where: str) -> np.ndarray:
     return np.array(value, dtype=float)
 
 
-def _trajectory(t: Mapping, where: _Where) -> Trajectory:
+def _sampled(t: Mapping, where: _Where, base_dir: str) -> Trajectory:
+    """A SampledTrajectory from a CSV (t, x, y, z, qx, qy, qz, qw per row; '#' comments and
+    one header line allowed) or an npz file (arrays times, positions, quaternions)."""
+    w = where("trajectory", "file")
+    name = t.get("file")
+    if not isinstance(name, str):
+        raise ValueError(f"{w} must be the path of a .csv or .npz file of samples")
+    path = Path(base_dir) / name
+    try:
+        if path.suffix == ".npz":
+            with np.load(path) as data:
+                times, positions, quaternions = (
+                    np.asarray(data[k], dtype=float) for k in ("times", "positions", "quaternions")
+                )
+        else:
+            with open(path, newline="") as f:
+                rows = [r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
+            if rows and not _is_number(rows[0][0]):
+                rows = rows[1:]  # a header line
+            table = np.array([[float(x) for x in r] for r in rows])
+            if table.ndim != 2 or table.shape[1] != 8:
+                raise ValueError("each row must hold t, x, y, z, qx, qy, qz, qw")
+            times, positions, quaternions = table[:, 0], table[:, 1:4], table[:, 4:8]
+    except (OSError, KeyError, ValueError) as e:
+        raise ValueError(f"{w}: cannot read samples from {path}: {e}") from None
+    try:
+        return _core.trajectories.SampledTrajectory(times, positions, quaternions)
+    except ValueError as e:
+        raise ValueError(f"{w}: {e}") from None
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _trajectory(t: Mapping, where: _Where, base_dir: str = ".") -> Trajectory:
     kind = t.get("type")
     if kind not in _TRAJECTORY_KEYS:
         raise ValueError(
@@ -511,6 +555,8 @@ def _trajectory(t: Mapping, where: _Where) -> Trajectory:
             rate=_num(t.get("rate", 0.1), where("trajectory", "rate")),
             climb=_num(t.get("climb", 0.05), where("trajectory", "climb")),
         )
+    if kind == "sampled":
+        return _sampled(t, where, base_dir)
     points = t.get("points")
     w = where("trajectory", "points")
     if not isinstance(points, list) or not points:
@@ -526,29 +572,58 @@ def _trajectory(t: Mapping, where: _Where) -> Trajectory:
 
 def _controller_spec(t: Mapping, where: _Where) -> tuple[str, dict[str, Any]]:
     key = t.get("type")
-    if key not in CONTROLLERS:
+    if key == "python":
+        path = t.get("class")
+        if not isinstance(path, str) or ":" not in path:
+            raise ValueError(
+                f"{where('controller', 'class')} must be 'package.module:Class' (a subclass of "
+                f"auvtrack.controllers.Controller) for type = 'python', got {path!r}"
+            )
+        key = "python:" + path
+    elif key not in CONTROLLERS:
         raise ValueError(
             f"{where('controller', 'type')} must be one of {sorted(CONTROLLERS)} "
-            f"(1+ and 2+ the paper's hierarchical ones), got {key!r}"
+            f"(1+ and 2+ the paper's hierarchical ones) or 'python', got {key!r}"
         )
+    elif "class" in t:
+        raise ValueError(f"{where('controller', 'class')} applies only to type = 'python'")
     gains = t.get("gains", {})
     if not isinstance(gains, Mapping):
         raise ValueError(f"{where('controller', 'gains')} must be a table of keyword arguments")
     return key, dict(gains)
 
 
+def _python_class(path: str, where: str) -> type:
+    module_name, _, name = path.partition(":")
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as e:
+        raise ValueError(f"{where}: cannot import {module_name!r} ({e})") from None
+    cls = getattr(module, name, None)
+    if not (isinstance(cls, type) and issubclass(cls, _controllers.Controller)):
+        raise ValueError(
+            f"{where}: {path!r} must name a subclass of auvtrack.controllers.Controller, got "
+            f"{type(cls).__name__ if cls is not None else 'nothing'}"
+        )
+    return cls
+
+
 def _make_controller(key: str, gains: Mapping, where: _Where) -> Controller:
+    if key.startswith("python:"):
+        cls = _python_class(key[len("python:") :], where("controller", "class"))
+        try:
+            return cls(**gains)
+        except TypeError as e:
+            raise ValueError(f"{where('controller', 'gains')}: {cls.__name__}: {e}") from None
     cls = CONTROLLERS[key]
+    unknown = _controllers.gains_error(cls, dict(gains))
+    if unknown:
+        raise ValueError(
+            f"{where('controller', 'gains')}: {sorted(gains)} not all accepted by "
+            f"{cls.__name__}: {unknown}"
+        )
     try:
         return cls(**gains)
-    except TypeError:
-        doc = (cls.__init__.__doc__ or "").strip().splitlines()
-
-        signature = doc[0] if doc else cls.__name__
-        raise ValueError(
-            f"{where('controller', 'gains')}: {sorted(gains)} not all accepted by {cls.__name__}; "
-            f"its signature is {signature}"
-        ) from None
     except ValueError as e:
         raise ValueError(f"{where('controller', 'gains')}: {e}") from None
 
@@ -731,6 +806,11 @@ class ScenarioResult:
     control_period: float
     # None only until __post_init__, which sets it to u_applied.
     u: np.ndarray = field(repr=False, default=None)  # type: ignore[arg-type]
+    #: Optional recordings (run(..., record=...)): the kinematic level's V_r, V_r' and the
+    #: controller's internal state after each control step (see SimulationResult).
+    V_r: Optional[np.ndarray] = field(repr=False, default=None)
+    V_r_dot: Optional[np.ndarray] = field(repr=False, default=None)
+    internal: Optional[np.ndarray] = field(repr=False, default=None)
 
     ARRAYS = (
         "t",
@@ -804,12 +884,13 @@ def _run_raw(
     initial: Optional[_core.State] = None,
     record_every: Optional[int] = None,
     seed: Optional[int] = None,
+    record: tuple[str, ...] = (),
 ) -> dict:
-    controller = sc.make_controller()
+    controller = _controllers.native(sc.make_controller())
     return _core.scenario._run_scenario(
         sc.plant if plant is None else plant,
         controller,
-        sc.trajectory,
+        _trajectories.native(sc.trajectory),
         sc.thrusters if thrusters is None else thrusters,
         sc.initial if initial is None else initial,
         sc.duration,
@@ -820,11 +901,16 @@ def _run_raw(
         sc.disturbance if disturbance is None else disturbance,
         sc.noise if noise is None else noise,
         int(sc.seed if seed is None else seed),
+        list(record),
     )
 
 
 def run(
-    sc: Scenario, *, seed: Optional[int] = None, record_every: Optional[int] = None
+    sc: Scenario,
+    *,
+    seed: Optional[int] = None,
+    record_every: Optional[int] = None,
+    record: Any = (),
 ) -> ScenarioResult:
     """Runs a scenario in C++ (the GIL is released) and returns the recorded samples.
 
@@ -836,6 +922,9 @@ def run(
         the same run.
     record_every : int, optional
         Overrides ``[simulation] record_every``.
+    record : tuple of str
+        Optional recordings, as for ``auvtrack.simulate``: "virtual_velocity" (V_r, V_r_dot)
+        and "internal" (the controller's internal state).
     """
     if seed is not None and (
         isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0
@@ -847,7 +936,9 @@ def run(
         or record_every < 1
     ):
         raise ValueError(f"record_every must be an integer >= 1, got {record_every!r}")
-    raw = _run_raw(sc, seed=seed, record_every=record_every)
+    from .simulation import _record_arg
+
+    raw = _run_raw(sc, seed=seed, record_every=record_every, record=_record_arg(record))
     n = raw["samples"]
     return ScenarioResult(
         **{k: raw[k][:n] for k in ScenarioResult.ARRAYS},
@@ -859,6 +950,7 @@ def run(
         peak_command=float(raw["peak_command"]),
         dt=sc.dt,
         control_period=sc.control_period,
+        **{k: raw[k][:n] for k in ("V_r", "V_r_dot", "internal") if k in raw},
     )
 
 

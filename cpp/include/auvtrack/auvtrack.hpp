@@ -4,6 +4,7 @@
 
 #include "auvtrack/adaptive_law.hpp"
 #include "auvtrack/computed_torque_se3.hpp"
+#include "auvtrack/controller.hpp"
 #include "auvtrack/disturbances.hpp"
 #include "auvtrack/euler_adaptive.hpp"
 #include "auvtrack/euler_kinematics.hpp"
@@ -18,6 +19,7 @@
 #include "auvtrack/plant.hpp"
 #include "auvtrack/presets.hpp"
 #include "auvtrack/reference.hpp"
+#include "auvtrack/registry.hpp"
 #include "auvtrack/rk4.hpp"
 #include "auvtrack/sampled_trajectory.hpp"
 #include "auvtrack/scenario_loop.hpp"

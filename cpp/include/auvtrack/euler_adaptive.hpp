@@ -15,6 +15,7 @@
 /// leakage_4, theta_max_4); the paper gives one value for every i. The default (4) is unchanged.
 
 #include "auvtrack/adaptive_law.hpp"
+#include "auvtrack/controller.hpp"
 #include "auvtrack/euler_kinematics.hpp"
 #include "auvtrack/fault.hpp"
 
@@ -44,8 +45,13 @@ struct EulerAdaptiveGains {
 template <typename S>
 class EulerAdaptive {
  public:
+  using Scalar = S;
   using Gains = EulerAdaptiveGains<S>;
   using Vector1 = Eigen::Matrix<S, 1, 1>;
+  using Vector5 = Eigen::Matrix<S, 5, 1>;
+  /// internal_state() = (theta_1..theta_4, theta_5) (5; theta_5 stays at theta0_4 unless
+  /// regressors == 5).
+  static constexpr int kInternalSize = 5;
 
   /// Precondition: gains.check() == nullptr.
   explicit EulerAdaptive(const Gains& gains = Gains()) noexcept : gains_(gains) {
@@ -70,44 +76,41 @@ class EulerAdaptive {
   /// Never throws, allocates or aborts.
   [[nodiscard]] Vector6<S> step(S t, const State<S>& state, const Reference<S>& ref,
                                 S dt) noexcept {
-    fault_ = detail::check_step_inputs(t, state, ref, dt);
-    if (fault_ != Fault::none) return Vector6<S>::Zero();
-    const EulerState<S> x = euler_state<S>(state);
-    const EulerReference<S> xd = euler_reference<S>(ref);
-    if (x.singular || xd.singular) {
-      fault_ = Fault::euler_singularity;
-      return Vector6<S>::Zero();
-    }
-    const S sigma = gains_.sigma;
-    const Vector6<S> e = wrap_eta_angles<S>(x.eta - xd.eta);
-    const Vector6<S> s = (xd.eta_dot - sigma * e) - x.eta_dot;
-    const Vector6<S> eta_r_ddot = xd.eta_ddot - sigma * (x.eta_dot - xd.eta_dot);
-    const S s_norm = s.norm();
-    Vector4<S> norms;
-    norms << eta_r_ddot.norm(), x.eta_dot.norm(), S(1), s_norm;
-    Vector6<S> tau = detail::adaptive_control<S, 4>(theta_, norms, gains_.law.delta, s);
-    const bool five = gains_.regressors == 5;
-    Vector1 norm5;
-    norm5[0] = s_norm * x.eta_dot.norm();  // |phi_5| = |s| |eta'|
-    if (five) tau += detail::adaptive_control<S, 1>(theta5_, norm5, law5_.delta, s);
-    const Vector6<S> u = body_wrench<S>(state.R, x.T, tau);
-    if (!u.allFinite()) {
-      fault_ = Fault::non_finite_output;
-      return Vector6<S>::Zero();
-    }
-    const Vector4<S> next = detail::adaptive_update<S, 4>(
-        theta_, detail::adaptive_rate<S, 4>(gains_.law.f, norms, s_norm), gains_.law, dt);
-    const Vector1 next5 =
-        five ? detail::adaptive_update<S, 1>(
-                   theta5_, detail::adaptive_rate<S, 1>(law5_.f, norm5, s_norm), law5_, dt)
-             : theta5_;
-    if (!next.allFinite() || !next5.allFinite()) {
-      fault_ = Fault::state_overflow;
-      return Vector6<S>::Zero();
-    }
-    theta_ = next;
-    theta5_ = next5;
-    return u;
+    return step_contract<S>(
+        fault_, t, state, ref, dt,
+        [&]() noexcept {
+          StepProposal<S, Vector5> out;
+          const EulerState<S> x = euler_state<S>(state);
+          const EulerReference<S> xd = euler_reference<S>(ref);
+          if (x.singular || xd.singular) {
+            out.fault = Fault::euler_singularity;
+            return out;
+          }
+          const S sigma = gains_.sigma;
+          const Vector6<S> e = wrap_eta_angles<S>(x.eta - xd.eta);
+          const Vector6<S> s = (xd.eta_dot - sigma * e) - x.eta_dot;
+          const Vector6<S> eta_r_ddot = xd.eta_ddot - sigma * (x.eta_dot - xd.eta_dot);
+          const S s_norm = s.norm();
+          Vector4<S> norms;
+          norms << eta_r_ddot.norm(), x.eta_dot.norm(), S(1), s_norm;
+          Vector6<S> tau = detail::adaptive_control<S, 4>(theta_, norms, gains_.law.delta, s);
+          const bool five = gains_.regressors == 5;
+          Vector1 norm5;
+          norm5[0] = s_norm * x.eta_dot.norm();  // |phi_5| = |s| |eta'|
+          if (five) tau += detail::adaptive_control<S, 1>(theta5_, norm5, law5_.delta, s);
+          out.u = body_wrench<S>(state.R, x.T, tau);
+          out.next.template head<4>() = detail::adaptive_update<S, 4>(
+              theta_, detail::adaptive_rate<S, 4>(gains_.law.f, norms, s_norm), gains_.law, dt);
+          out.next[4] =
+              five ? detail::adaptive_update<S, 1>(
+                         theta5_, detail::adaptive_rate<S, 1>(law5_.f, norm5, s_norm), law5_, dt)[0]
+                   : theta5_[0];
+          return out;
+        },
+        [&](const Vector5& next) noexcept {
+          theta_ = next.template head<4>();
+          theta5_[0] = next[4];
+        });
   }
 
   /// The gains the controller was built with.
@@ -116,6 +119,12 @@ class EulerAdaptive {
   [[nodiscard]] const Vector4<S>& theta() const noexcept { return theta_; }
   /// The fifth adaptive gain theta_5 (stays at theta0_4 unless regressors == 5).
   [[nodiscard]] S theta5() const noexcept { return theta5_[0]; }
+  /// The internal state of the contract (controller.hpp): (theta_1..theta_4, theta_5).
+  [[nodiscard]] Vector5 internal_state() const noexcept {
+    Vector5 x;
+    x << theta_, theta5_[0];
+    return x;
+  }
   /// The fault of the last step (Fault::none when it succeeded).
   [[nodiscard]] Fault fault() const noexcept { return fault_; }
 

@@ -86,7 +86,8 @@ template <typename S>
   const Matrix3<S> Rt = state.R.transpose();
   const Matrix3<S> RtRd = Rt * ref.R;
   // Shepperd's method on E = R_d^T R; |q| = 1 to rounding for rotations.
-  Eigen::Quaternion<S> q(Matrix3<S>(RtRd.transpose()));
+  const Matrix3<S> E = RtRd.transpose();  // a named matrix: GCC -O1 warns on the temporary
+  const Eigen::Quaternion<S> q(E);
   const S sign = q.w() < S(0) ? S(-1) : S(1);
   PidSE3Error<S> e;
   e.pose.template head<3>() = Rt * (state.p - ref.p);
@@ -104,6 +105,8 @@ class PidSE3 {
  public:
   using Scalar = S;
   using Gains = PidSE3Gains<S>;
+  /// internal_state() = the integral I (6), for the contract of controller.hpp.
+  static constexpr int kInternalSize = 6;
 
   /// Precondition: gains.check() == nullptr.
   explicit PidSE3(const Gains& gains = Gains()) noexcept : gains_(gains) { reset(); }
@@ -159,6 +162,8 @@ class PidSE3 {
   [[nodiscard]] const Gains& gains() const noexcept { return gains_; }
   /// The integral I = int Ki e dt (N, N m), clamped to the integral limits.
   [[nodiscard]] const Vector6<S>& integral() const noexcept { return integral_; }
+  /// The internal state of the contract (controller.hpp): the integral.
+  [[nodiscard]] Vector6<S> internal_state() const noexcept { return integral_; }
   /// The errors of the last successful step (zero before the first).
   [[nodiscard]] const PidSE3Error<S>& error() const noexcept { return last_; }
   /// The fault of the last step.
