@@ -227,10 +227,10 @@ class EulerAdaptive:
     Controller 1, the Euler-angle adaptive baseline (after Zhao & Yuh 2005; see the docs for
     the reading used). Singular at pitch = +-90 deg by construction.
     """
-    GAINS: typing.ClassVar[tuple] = ('sigma', 'f', 'delta', 'theta0', 'leakage', 'theta_max')
+    GAINS: typing.ClassVar[tuple] = ('sigma', 'f', 'delta', 'theta0', 'leakage', 'theta_max', 'regressors')
     KEY: typing.ClassVar[str] = '1'
     @typing.overload
-    def __init__(self, sigma: typing.SupportsFloat | typing.SupportsIndex = 1.0, f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 1.0, delta: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.1, theta0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, *, leakage: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, theta_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ...) -> None:
+    def __init__(self, sigma: typing.SupportsFloat | typing.SupportsIndex = 1.0, f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 1.0, delta: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.1, theta0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, *, leakage: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, theta_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ..., regressors: typing.SupportsInt | typing.SupportsIndex = 4) -> None:
         """
         Parameters (the paper's values are the defaults)
         ----------
@@ -246,6 +246,9 @@ class EulerAdaptive:
         theta_max : float or (N,)
             Projection bound, theta <= theta_max, > 0 and >= theta0. +inf (the default) is the
             paper's eq. (22). See docs/robustness.md.
+        regressors : int
+            4 (default: phi = (eta_r'', eta', 1, s)) or 5 (adds |phi_5| = |s| |eta'|, the
+            reading of the paper's i = 1..5; term 5 uses the gains of term 4).
         """
     @typing.overload
     def __init__(self, *args: typing.Any, **kwargs: typing.Any) -> None:
@@ -294,7 +297,7 @@ class EulerAdaptive:
         The fault of the last step ('none' when it succeeded).
         """
     @property
-    def internal_state(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    def internal_state(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[5, 1]"]:
         """
         The internal state as one vector (what simulate(record=('internal',)) records).
         """
@@ -302,6 +305,11 @@ class EulerAdaptive:
     def leakage(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         """
         sigma-modification rates (4,), 1/s (0: the paper's eq. 22).
+        """
+    @property
+    def regressors(self) -> int:
+        """
+        4 or 5.
         """
     @property
     def sigma(self) -> float:
@@ -314,6 +322,11 @@ class EulerAdaptive:
     @property
     def theta0(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         ...
+    @property
+    def theta5(self) -> float:
+        """
+        Adaptive gain theta_5 (regressors = 5).
+        """
     @property
     def theta_max(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         """
