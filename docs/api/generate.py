@@ -17,8 +17,8 @@ HERE = Path(__file__).resolve().parent
 MODULES = [
     ("auvtrack.simulation", "One closed-loop run in C++: simulate, SimulationResult"),
     ("auvtrack.batch", "Many runs on threads: simulate_batch, BatchResult"),
-    ("auvtrack.controllers", "The paper's four controllers (C++)"),
-    ("auvtrack.trajectories", "Helix, pitch loop, waypoints, your own (C++)"),
+    ("auvtrack.controllers", "The registered controllers (C++) and your own (Python, C ABI)"),
+    ("auvtrack.trajectories", "Helix, pitch loop, waypoints, sampled, your own (C++)"),
     ("auvtrack.so3", "SO(3) operations (C++)"),
     ("auvtrack.vehicles", "Vehicle models and their parameter files"),
     ("auvtrack.thrusters", "Thruster layouts, allocation and saturation"),
@@ -28,6 +28,7 @@ MODULES = [
     ("auvtrack.plotting", "Figures of runs (PNG, PDF, SVG)"),
     ("auvtrack.scenario_plots", "Figures of scenario runs and Monte-Carlo studies"),
     ("auvtrack.animate", "Animations of runs (GIF, MP4)"),
+    ("auvtrack.gain_plots", "Figures of the adaptive gains from recorded internal state"),
     ("auvtrack.data_files", "The shipped scenarios and vehicle files"),
     ("auvtrack.reproduce", "The paper's Section 5 reproduction"),
     ("auvtrack.reproduction_evidence", "The reproduction's claim scores and computed evidence"),

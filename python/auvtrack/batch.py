@@ -5,7 +5,7 @@ grid (duration, dt, control period, record_every) is shared, so the results stac
 with a leading run axis. Built-in controllers and trajectories, ``Waypoints`` and C-ABI
 controllers (``CFunction``) run in the threads without the GIL. Python controllers and
 trajectories work too: each of their calls takes the GIL, so those runs are serialised on it
-(docs/controllers.md gives the cost).
+(the *Controllers* page of the documentation gives the cost).
 """
 
 from __future__ import annotations

@@ -13,7 +13,8 @@ read-only gains (``GAINS`` lists a class's gain keywords; an unknown one raises 
 Your own controller, in Python: subclass ``Controller`` and implement ``step`` (and ``reset`` if it
 has state). At native speed without writing C++: a ``numba.cfunc`` or a ctypes function with the C
 ABI of ``auvtrack/c_abi.h``, wrapped in ``CFunction``. Both run in ``simulate``,
-``simulate_batch``, scenario files and ``auvtrack montecarlo`` (docs/controllers.md).
+``simulate_batch``, scenario files and ``auvtrack montecarlo`` (the *Controllers* page of
+the documentation).
 """
 
 from __future__ import annotations
@@ -105,7 +106,7 @@ class CFunction:
         ``int32 step(const double* input, double* state, double* u, void* user_data)``, e.g. a
         ``numba.cfunc("int32(CPointer(float64), CPointer(float64), CPointer(float64), voidptr)")``.
         ``input`` holds ``C_INPUT_SIZE`` = 44 doubles: t, R (row-major), p, V, R_d, p_d, v_d,
-        w_d, v_d', w_d', dt. It returns 0, or a fault code (docs/controllers.md).
+        w_d, v_d', w_d', dt. It returns 0, or a fault code (see the *Controllers* page).
     state_size : int
         Doubles of internal state (0 to ``C_MAX_STATE`` = 64); the loops commit the state only
         when a step succeeds.
