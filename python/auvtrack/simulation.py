@@ -89,6 +89,27 @@ class SimulationResult:
     V_r_dot: Optional[np.ndarray] = None
     internal: Optional[np.ndarray] = None
 
+    def __repr__(self) -> str:
+        """Sizes, duration and outcome, not the arrays."""
+        n = len(self.t)
+        end = float(self.t[-1]) if n else 0.0
+        if self.diverged:
+            at = end if self.diverged_at is None else self.diverged_at
+            outcome = f"diverged at t = {at:.3f} s" + (
+                f" ({self.fault})" if self.fault != "none" else ""
+            )
+        elif n:
+            outcome = (
+                f"final errors {float(self.position_error[-1]):.3g} m, "
+                f"{float(self.rotation_error[-1]):.3g} rad"
+            )
+        else:
+            outcome = "no samples"
+        return (
+            f"SimulationResult({n} samples over {end:.4g} s, dt = {self.dt:g} s, "
+            f"control period {self.control_period:g} s; {outcome})"
+        )
+
 
 #: What ``record=`` accepts.
 RECORDINGS = ("virtual_velocity", "internal")
@@ -132,27 +153,6 @@ def _thrusters_arg(thrusters: Any, vehicle: _core.Vehicle) -> Any:
             f"{type(thrusters).__name__}"
         )
     return thrusters
-
-    def __repr__(self) -> str:
-        """Sizes, duration and outcome, not the arrays."""
-        n = len(self.t)
-        end = float(self.t[-1]) if n else 0.0
-        if self.diverged:
-            at = end if self.diverged_at is None else self.diverged_at
-            outcome = f"diverged at t = {at:.3f} s" + (
-                f" ({self.fault})" if self.fault != "none" else ""
-            )
-        elif n:
-            outcome = (
-                f"final errors {float(self.position_error[-1]):.3g} m, "
-                f"{float(self.rotation_error[-1]):.3g} rad"
-            )
-        else:
-            outcome = "no samples"
-        return (
-            f"SimulationResult({n} samples over {end:.4g} s, dt = {self.dt:g} s, "
-            f"control period {self.control_period:g} s; {outcome})"
-        )
 
 
 #: Largest number of integration steps a run may have: the step index k and t_k = k dt stay exact

@@ -113,7 +113,9 @@ TEST(Contract, InternalStateHoldsWhatTheAccessorsExpose) {
   }
   EXPECT_EQ(a.internal_state(), a.theta());
   EXPECT_NE(a.theta(), Vector5<double>::Zero());
-  EXPECT_EQ(ea.internal_state(), ea.theta());
+  const auto xea = ea.internal_state();
+  EXPECT_EQ(Vector4<double>(xea.head<4>()), ea.theta());
+  EXPECT_EQ(xea[4], ea.theta5());
   const auto xr = r.internal_state();
   EXPECT_EQ(Vector6<double>(xr.head<6>()), r.e0());
   EXPECT_EQ(Vector6<double>(xr.segment<6>(6)), r.integral());
