@@ -76,14 +76,15 @@ cmake -S . -B "$BUILD" -G "Unix Makefiles" -DCMAKE_BUILD_TYPE=None \
   -DCMAKE_CXX_FLAGS="$SANITIZE -O1 $DEBUG_INFO" \
   -DCMAKE_EXE_LINKER_FLAGS="$SANITIZE" \
   -DAUVTRACK_BUILD_TESTS=ON -DAUVTRACK_BUILD_PYTHON=OFF >/dev/null
-# Tests that replace malloc and operator new to count allocations (test_no_heap, test_plant)
+# Tests that replace malloc and operator new to count allocations (those that include
+# tests/cpp/allocation_counter.hpp: test_no_heap, test_baselines_no_heap, test_plant)
 # cannot coexist with ASan's own allocator: they are left out here (they run in the normal
 # build, `make test-cpp`), and ctest skips their placeholders (<target>_NOT_BUILT).
 targets=()
 skipped=()
 for source in tests/cpp/test_*.cpp; do
   name=$(basename "$source" .cpp)
-  if grep -q "__libc_malloc" "$source"; then skipped+=("$name"); else targets+=("$name"); fi
+  if grep -q '#include "allocation_counter.hpp"' "$source"; then skipped+=("$name"); else targets+=("$name"); fi
 done
 echo "not built under ASan (they replace malloc): ${skipped[*]:-none}"
 available=$(cmake --build "$BUILD" --target help)

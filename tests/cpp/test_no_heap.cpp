@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "allocation_counter.hpp"
 #include "auvtrack/euler_adaptive.hpp"
 #include "auvtrack/euler_rise.hpp"
 #include "auvtrack/fixed_rate_controller.hpp"
@@ -23,30 +24,6 @@
 #include "auvtrack/types.hpp"
 #include "auvtrack/vehicle.hpp"
 #include "auvtrack/virtual_velocity.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-extern "C" void* __libc_malloc(std::size_t);  // glibc's real malloc and free
-extern "C" void __libc_free(void*);
-extern "C" void* malloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed))
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-
-void* operator new(std::size_t size) {
-  if (void* p = malloc(size ? size : 1)) return p;  // counted by malloc above
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  __libc_free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  __libc_free(p);
-}
 
 namespace auvtrack {
 namespace {

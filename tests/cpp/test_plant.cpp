@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "auvtrack/disturbances.hpp"
 #include "auvtrack/helix.hpp"
 #include "auvtrack/hierarchical_rise.hpp"
@@ -26,29 +27,6 @@
 #include "auvtrack/types.hpp"
 #include "auvtrack/vehicle.hpp"
 #include "test_util.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void __libc_free(void*);
-extern "C" void* malloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed))
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* operator new(std::size_t size) {
-  if (void* p = malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  __libc_free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  __libc_free(p);
-}
 
 namespace auvtrack {
 namespace {
