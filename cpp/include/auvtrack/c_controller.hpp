@@ -30,8 +30,11 @@ class CController {
       : fn_(fn), reset_fn_(reset_fn), user_data_(user_data), n_(state_size) {
     initial_.data.fill(0.0);
     initial_.n = std::clamp(n_, 0, kInternalSize);
-    if (initial_state != nullptr)
-      std::copy(initial_state, initial_state + initial_.n, initial_.data.begin());
+    if (initial_state != nullptr)  // a C ABI: a pointer and its length, nothing safer to take
+      std::copy(
+          initial_state,
+          initial_state + initial_.n,  // NOLINT(cppcoreguidelines-pro-bounds-pointer-arithmetic)
+          initial_.data.begin());
     state_ = initial_;  // (reset_fn is left for the loops' reset())
   }
 
@@ -56,7 +59,7 @@ class CController {
         fault_, t, x, ref, dt,
         [&]() noexcept {
           StepProposal<double, Buffer> out;
-          std::array<double, kInputSize> in;
+          std::array<double, kInputSize> in{};
           pack(in, t, x, ref, dt);
           out.next = state_;
           out.u.setZero();

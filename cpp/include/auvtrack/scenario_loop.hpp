@@ -89,7 +89,7 @@ struct ScenarioLoop {
   Thrusters<S, N> actuators;
   GaussMarkov<S, 3> current;
   GaussMarkov<S, 6> wrench_noise;
-  bool random_wrench;
+  bool random_wrench = false;
   State<S> measured, next;
   QuaternionState<S> plant_state;  // carried like simulate()
   Vector6<S> u_command = Vector6<S>::Zero();
