@@ -88,7 +88,11 @@ for source in tests/cpp/test_*.cpp; do
 done
 echo "not built under ASan (they replace malloc): ${skipped[*]:-none}"
 available=$(cmake --build "$BUILD" --target help)
-if grep -q readme_quickstart <<<"$available"; then targets+=(readme_quickstart); fi
+# The programs that tests/cpp/CMakeLists.txt builds besides test_*.cpp (the README's C++
+# quickstart, the own-controller example of docs/controllers.md) run under the sanitizers too.
+for extra in readme_quickstart own_controller_example; do
+  if grep -q "$extra" <<<"$available"; then targets+=("$extra"); fi
+done
 cmake --build "$BUILD" -j "$JOBS" --target "${targets[@]}"
 ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" -E "_NOT_BUILT$"
 
