@@ -121,6 +121,14 @@ def _escape_bars(
         )
         if "|" in line and not table_row:
             lines[i] = _BAR.sub(r"\\|", line)
+        # pybind11's signatures, e.g. ``__init__(self, *args, **kwargs)`` or ``(k1, *, leakage)``:
+        # reST reads a bare * as the start of emphasis.
+        lines[i] = (
+            lines[i]
+            .replace("**kwargs", r"\*\*kwargs")
+            .replace("*args", r"\*args")
+            .replace(", *,", r", \*,")  # a keyword-only marker
+        )
 
 
 def _section_remarks(

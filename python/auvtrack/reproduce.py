@@ -16,14 +16,15 @@ paper's gains and initial state, and writes into an output directory
 ``k1_mechanism.png``
     Controller 1+'s commanded speed against Controller 1's over the approach.
 
+``*.png``
+    The paper's Figs. 1-6 and A.1-A.4, 3-D paths and a pitch-loop overview
+    (see :data:`auvtrack.plotting.FIGURE_FILES`).
+
 The runs are made on two vehicles, reported side by side: the a-priori ODIN surrogate and the
 vehicle identified from the paper's Tables 3-4 (``identify_vehicle.py``, ``make identify``). On the
 identified vehicle Tables 3-4 are in-sample (agreement there is by construction); Tables 1-2,
 the figures' time histories, the pitch-loop outcomes and the prediction of Table 4 from a fit to
 Table 3 alone are held out.
-``*.png``
-    The paper's Figs. 1-6 and A.1-A.4, 3-D paths and a pitch-loop overview
-    (see :data:`auvtrack.plotting.FIGURE_FILES`).
 """
 
 from __future__ import annotations
