@@ -2,7 +2,7 @@
 #   make reproduce   installs what is missing, builds, runs the paper reproduction (results/)
 #   make test        installs what is missing, runs every check CI runs (lint, C++ and Python
 #                    tests, sanitizers, the firmware path, every supported Python)
-# For development: make check (incremental build, fast tests, under a minute), make lint,
+# For development: make check (incremental build, fast tests), make lint,
 # make dev (an editable install of the package); CONTRIBUTING.md has the details.
 SHELL := /bin/bash
 PYTHON ?= python3
