@@ -34,6 +34,7 @@ MODULES = [
     ("auvtrack.reproduction_evidence", "The reproduction's claim scores and computed evidence"),
     ("auvtrack.identification", "The vehicle identified from the paper's published inputs"),
     ("auvtrack.paper_values", "The paper's published numbers"),
+    ("auvtrack.safe_io", "Checked output directories, atomic writes, strict JSON"),
     ("auvtrack.pil", "Processor in the loop: the firmware image in QEMU flies the plant"),
     ("auvtrack.cli", "The auvtrack command"),
     ("auvtrack._core", "The compiled core: state, pose, vehicle, virtual velocity, RK4"),

@@ -72,6 +72,8 @@ struct ScenarioOutcome {
   S saturated_time = S(0);    ///< time during which the held command was saturated, s
   S peak_thrust = S(0);       ///< max_t max_i |f_i(t)| of the applied forces, N
   S peak_command = S(0);      ///< max_t max_i |(B^+ u_c)_i| before the limits, N
+  bool stopped = false;       ///< ended early by the caller's stop request (see simulate.hpp)
+  S stopped_at = S(0);        ///< s, meaningful when stopped
 };
 
 namespace detail {
@@ -149,12 +151,15 @@ struct ScenarioLoop {
 /// `thrusters` is copied and reset to zero force; `gen` supplies every random draw, in a fixed
 /// order (measurement noise at control steps, then the current's and the disturbance's
 /// processes at every step, only for the random parts). Controller must satisfy the contract of
-/// controller.hpp. Preconditions: validated options, conditions and thrusters.
-template <typename S, int N, class Controller, class Traj, class Gen, class Recorder>
+/// controller.hpp. `stop` is asked every kStopPollSteps steps whether to end the run early (see
+/// simulate()). Preconditions: validated options, conditions and thrusters.
+template <typename S, int N, class Controller, class Traj, class Gen, class Recorder,
+          class Stop = NeverStop>
 ScenarioOutcome<S> run_scenario(const Vehicle<S>& plant_vehicle, Controller& controller,
                                 const Traj& trajectory, const Thrusters<S, N>& thrusters,
                                 const ScenarioConditions<S>& conditions, const State<S>& initial,
-                                const SimulationOptions<S>& options, Gen& gen, Recorder&& record) {
+                                const SimulationOptions<S>& options, Gen& gen, Recorder&& record,
+                                Stop&& stop = Stop{}) {
   ScenarioOutcome<S> outcome;
   Thrusters<S, N> actuators = thrusters;
   actuators.reset();
@@ -175,11 +180,13 @@ ScenarioOutcome<S> run_scenario(const Vehicle<S>& plant_vehicle, Controller& con
       initial,
       QuaternionState<S>::from(initial)};
   const SimulationOutcome<S> run =
-      detail::closed_loop(controller, trajectory, initial, options, loop);
+      detail::closed_loop(controller, trajectory, initial, options, loop, stop);
   outcome.samples = run.samples;
   outcome.diverged = run.diverged;
   outcome.diverged_at = run.diverged_at;
   outcome.fault = run.fault;
+  outcome.stopped = run.stopped;
+  outcome.stopped_at = run.stopped_at;
   return outcome;
 }
 

@@ -62,7 +62,19 @@ struct SimulationOutcome {
   bool diverged = false;      ///< stopped early on a non-finite or absurd value
   S diverged_at = S(0);       ///< time of the divergence, s (meaningful when diverged)
   Fault fault = Fault::none;  ///< the controller's fault if that is what stopped the run
+  bool stopped = false;       ///< stopped early because the caller's stop request said so
+  S stopped_at = S(0);        ///< time of that stop, s (meaningful when stopped)
 };
+
+/// The default stop request of the closed loops: never stop early.
+struct NeverStop {
+  [[nodiscard]] constexpr bool operator()() const noexcept { return false; }
+};
+
+/// How often (in integration steps) the closed loops ask their stop request whether to end the
+/// run: often enough for a prompt stop (64 steps are tens of microseconds of a built-in loop),
+/// rarely enough that a request which reads a clock costs nothing measurable per step.
+inline constexpr std::int64_t kStopPollSteps = 64;
 
 namespace detail {
 
@@ -77,11 +89,14 @@ namespace detail {
 ///  4. when k is a multiple of record_every: loop.record(index, t, state, ref, u,
 ///     position_error, rotation_error);
 ///  5. after the last step (k = steps()) stop; otherwise state = loop.advance(t, u).
+/// Every kStopPollSteps steps (first at step kStopPollSteps - 1) it also asks stop() and, when that
+/// returns true, ends the run as stopped at t (the samples recorded so far are kept). This is how a
+/// caller makes a long run interruptible (the Python bindings check for Ctrl-C and a cancel token).
 /// Loop supplies those hooks (see simulate() and run_scenario() for the two loops). No heap.
-template <typename S, class Controller, class Traj, class Loop>
+template <typename S, class Controller, class Traj, class Loop, class Stop>
 SimulationOutcome<S> closed_loop(Controller& controller, const Traj& trajectory,
                                  const State<S>& initial, const SimulationOptions<S>& options,
-                                 Loop& loop) {
+                                 Loop& loop, Stop& stop) {
   AUVTRACK_ASSERT_CONTROLLER(Controller);
   static_assert(std::is_same_v<typename Controller::Scalar, S>,
                 "the controller's Scalar must be the simulation's scalar");
@@ -93,8 +108,17 @@ SimulationOutcome<S> closed_loop(Controller& controller, const Traj& trajectory,
   // Steps left until the controller runs and until the next sample: k % *_every == 0 without
   // an integer division per step.
   std::int64_t until_control = 0, until_record = 0;
+  std::int64_t until_poll = kStopPollSteps;
   for (std::int64_t k = 0;; ++k) {
     const S t = static_cast<S>(k) * options.dt;
+    if (--until_poll == 0) {
+      until_poll = kStopPollSteps;
+      if (stop()) {
+        outcome.stopped = true;
+        outcome.stopped_at = t;
+        break;
+      }
+    }
     const Reference<S> ref = trajectory.at(t);
     const S position_error = (state.p - ref.p).norm();
     if (diverged(state, position_error, options)) {
@@ -161,20 +185,23 @@ struct NominalLoop {
 /// dt = control_every * dt), records the sample when k is a multiple of record_every by calling
 /// record(index, sample), and advances the plant by one RK4 step with u held. The run stops
 /// as diverged when the state is non-finite, |V| > max_speed, |p - p_d| > max_position_error or
-/// the controller reports a fault. Precondition: validated options (dt > 0, *_every >= 1).
-/// Controller must satisfy the contract of controller.hpp (checked at compile time).
+/// the controller reports a fault. `stop` (a callable returning bool, NeverStop by default) is
+/// asked every kStopPollSteps steps whether to end the run early (SimulationOutcome::stopped).
+/// Precondition: validated options (dt > 0, *_every >= 1). Controller must satisfy the contract
+/// of controller.hpp (checked at compile time).
 ///
 /// The plant is stepped as a QuaternionState (see rk4.hpp) carried from step to step; the State
 /// that the controller and the recorder see has R rebuilt from that unit quaternion. This equals
 /// calling rk4_step() on the State at every step up to rounding (that call would convert R back
 /// into a quaternion first).
-template <typename S, class Controller, class Traj, class Recorder>
+template <typename S, class Controller, class Traj, class Recorder, class Stop = NeverStop>
 SimulationOutcome<S> simulate(const Vehicle<S>& vehicle, Controller& controller,
                               const Traj& trajectory, const State<S>& initial,
-                              const SimulationOptions<S>& options, Recorder&& record) {
+                              const SimulationOptions<S>& options, Recorder&& record,
+                              Stop&& stop = Stop{}) {
   detail::NominalLoop<S, std::remove_reference_t<Recorder>> loop{
       vehicle, options.dt, record, QuaternionState<S>::from(initial), initial};
-  return detail::closed_loop(controller, trajectory, initial, options, loop);
+  return detail::closed_loop(controller, trajectory, initial, options, loop, stop);
 }
 
 }  // namespace auvtrack

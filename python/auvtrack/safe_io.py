@@ -1,0 +1,213 @@
+"""Output files that never lose data: checked output directories, atomic writes, strict JSON.
+
+Every file auvtrack writes goes through this module:
+
+- :func:`prepare_output_dir` checks an output directory *before* any work is done: ``''`` is
+  refused, an existing file is refused, a non-empty directory is refused unless ``force=True``,
+  and the directory must be writable (a probe file is created and removed).
+- :func:`atomic_writer` (and :func:`write_text`, :func:`write_bytes`, :func:`savez`,
+  :func:`savefig` built on it) writes to a temporary file in the target's directory, flushes and
+  fsyncs it, then renames it over the target with :func:`os.replace`. A failed write (a full
+  disk, an exception while producing the content, Ctrl-C) removes the temporary file and leaves
+  the previous file, if any, exactly as it was.
+- :func:`to_strict_json` / :func:`json_text` produce standard JSON (``allow_nan=False``): NaN
+  and infinities become ``null``, numpy scalars and arrays become numbers and lists. Strict
+  readers (JavaScript's ``JSON.parse``, Go, jq) reject the ``NaN``/``Infinity`` tokens that
+  Python's :mod:`json` writes by default.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import os
+import tempfile
+from collections.abc import Iterator, Mapping
+from pathlib import Path
+from typing import IO, Any, Union
+
+import numpy as np
+
+__all__ = [
+    "atomic_writer",
+    "check_output_file",
+    "json_text",
+    "prepare_output_dir",
+    "savefig",
+    "savez",
+    "to_strict_json",
+    "write_bytes",
+    "write_json",
+    "write_text",
+]
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+def prepare_output_dir(path: PathLike, *, force: bool = False, what: str = "--out") -> Path:
+    """Checks (and creates) an output directory before anything is computed.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The directory. It may not exist yet (it is created with its parents).
+    force : bool
+        Allow a directory that already holds files; the files auvtrack writes there are then
+        replaced (each atomically), other files are left alone.
+    what : str
+        How the caller names the argument in error messages (a CLI option, a keyword).
+
+    Returns
+    -------
+    pathlib.Path
+        The directory, created.
+
+    Raises
+    ------
+    ValueError
+        ``path`` is empty, is an existing file, is a non-empty directory and ``force`` is false,
+        or cannot be created or written.
+    """
+    text = os.fspath(path)
+    if not isinstance(text, str) or text.strip() == "":
+        raise ValueError(f"{what}: an empty path is not an output directory")
+    out = Path(text)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"{what}: {text!r} exists and is not a directory")
+    if out.is_dir() and any(out.iterdir()) and not force:
+        raise ValueError(
+            f"{what}: {text!r} is not empty; choose a new directory or pass force "
+            "(--force) to replace the files written there"
+        )
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        # Writable? Probe with a temporary file rather than trusting permission bits (read-only
+        # mounts, ACLs, quotas).
+        fd, probe = tempfile.mkstemp(prefix=".auvtrack-probe-", dir=out)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as e:
+        raise ValueError(f"{what}: cannot write into {text!r}: {e.strerror or e}") from e
+    return out
+
+
+def check_output_file(path: PathLike, *, what: str = "--out") -> Path:
+    """Checks, before anything is computed, that a file can be written at ``path``.
+
+    The parent directory must exist and be writable, and ``path`` must not be a directory. The
+    file itself is not created.
+
+    Raises
+    ------
+    ValueError
+        Naming ``what`` and the reason.
+    """
+    text = os.fspath(path)
+    if not isinstance(text, str) or text.strip() == "":
+        raise ValueError(f"{what}: an empty path is not an output file")
+    target = Path(text)
+    if target.is_dir():
+        raise ValueError(f"{what}: {text!r} is a directory, not a file")
+    parent = target.parent if str(target.parent) else Path(".")
+    if not parent.is_dir():
+        raise ValueError(f"{what}: the directory of {text!r} does not exist")
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".auvtrack-probe-", dir=parent)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as e:
+        raise ValueError(f"{what}: cannot write into {str(parent)!r}: {e.strerror or e}") from e
+    return target
+
+
+@contextlib.contextmanager
+def atomic_writer(path: PathLike, mode: str = "w", **open_kwargs: Any) -> Iterator[IO[Any]]:
+    """Opens a temporary file beside ``path``; on success it replaces ``path`` atomically.
+
+    ``mode`` is ``"w"`` (text; ``newline``/``encoding`` may be given, UTF-8 by default) or
+    ``"wb"``. If the block raises (or the write, flush or fsync fails), the temporary file is
+    removed and ``path`` is left as it was.
+    """
+    if mode not in ("w", "wb"):
+        raise ValueError(f"mode: 'w' or 'wb', not {mode!r}")
+    target = Path(os.fspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    try:
+        if mode == "w":
+            open_kwargs.setdefault("encoding", "utf-8")
+        with os.fdopen(fd, mode, **open_kwargs) as f:
+            yield f
+            f.flush()
+            os.fsync(f.fileno())
+        # mkstemp creates 0600; give the file the permissions a plain open() would have.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def write_text(path: PathLike, text: str) -> str:
+    """Writes ``text`` (UTF-8) to ``path`` atomically; returns ``str(path)``."""
+    with atomic_writer(path, "w") as f:
+        f.write(text)
+    return os.fspath(path)
+
+
+def write_bytes(path: PathLike, data: bytes) -> str:
+    """Writes ``data`` to ``path`` atomically; returns ``str(path)``."""
+    with atomic_writer(path, "wb") as f:
+        f.write(data)
+    return os.fspath(path)
+
+
+def savez(path: PathLike, **arrays: Any) -> str:
+    """:func:`numpy.savez_compressed` of ``arrays`` to ``path``, atomically; returns the path."""
+    with atomic_writer(path, "wb") as f:
+        np.savez_compressed(f, **arrays)
+    return os.fspath(path)
+
+
+def savefig(fig: Any, path: PathLike, **kwargs: Any) -> str:
+    """``fig.savefig(path, **kwargs)`` atomically (the format from ``path``'s suffix)."""
+    kwargs.setdefault("format", Path(os.fspath(path)).suffix.lstrip(".") or None)
+    with atomic_writer(path, "wb") as f:
+        fig.savefig(f, **kwargs)
+    return os.fspath(path)
+
+
+def to_strict_json(x: Any) -> Any:
+    """``x`` with every non-finite float replaced by ``None`` and numpy values made plain.
+
+    Mappings keep their keys (made ``str``), sequences and arrays become lists, numpy scalars
+    become Python numbers, ``bool`` stays ``bool``. Other objects are returned as they are (and
+    :func:`json.dumps` decides whether it can write them).
+    """
+    if isinstance(x, Mapping):
+        return {str(k): to_strict_json(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [to_strict_json(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return [to_strict_json(v) for v in x.tolist()]
+    if isinstance(x, (bool, np.bool_)):
+        return bool(x)
+    if isinstance(x, np.integer):
+        return int(x)
+    if isinstance(x, (float, np.floating)):
+        value = float(x)
+        return value if math.isfinite(value) else None
+    return x
+
+
+def json_text(x: Any, *, indent: int = 2) -> str:
+    """Standard JSON text of ``x`` (see :func:`to_strict_json`), ending in a newline."""
+    return json.dumps(to_strict_json(x), indent=indent, allow_nan=False) + "\n"
+
+
+def write_json(path: PathLike, x: Any, *, indent: int = 2) -> str:
+    """Writes :func:`json_text` of ``x`` to ``path`` atomically; returns the path."""
+    return write_text(path, json_text(x, indent=indent))
