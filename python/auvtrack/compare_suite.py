@@ -1,0 +1,344 @@
+"""Suite files of ``auvtrack compare``: the conditions every controller is run under.
+
+A suite is a TOML file: a name, a description, ``[defaults]`` (scenario sections merged into
+every condition), ``[metrics]`` (thresholds of the settling times and the envelopes' grid) and a
+list of ``[[conditions]]``. Each condition is a scenario (the documentation's *Scenarios* page)
+without ``[vehicle]``, ``[controller]`` and ``[outputs]``: its ``vehicles`` list says which
+vehicles it runs on, ``controllers`` (optional) which controllers, and a ``[montecarlo]`` table
+makes it a Monte-Carlo set with a fixed seed. Every mistake is refused with a ``ValueError`` that
+names the file, the condition and the key.
+
+>>> from auvtrack import compare_suite                 # doctest: +SKIP
+>>> suite = compare_suite.load(compare_suite.STANDARD)  # doctest: +SKIP
+>>> [c.name for c in suite.conditions]                 # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import copy
+import os
+import sys
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Optional, Union
+
+from . import scenario as scn
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - exercised only on Python < 3.11
+    import tomli as tomllib
+
+__all__ = [
+    "CONDITION_KEYS",
+    "GROUPS",
+    "METRIC_KEYS",
+    "PAPER",
+    "STANDARD",
+    "SUITES_DIR",
+    "Condition",
+    "Suite",
+    "from_mapping",
+    "load",
+    "resolve",
+    "suite_names",
+]
+
+#: Folder of the suite files shipped with the package.
+SUITES_DIR = Path(__file__).resolve().parent / "data" / "suites"
+#: The standard suite of ``auvtrack compare`` (nominal and perturbed runs on two vehicles).
+STANDARD = SUITES_DIR / "standard.toml"
+#: The paper's eight runs (Section 5): the comparison behind ``auvtrack reproduce``.
+PAPER = SUITES_DIR / "paper.toml"
+
+#: The groups a condition may belong to (the report lists them in this order).
+GROUPS = ("nominal", "perturbed")
+#: Scenario sections a condition (or ``[defaults]``) may hold.
+SCENARIO_SECTIONS = (
+    "trajectory",
+    "initial",
+    "thrusters",
+    "current",
+    "disturbance",
+    "noise",
+    "mismatch",
+    "simulation",
+    "success",
+    "montecarlo",
+)
+#: Every key of a ``[[conditions]]`` entry.
+CONDITION_KEYS = {"name", "group", "description", "vehicles", "controllers"} | set(
+    SCENARIO_SECTIONS
+)
+#: The keys of ``[metrics]`` and their defaults: the settling-time thresholds (m, rad) and the
+#: number of points of the error envelopes.
+METRIC_KEYS: dict[str, Any] = {
+    "settle_position": 0.05,
+    "settle_rotation": 0.005,
+    "envelope_points": 200,
+}
+_TOP = {"name", "description", "defaults", "metrics", "conditions"}
+#: The sections that make a condition need the scenario loop (thrusters, disturbances, noise,
+#: mismatch, Monte-Carlo); without them it runs on ideal actuators in ``simulate_batch``.
+PERTURBING = ("thrusters", "current", "disturbance", "noise", "mismatch", "montecarlo")
+
+
+@dataclass
+class Condition:
+    """One condition of a suite, validated against the scenario schema on every vehicle.
+
+    Attributes
+    ----------
+    name, group, description : str
+    vehicles : list of str
+        Built-in vehicle names (``auvtrack.scenario.BUILTIN_VEHICLES``) or vehicle files.
+    controllers : list of str or None
+        The controller labels that run this condition (None: all of them).
+    data : dict
+        The scenario mapping without ``[vehicle]`` and ``[controller]`` (defaults merged in).
+    runs : int
+        Runs per controller and vehicle: ``[montecarlo] runs``, or 1.
+    ideal : bool
+        Whether it runs on ideal actuators with no disturbance (``simulate_batch``) rather than
+        in the scenario loop.
+    """
+
+    name: str
+    group: str
+    description: str
+    vehicles: list[str]
+    controllers: Optional[list[str]]
+    data: dict
+    runs: int
+    ideal: bool
+
+    def scenario_mapping(self, vehicle: str) -> dict:
+        """The scenario mapping of this condition on ``vehicle``, with a placeholder controller
+        (the comparison supplies its own controllers)."""
+        data = copy.deepcopy(self.data)
+        data["name"] = self.name
+        path = Path(vehicle)
+        if vehicle in scn.BUILTIN_VEHICLES:
+            data["vehicle"] = {"builtin": vehicle}
+        else:
+            data["vehicle"] = {"file": str(path)}
+        data["controller"] = {"type": "1+"}
+        return data
+
+
+@dataclass
+class Suite:
+    """A validated suite file.
+
+    Attributes
+    ----------
+    name, description, source : str
+    base_dir : str
+        Folder that relative vehicle files are resolved against.
+    metrics : dict
+        ``[metrics]`` with its defaults (:data:`METRIC_KEYS`).
+    conditions : list of Condition
+    """
+
+    name: str
+    description: str
+    source: str
+    base_dir: str
+    metrics: dict
+    conditions: list[Condition] = field(default_factory=list)
+
+    def vehicles(self) -> list[str]:
+        """Every vehicle of the suite, in order of first appearance."""
+        out: list[str] = []
+        for c in self.conditions:
+            out.extend(v for v in c.vehicles if v not in out)
+        return out
+
+
+def suite_names() -> list[str]:
+    """The names of the shipped suites (``standard``, ``paper``, ...)."""
+    return sorted(p.stem for p in SUITES_DIR.glob("*.toml"))
+
+
+def resolve(name_or_path: Union[str, os.PathLike]) -> Path:
+    """The file of a suite given by shipped name (``standard``) or path.
+
+    Raises
+    ------
+    ValueError
+        If it is neither a shipped suite nor an existing file.
+    """
+    text = os.fspath(name_or_path)
+    if text in suite_names():
+        return SUITES_DIR / f"{text}.toml"
+    path = Path(text)
+    if path.is_file():
+        return path
+    raise ValueError(
+        f"suite {text!r}: neither a shipped suite ({', '.join(suite_names())}) nor a file"
+    )
+
+
+def load(path: Union[str, os.PathLike]) -> Suite:
+    """Reads and validates a suite file (a shipped name such as ``standard`` or a path).
+
+    Raises
+    ------
+    ValueError
+        Naming the file, the condition and the key, for anything missing, unknown or invalid.
+    """
+    file = resolve(path)
+    try:
+        with file.open("rb") as f:
+            data = tomllib.load(f)
+    except tomllib.TOMLDecodeError as e:
+        raise ValueError(f"{file}: not valid TOML: {e}") from None
+    return from_mapping(data, base_dir=str(file.resolve().parent), source=str(file))
+
+
+def _merge(base: Mapping, over: Mapping) -> dict:
+    """``over`` merged into a copy of ``base``, tables recursively (``over`` wins)."""
+    out = copy.deepcopy(dict(base))
+    for k, v in over.items():
+        if isinstance(v, Mapping) and isinstance(out.get(k), Mapping):
+            out[k] = _merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def _strings(value: Any, where: str) -> list[str]:
+    if (
+        not isinstance(value, list)
+        or not value
+        or not all(isinstance(x, str) and x for x in value)
+    ):
+        raise ValueError(f"{where} must be a non-empty list of strings, got {value!r}")
+    return list(value)
+
+
+def _metrics(t: Any, source: str) -> dict:
+    if not isinstance(t, Mapping):
+        raise ValueError(f"{source}: [metrics] must be a table")
+    extra = set(t) - set(METRIC_KEYS)
+    if extra:
+        raise ValueError(
+            f"{source}: [metrics]: unknown key(s) {sorted(extra)}; allowed: {sorted(METRIC_KEYS)}"
+        )
+    out = dict(METRIC_KEYS)
+    for key, value in t.items():
+        where = f"{source}: [metrics].{key}"
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+            raise ValueError(f"{where} must be a number > 0, got {value!r}")
+        if key == "envelope_points":
+            if not isinstance(value, int) or value < 2:
+                raise ValueError(f"{where} must be an integer >= 2, got {value!r}")
+        out[key] = value
+    return out
+
+
+def _condition(
+    entry: Any, index: int, defaults: Mapping, source: str, base_dir: str, seen: set
+) -> Condition:
+    head = f"{source}: [[conditions]][{index}]"
+    if not isinstance(entry, Mapping):
+        raise ValueError(f"{head} must be a table")
+    name = entry.get("name")
+    if not isinstance(name, str) or not name:
+        raise ValueError(f"{head}.name must be a non-empty string, got {name!r}")
+    head = f"{source}: condition {name!r}"
+    if name in seen:
+        raise ValueError(f"{head}.name: the name is used by an earlier condition")
+    seen.add(name)
+    extra = set(entry) - CONDITION_KEYS
+    if extra:
+        raise ValueError(
+            f"{head}: unknown key(s) {sorted(extra)}; allowed: {sorted(CONDITION_KEYS)}"
+        )
+    group = entry.get("group", "nominal")
+    if group not in GROUPS:
+        raise ValueError(f"{head}.group must be one of {list(GROUPS)}, got {group!r}")
+    description = entry.get("description", "")
+    if not isinstance(description, str):
+        raise ValueError(f"{head}.description must be a string")
+    if "vehicles" not in entry:
+        raise ValueError(f"{head}: missing key 'vehicles'")
+    vehicles = _strings(entry["vehicles"], f"{head}.vehicles")
+    controllers = None
+    if "controllers" in entry:
+        controllers = _strings(entry["controllers"], f"{head}.controllers")
+    sections = {k: v for k, v in entry.items() if k in SCENARIO_SECTIONS}
+    data = _merge(defaults, sections)
+    thrusters = data.get("thrusters")
+    if isinstance(thrusters, Mapping) and "peak_fraction" in thrusters:
+        # peak_fraction refers to one controller's own unsaturated peak: a comparison needs the
+        # same limits for every controller.
+        raise ValueError(
+            f"{head}.thrusters.peak_fraction: a comparison needs limits that are the same for "
+            "every controller; give f_max/f_min (or use the vehicle's own)"
+        )
+    runs = 1
+    if "montecarlo" in data:
+        mc = data["montecarlo"]
+        if not isinstance(mc, Mapping):
+            raise ValueError(f"{head}.montecarlo must be a table")
+        runs = mc.get("runs", 100)
+        if isinstance(runs, bool) or not isinstance(runs, int) or runs < 1:
+            raise ValueError(f"{head}.montecarlo.runs must be an integer >= 1, got {runs!r}")
+    condition = Condition(
+        name=name,
+        group=group,
+        description=description,
+        vehicles=vehicles,
+        controllers=controllers,
+        data=data,
+        runs=runs,
+        ideal=not any(k in data for k in PERTURBING),
+    )
+    # The scenario schema does the rest, with the condition as the source of its messages.
+    for vehicle in vehicles:
+        mapping = condition.scenario_mapping(vehicle)
+        sc = scn.from_mapping(mapping, base_dir=base_dir, source=head)
+        if sc.montecarlo is not None:
+            from . import montecarlo
+
+            montecarlo.sample(sc, runs=1)  # validates [montecarlo] now, naming the key
+    return condition
+
+
+def from_mapping(data: Any, base_dir: str = ".", source: str = "<mapping>") -> Suite:
+    """Validates a parsed suite (see :func:`load`)."""
+    if not isinstance(data, Mapping):
+        raise ValueError(f"{source}: a suite must be a table, got {type(data).__name__}")
+    extra = set(data) - _TOP
+    if extra:
+        raise ValueError(f"{source}: unknown key(s) {sorted(extra)}; allowed: {sorted(_TOP)}")
+    for key in ("name", "description"):
+        if key in data and not isinstance(data[key], str):
+            raise ValueError(f"{source}: '{key}' must be a string")
+    defaults = data.get("defaults", {})
+    if not isinstance(defaults, Mapping):
+        raise ValueError(f"{source}: [defaults] must be a table")
+    bad = set(defaults) - set(SCENARIO_SECTIONS)
+    if bad:
+        raise ValueError(
+            f"{source}: [defaults]: unknown section(s) {sorted(bad)}; allowed: "
+            f"{list(SCENARIO_SECTIONS)}"
+        )
+    metrics = _metrics(data.get("metrics", {}), source)
+    entries = data.get("conditions")
+    if not isinstance(entries, list) or not entries:
+        raise ValueError(f"{source}: missing [[conditions]] (at least one condition)")
+    seen: set = set()
+    conditions = [
+        _condition(e, i, defaults, source, base_dir, seen) for i, e in enumerate(entries)
+    ]
+    return Suite(
+        name=str(data.get("name", Path(source).stem)),
+        description=str(data.get("description", "")),
+        source=source,
+        base_dir=base_dir,
+        metrics=metrics,
+        conditions=conditions,
+    )
