@@ -209,11 +209,7 @@ def _merge(base: Mapping, over: Mapping) -> dict:
 
 
 def _strings(value: Any, where: str) -> list[str]:
-    if (
-        not isinstance(value, list)
-        or not value
-        or not all(isinstance(x, str) and x for x in value)
-    ):
+    if not isinstance(value, list) or not value or not all(isinstance(x, str) and x for x in value):
         raise ValueError(f"{where} must be a non-empty list of strings, got {value!r}")
     return list(value)
 
@@ -231,9 +227,8 @@ def _metrics(t: Any, source: str) -> dict:
         where = f"{source}: [metrics].{key}"
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
             raise ValueError(f"{where} must be a number > 0, got {value!r}")
-        if key == "envelope_points":
-            if not isinstance(value, int) or value < 2:
-                raise ValueError(f"{where} must be an integer >= 2, got {value!r}")
+        if key == "envelope_points" and (not isinstance(value, int) or value < 2):
+            raise ValueError(f"{where} must be an integer >= 2, got {value!r}")
         out[key] = value
     return out
 
@@ -331,9 +326,7 @@ def from_mapping(data: Any, base_dir: str = ".", source: str = "<mapping>") -> S
     if not isinstance(entries, list) or not entries:
         raise ValueError(f"{source}: missing [[conditions]] (at least one condition)")
     seen: set = set()
-    conditions = [
-        _condition(e, i, defaults, source, base_dir, seen) for i, e in enumerate(entries)
-    ]
+    conditions = [_condition(e, i, defaults, source, base_dir, seen) for i, e in enumerate(entries)]
     return Suite(
         name=str(data.get("name", Path(source).stem)),
         description=str(data.get("description", "")),

@@ -1,0 +1,477 @@
+"""``auvtrack compare``: any set of controllers on a suite of conditions, one report out.
+
+>>> from auvtrack import compare                                          # doctest: +SKIP
+>>> result = compare.run(["1+", "2+", "pid", "mypkg.ctl:MyController"], out="cmp")  # doctest: +SKIP
+
+:func:`run` runs every controller (:mod:`auvtrack.compare_controllers`) on every condition and
+vehicle of a suite (:mod:`auvtrack.compare_suite`, the standard one by default). Conditions on
+ideal actuators without disturbances go through :func:`auvtrack.simulate_batch` (all the
+built-in and C-ABI controllers of a condition in one batch on C++ threads); the others through
+the scenario loop (:func:`auvtrack.scenario.run`) on a thread pool, the C++ loop releasing the
+GIL, with the runs of a Monte-Carlo set drawn by :func:`auvtrack.montecarlo.sample` from the
+condition's fixed seed, the same draws for every controller. A controller that raises, or whose
+run diverges, is a failed run in the results, never the end of the comparison. The metrics are
+:mod:`auvtrack.compare_metrics`; :meth:`ComparisonResult.write` writes the report
+(:mod:`auvtrack.compare_report`, figures :mod:`auvtrack.compare_figures`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures as cf
+import os
+import shutil
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Optional, Union
+
+import numpy as np
+
+from . import compare_metrics as cm
+from . import compare_suite
+from . import scenario as scn
+from .compare_controllers import ControllerSpec, parse_all
+from .compare_suite import Condition, Suite
+
+__all__ = ["ComparisonResult", "add_parser", "main", "run", "vehicle_label"]
+
+Key = tuple[str, str, str]  # (condition, vehicle, controller)
+
+
+def vehicle_label(vehicle: str) -> str:
+    """The short name of a suite's vehicle: a built-in name, or a file's stem."""
+    return vehicle if vehicle in scn.BUILTIN_VEHICLES else Path(vehicle).stem
+
+
+@dataclass
+class ComparisonResult:
+    """The outcome of a comparison.
+
+    Attributes
+    ----------
+    suite : Suite
+    controllers : list of ControllerSpec
+    rows : list of dict
+        One per run: ``condition``, ``group``, ``vehicle``, ``controller``, ``run``, ``seed``
+        and the metrics of :func:`auvtrack.compare_metrics.run_metrics`.
+    cells : dict
+        ``(condition, vehicle, controller)`` to :func:`auvtrack.compare_metrics.aggregate`.
+    ranks : dict
+        ``(condition, vehicle)`` to the controllers' ranks (:func:`compare_metrics.rank`).
+    traces : dict
+        ``(condition, vehicle, controller)`` to ``{"t", "position", "rotation"}``: the error
+        traces of its runs (runs x points, NaN after a divergence or for a run that raised).
+    wall_time : float
+        Seconds the runs took.
+    load_average : tuple of float
+        The 1, 5 and 15-minute load averages when the runs ended (``os.getloadavg``).
+    """
+
+    suite: Suite
+    controllers: list[ControllerSpec]
+    rows: list[dict[str, Any]]
+    cells: dict[Key, dict[str, Any]]
+    ranks: dict[tuple[str, str], dict[str, int]]
+    traces: dict[Key, dict[str, np.ndarray]]
+    wall_time: float
+    load_average: tuple[float, float, float] = field(default=(float("nan"),) * 3)
+
+    def __repr__(self) -> str:
+        """Sizes and time, not the tables."""
+        return (
+            f"ComparisonResult({len(self.controllers)} controllers on suite "
+            f"{self.suite.name!r}: {len(self.rows)} runs in {self.wall_time:.1f} s)"
+        )
+
+    def write(
+        self, out_dir: Union[str, os.PathLike], *, force: bool = False, fmt: str = "png"
+    ) -> list[str]:
+        """Writes the report (``report.md``, ``report.html``, ``results.csv``, ``runs.csv``,
+        ``results.json`` and the figures) into ``out_dir`` (see :mod:`auvtrack.compare_report`);
+        returns the files written."""
+        from . import compare_report
+
+        return compare_report.write(self, out_dir, force=force, fmt=fmt)
+
+
+def _applies(condition: Condition, spec: ControllerSpec) -> bool:
+    return condition.controllers is None or bool(
+        {spec.label, spec.spec} & set(condition.controllers)
+    )
+
+
+def _message(e: BaseException) -> str:
+    return f"{type(e).__name__}: {e}"
+
+
+class _Job:
+    """One unit of work of the pool: a batch of ideal runs, or one scenario run."""
+
+    def __init__(self, keys: list[tuple[Key, int, int]], fn: Callable[[], list[Any]]):
+        self.keys = keys  # (cell, run index, seed) of each result fn returns
+        self.fn = fn
+
+
+def _ideal_jobs(
+    condition: Condition,
+    vehicle: str,
+    sc: scn.Scenario,
+    specs: list[ControllerSpec],
+    grid: np.ndarray,
+    success: dict,
+    settle: tuple[float, float],
+) -> list[_Job]:
+    """The built-in and C controllers in one ``simulate_batch``, each Python one on its own."""
+    from .batch import simulate_batch
+    from .simulation import simulate
+
+    label = vehicle_label(vehicle)
+
+    def key(s: ControllerSpec) -> tuple[Key, int, int]:
+        return ((condition.name, label, s.label), 0, 0)
+
+    def measured(result: Any) -> tuple[dict[str, Any], tuple[np.ndarray, np.ndarray]]:
+        return cm.run_metrics(result, success, *settle), cm.error_traces(result, grid)
+
+    def single(s: ControllerSpec) -> list[Any]:
+        try:
+            result = simulate(
+                sc.plant,
+                s.make(sc.vehicle),
+                sc.trajectory,
+                sc.duration,
+                dt=sc.dt,
+                initial=sc.initial,
+                control_period=sc.control_period,
+                record_every=sc.record_every,
+            )
+        except Exception as e:  # noqa: BLE001 - a user's controller may raise anything
+            return [(cm.failed_run(_message(e)), None)]
+        return [measured(result)]
+
+    jobs = []
+    native = [s for s in specs if s.native]
+    if native:
+
+        def batch() -> list[Any]:
+            try:
+                res = simulate_batch(
+                    sc.plant,
+                    [s.make(sc.vehicle) for s in native],
+                    sc.trajectory,
+                    sc.duration,
+                    dt=sc.dt,
+                    initial=sc.initial,
+                    control_period=sc.control_period,
+                    record_every=sc.record_every,
+                )
+            except Exception:  # noqa: BLE001 - one bad controller: run them one by one
+                return [x for s in native for x in single(s)]
+            return [measured(res.run(i)) for i in range(len(native))]
+
+        jobs.append(_Job([key(s) for s in native], batch))
+    for s in specs:
+        if not s.native:
+            jobs.append(_Job([key(s)], lambda s=s: single(s)))
+    return jobs
+
+
+def _scenario_jobs(
+    condition: Condition,
+    vehicle: str,
+    sc: scn.Scenario,
+    specs: list[ControllerSpec],
+    grid: np.ndarray,
+    success: dict,
+    settle: tuple[float, float],
+) -> list[_Job]:
+    """One job per controller and run; the runs are the condition's Monte-Carlo draws."""
+    from . import montecarlo
+
+    label = vehicle_label(vehicle)
+    if sc.montecarlo is not None:
+        draws = montecarlo.sample(sc)
+    else:
+        draws = [montecarlo.RunSpec(0, sc.seed, sc.data, sc.base_dir, sc.source, {}, len(grid))]
+
+    def one(s: ControllerSpec, draw: Any) -> list[Any]:
+        try:
+            run_sc = scn.from_mapping(draw.data, base_dir=draw.base_dir, source=draw.source)
+            # The comparison's controller replaces the suite's placeholder.
+            setattr(run_sc, "make_controller", lambda: s.make(run_sc.vehicle))  # noqa: B010
+            result = scn.run(run_sc, seed=draw.seed)
+        except Exception as e:  # noqa: BLE001 - a user's controller may raise anything
+            return [(cm.failed_run(_message(e)), None)]
+        return [(cm.run_metrics(result, success, *settle), cm.error_traces(result, grid))]
+
+    return [
+        _Job(
+            [((condition.name, label, s.label), d.index, d.seed)],
+            lambda s=s, d=d: one(s, d),
+        )
+        for s in specs
+        for d in draws
+    ]
+
+
+def run(
+    controllers: Any,
+    suite: Union[str, os.PathLike, Suite] = "standard",
+    out: Union[None, str, os.PathLike] = None,
+    *,
+    force: bool = False,
+    progress: Union[bool, Callable[[int, int], None]] = True,
+    max_workers: Optional[int] = None,
+    fmt: str = "png",
+) -> ComparisonResult:
+    """Runs a comparison and, with ``out``, writes its report.
+
+    Parameters
+    ----------
+    controllers : list
+        Specifications (``"1+"``, ``"pid,kp=2"``, ``"mypkg.ctl:MyController"``; see
+        :mod:`auvtrack.compare_controllers`) or ``ControllerSpec`` objects.
+    suite : str, path or Suite
+        A shipped suite name (``standard``, ``paper``), a suite file, or a loaded suite.
+    out : path, optional
+        The report's directory, checked before any run (:func:`auvtrack.safe_io.prepare_output_dir`:
+        a non-empty directory needs ``force``).
+    force : bool
+        Allow a non-empty ``out`` (the report's files are replaced).
+    progress : bool or callable
+        A tqdm progress bar on stderr, or ``progress(done, total)`` after each job.
+    max_workers : int, optional
+        Threads of the pool (default: the number of CPUs).
+    fmt : {"png", "pdf", "svg"}
+        Format of the figure files (the HTML report embeds PNGs whatever it is).
+
+    Returns
+    -------
+    ComparisonResult
+
+    Raises
+    ------
+    ValueError
+        For a bad controller specification, suite file (naming the file, condition and key)
+        or output directory. A controller that raises during a run does not raise here: the
+        run is reported as failed, with the error.
+    """
+    from . import safe_io
+
+    if out is not None:
+        safe_io.prepare_output_dir(out, force=force, what="out")
+    specs = parse_all(controllers)
+    st = suite if isinstance(suite, Suite) else compare_suite.load(suite)
+    settle = (float(st.metrics["settle_position"]), float(st.metrics["settle_rotation"]))
+    jobs: list[_Job] = []
+    meta: dict[tuple[str, str], Condition] = {}
+    for condition in st.conditions:
+        chosen = [s for s in specs if _applies(condition, s)]
+        if not chosen:
+            continue
+        for vehicle in condition.vehicles:
+            sc = scn.from_mapping(
+                condition.scenario_mapping(vehicle),
+                base_dir=st.base_dir,
+                source=f"{st.source}: condition {condition.name!r}",
+            )
+            grid = np.linspace(0.0, sc.duration, int(st.metrics["envelope_points"]))
+            make = _ideal_jobs if condition.ideal else _scenario_jobs
+            jobs.extend(make(condition, vehicle, sc, chosen, grid, sc.success, settle))
+            meta[(condition.name, vehicle_label(vehicle))] = condition
+    total = sum(len(j.keys) for j in jobs)
+    bar = None
+    callback = progress if callable(progress) else None
+    if progress is True:
+        from tqdm import tqdm
+
+        bar = tqdm(total=total, desc=f"compare {st.name}"[:40], unit="run", leave=False)
+    t0 = time.perf_counter()
+    done = 0
+    collected: list[tuple[tuple[Key, int, int], dict[str, Any], Any]] = []
+    with cf.ThreadPoolExecutor(max_workers=max_workers or os.cpu_count() or 2) as pool:
+        futures = {pool.submit(j.fn): j for j in jobs}
+        for fut in cf.as_completed(futures):
+            job = futures[fut]
+            for k, (row, traces) in zip(job.keys, fut.result()):
+                collected.append((k, row, traces))
+            done += len(job.keys)
+            if bar is not None:
+                bar.update(len(job.keys))
+            if callback is not None:
+                callback(done, total)
+    if bar is not None:
+        bar.close()
+    wall = time.perf_counter() - t0
+    return _assemble(st, specs, meta, collected, wall)
+
+
+def _assemble(
+    st: Suite,
+    specs: list[ControllerSpec],
+    meta: dict[tuple[str, str], Condition],
+    collected: list[tuple[tuple[Key, int, int], dict[str, Any], Any]],
+    wall: float,
+) -> ComparisonResult:
+    order_c = {c.name: i for i, c in enumerate(st.conditions)}
+    order_v = {vehicle_label(v): i for i, v in enumerate(st.vehicles())}
+    order_s = {s.label: i for i, s in enumerate(specs)}
+    collected.sort(
+        key=lambda x: (order_c[x[0][0][0]], order_v[x[0][0][1]], order_s[x[0][0][2]], x[0][1])
+    )
+    rows: list[dict[str, Any]] = []
+    by_cell: dict[Key, list[dict[str, Any]]] = {}
+    trace_lists: dict[Key, list[Any]] = {}
+    for (cell, index, seed), row, traces in collected:
+        condition = meta[(cell[0], cell[1])]
+        full = {
+            "condition": cell[0],
+            "group": condition.group,
+            "vehicle": cell[1],
+            "controller": cell[2],
+            "run": index,
+            "seed": seed,
+            **row,
+        }
+        rows.append(full)
+        by_cell.setdefault(cell, []).append(full)
+        trace_lists.setdefault(cell, []).append(traces)
+    cells = {cell: cm.aggregate(r) for cell, r in by_cell.items()}
+    ranks: dict[tuple[str, str], dict[str, int]] = {}
+    for cond_vehicle in meta:
+        here = {c[2]: agg for c, agg in cells.items() if (c[0], c[1]) == cond_vehicle}
+        ranks[cond_vehicle] = cm.rank(here)
+    traces_out: dict[Key, dict[str, np.ndarray]] = {}
+    for cell, items in trace_lists.items():
+        points = int(st.metrics["envelope_points"])
+        missing = np.full(points, np.nan)  # a run that raised has no trace
+        pos = np.vstack([missing if t is None else t[0] for t in items])
+        rot = np.vstack([missing if t is None else t[1] for t in items])
+        traces_out[cell] = {"position": pos, "rotation": rot}
+    for cond_vehicle, condition in meta.items():
+        sc_duration = _duration(condition)
+        grid = np.linspace(0.0, sc_duration, int(st.metrics["envelope_points"]))
+        for cell in traces_out:
+            if (cell[0], cell[1]) == cond_vehicle:
+                traces_out[cell]["t"] = grid
+    load = os.getloadavg() if hasattr(os, "getloadavg") else (float("nan"),) * 3
+    return ComparisonResult(
+        suite=st,
+        controllers=specs,
+        rows=rows,
+        cells=cells,
+        ranks=ranks,
+        traces=traces_out,
+        wall_time=wall,
+        load_average=(float(load[0]), float(load[1]), float(load[2])),
+    )
+
+
+def _duration(condition: Condition) -> float:
+    return float(condition.data.get("simulation", {}).get("duration", 0.0))
+
+
+# ----------------------------------------------------------------------------------- CLI
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Adds the ``compare`` sub-command to the ``auvtrack`` command's sub-parsers."""
+    p = subparsers.add_parser(
+        "compare",
+        help="compare controllers on a suite of conditions and write one report",
+        description="Run controllers (built-ins by name, yours as package.module:Name, each with "
+        "gains: NAME,key=value,...) on every condition of a suite (the standard one by "
+        "default) and write report.md, report.html, results.csv, runs.csv, results.json and "
+        "figures into --out.",
+    )
+    p.add_argument(
+        "controllers",
+        nargs="*",
+        metavar="CONTROLLER",
+        help="1+, 2+, 1, 2, pid, computed_torque, or package.module:Name; gains as "
+        "NAME,key=value,... (e.g. 'pid,kp=3' or 'mypkg.ctl:MyPid,label=mine')",
+    )
+    p.add_argument(
+        "--suite",
+        default="standard",
+        metavar="NAME|FILE",
+        help=f"a shipped suite ({', '.join(compare_suite.suite_names())}) or a suite file "
+        "(default: standard)",
+    )
+    p.add_argument("--out", default="compare", metavar="DIR", help="report directory")
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="allow a non-empty --out (its report files are replaced)",
+    )
+    p.add_argument("--workers", type=int, default=None, metavar="N", help="threads (default: CPUs)")
+    p.add_argument(
+        "--format",
+        dest="fig_format",
+        choices=("png", "pdf", "svg"),
+        default="png",
+        help="figure file format (default: png)",
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--copy-suite",
+        metavar="DIR",
+        default=None,
+        help="copy the --suite file into DIR (to edit it) and exit",
+    )
+    return p
+
+
+def main(args: argparse.Namespace) -> int:
+    """Runs ``auvtrack compare`` with parsed arguments; returns the exit code (0 done, 1 a
+    failure to write, 2 invalid arguments)."""
+    name = "auvtrack compare"
+    if args.copy_suite is not None:
+        try:
+            src = compare_suite.resolve(args.suite)
+            dest = Path(args.copy_suite)
+            if not dest.is_dir():
+                raise ValueError(f"--copy-suite: {str(dest)!r} is not a directory")
+            target = dest / src.name
+            if target.exists() and not args.force:
+                raise ValueError(f"--copy-suite: {str(target)!r} exists (--force replaces it)")
+            shutil.copyfile(src, target)
+        except (ValueError, OSError) as e:
+            print(f"{name}: error: {e}", file=sys.stderr)
+            return 2
+        print(f"wrote {target}")
+        return 0
+    if not args.controllers:
+        print(f"{name}: error: give at least one CONTROLLER", file=sys.stderr)
+        return 2
+    if args.workers is not None and args.workers < 1:
+        print(f"{name}: error: --workers must be >= 1", file=sys.stderr)
+        return 2
+    try:
+        from . import safe_io
+
+        safe_io.prepare_output_dir(args.out, force=args.force, what="--out")
+        result = run(
+            args.controllers,
+            args.suite,
+            progress=not args.quiet,
+            max_workers=args.workers,
+            fmt=args.fig_format,
+        )
+    except ValueError as e:
+        print(f"{name}: error: {e}", file=sys.stderr)
+        return 2
+    try:
+        written = result.write(args.out, force=True, fmt=args.fig_format)
+    except OSError as e:
+        print(f"{name}: error: cannot write to {args.out!r}: {e}", file=sys.stderr)
+        return 1
+    failed = sum(r["error"] is not None for r in result.rows)
+    print(
+        f"{len(result.rows)} runs in {result.wall_time:.1f} s"
+        + (f" ({failed} raised: see the report)" if failed else "")
+        + f"; wrote {len(written)} files into {args.out}"
+    )
+    return 0
