@@ -255,6 +255,9 @@ def build_parser() -> argparse.ArgumentParser:
     from .pil import add_subparser as add_pil_subparser  # auvtrack pil: processor in the loop
 
     add_pil_subparser(sub)
+    from . import compare_cli  # auvtrack compare: controllers side by side on a suite
+
+    compare_cli.add_parser(sub).set_defaults(func=compare_cli.main)
     return parser
 
 
@@ -538,7 +541,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             print(f"auvtrack reproduce: error: {exc}", file=sys.stderr)
             return 2
         return 0
-    if args.command == "pil":
+    if args.command in ("pil", "compare"):
         return int(args.func(args))
     if args.command == "simulate":
         return _simulate(args)

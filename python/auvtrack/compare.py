@@ -17,11 +17,8 @@ run diverges, is a failed run in the results, never the end of the comparison. T
 
 from __future__ import annotations
 
-import argparse
 import concurrent.futures as cf
 import os
-import shutil
-import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -35,7 +32,7 @@ from . import scenario as scn
 from .compare_controllers import ControllerSpec, parse_all
 from .compare_suite import Condition, Suite
 
-__all__ = ["ComparisonResult", "add_parser", "main", "run", "vehicle_label"]
+__all__ = ["ComparisonResult", "run", "vehicle_label"]
 
 Key = tuple[str, str, str]  # (condition, vehicle, controller)
 
@@ -84,6 +81,10 @@ class ComparisonResult:
             f"ComparisonResult({len(self.controllers)} controllers on suite "
             f"{self.suite.name!r}: {len(self.rows)} runs in {self.wall_time:.1f} s)"
         )
+
+    def runs_of(self, condition: str) -> int:
+        """Runs per controller and vehicle of a condition of the suite."""
+        return next(c.runs for c in self.suite.conditions if c.name == condition)
 
     def write(
         self, out_dir: Union[str, os.PathLike], *, force: bool = False, fmt: str = "png"
@@ -305,7 +306,10 @@ def run(
     if bar is not None:
         bar.close()
     wall = time.perf_counter() - t0
-    return _assemble(st, specs, meta, collected, wall)
+    result = _assemble(st, specs, meta, collected, wall)
+    if out is not None:
+        result.write(out, force=True, fmt=fmt)  # checked (and created) before the runs
+    return result
 
 
 def _assemble(
@@ -371,107 +375,3 @@ def _assemble(
 
 def _duration(condition: Condition) -> float:
     return float(condition.data.get("simulation", {}).get("duration", 0.0))
-
-
-# ----------------------------------------------------------------------------------- CLI
-
-
-def add_parser(subparsers: Any) -> argparse.ArgumentParser:
-    """Adds the ``compare`` sub-command to the ``auvtrack`` command's sub-parsers."""
-    p = subparsers.add_parser(
-        "compare",
-        help="compare controllers on a suite of conditions and write one report",
-        description="Run controllers (built-ins by name, yours as package.module:Name, each with "
-        "gains: NAME,key=value,...) on every condition of a suite (the standard one by "
-        "default) and write report.md, report.html, results.csv, runs.csv, results.json and "
-        "figures into --out.",
-    )
-    p.add_argument(
-        "controllers",
-        nargs="*",
-        metavar="CONTROLLER",
-        help="1+, 2+, 1, 2, pid, computed_torque, or package.module:Name; gains as "
-        "NAME,key=value,... (e.g. 'pid,kp=3' or 'mypkg.ctl:MyPid,label=mine')",
-    )
-    p.add_argument(
-        "--suite",
-        default="standard",
-        metavar="NAME|FILE",
-        help=f"a shipped suite ({', '.join(compare_suite.suite_names())}) or a suite file "
-        "(default: standard)",
-    )
-    p.add_argument("--out", default="compare", metavar="DIR", help="report directory")
-    p.add_argument(
-        "--force",
-        action="store_true",
-        help="allow a non-empty --out (its report files are replaced)",
-    )
-    p.add_argument("--workers", type=int, default=None, metavar="N", help="threads (default: CPUs)")
-    p.add_argument(
-        "--format",
-        dest="fig_format",
-        choices=("png", "pdf", "svg"),
-        default="png",
-        help="figure file format (default: png)",
-    )
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
-    p.add_argument(
-        "--copy-suite",
-        metavar="DIR",
-        default=None,
-        help="copy the --suite file into DIR (to edit it) and exit",
-    )
-    return p
-
-
-def main(args: argparse.Namespace) -> int:
-    """Runs ``auvtrack compare`` with parsed arguments; returns the exit code (0 done, 1 a
-    failure to write, 2 invalid arguments)."""
-    name = "auvtrack compare"
-    if args.copy_suite is not None:
-        try:
-            src = compare_suite.resolve(args.suite)
-            dest = Path(args.copy_suite)
-            if not dest.is_dir():
-                raise ValueError(f"--copy-suite: {str(dest)!r} is not a directory")
-            target = dest / src.name
-            if target.exists() and not args.force:
-                raise ValueError(f"--copy-suite: {str(target)!r} exists (--force replaces it)")
-            shutil.copyfile(src, target)
-        except (ValueError, OSError) as e:
-            print(f"{name}: error: {e}", file=sys.stderr)
-            return 2
-        print(f"wrote {target}")
-        return 0
-    if not args.controllers:
-        print(f"{name}: error: give at least one CONTROLLER", file=sys.stderr)
-        return 2
-    if args.workers is not None and args.workers < 1:
-        print(f"{name}: error: --workers must be >= 1", file=sys.stderr)
-        return 2
-    try:
-        from . import safe_io
-
-        safe_io.prepare_output_dir(args.out, force=args.force, what="--out")
-        result = run(
-            args.controllers,
-            args.suite,
-            progress=not args.quiet,
-            max_workers=args.workers,
-            fmt=args.fig_format,
-        )
-    except ValueError as e:
-        print(f"{name}: error: {e}", file=sys.stderr)
-        return 2
-    try:
-        written = result.write(args.out, force=True, fmt=args.fig_format)
-    except OSError as e:
-        print(f"{name}: error: cannot write to {args.out!r}: {e}", file=sys.stderr)
-        return 1
-    failed = sum(r["error"] is not None for r in result.rows)
-    print(
-        f"{len(result.rows)} runs in {result.wall_time:.1f} s"
-        + (f" ({failed} raised: see the report)" if failed else "")
-        + f"; wrote {len(written)} files into {args.out}"
-    )
-    return 0

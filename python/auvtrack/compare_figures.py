@@ -1,0 +1,263 @@
+"""The figures of a comparison: what a reader of the report looks at first.
+
+- :func:`envelopes`: per vehicle, one panel per condition with each controller's position-error
+  envelope (median and 5-95 % band over the runs; log scale).
+- :func:`success_bars`: success rate per condition and controller with its 95 % Wilson
+  interval, one row per vehicle.
+- :func:`effort_accuracy`: effort (median control energy) against accuracy (median RMS position
+  error), one point per controller and condition, one panel per vehicle.
+
+All render with matplotlib's Agg backend and are written atomically (:mod:`auvtrack.safe_io`).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import warnings
+from pathlib import Path
+from typing import TYPE_CHECKING, Union
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
+import numpy as np  # noqa: E402
+
+from . import safe_io  # noqa: E402
+
+if TYPE_CHECKING:
+    from .compare import ComparisonResult
+
+__all__ = ["COLORS", "MARKERS", "effort_accuracy", "envelopes", "success_bars", "write_all"]
+
+#: One colour per controller, in the order the comparison lists them.
+COLORS = (
+    "tab:blue",
+    "tab:orange",
+    "tab:green",
+    "tab:red",
+    "tab:purple",
+    "tab:brown",
+    "tab:pink",
+    "tab:gray",
+    "tab:olive",
+    "tab:cyan",
+)
+#: One marker per controller (the scatter stays readable in grey print).
+MARKERS = ("o", "s", "^", "v", "D", "P", "X", "*", "<", ">")
+DPI = 100
+
+
+def _style(i: int) -> dict[str, str]:
+    return {"color": COLORS[i % len(COLORS)], "marker": MARKERS[i % len(MARKERS)]}
+
+
+def _vehicles(result: ComparisonResult) -> list[str]:
+    out: list[str] = []
+    for _, v, _ in result.cells:
+        if v not in out:
+            out.append(v)
+    return out
+
+
+def _conditions(result: ComparisonResult, vehicle: str) -> list[str]:
+    out: list[str] = []
+    for c, v, _ in result.cells:
+        if v == vehicle and c not in out:
+            out.append(c)
+    return out
+
+
+#: What :func:`envelopes` can draw: the trace key, the axis label, the title and the y range.
+_ERRORS = {
+    "position": ("|p - p_d| (m)", "Position error", (1e-4, 20.0)),
+    "rotation": ("angle of R_d^T R (rad)", "Attitude error", (1e-5, 4.0)),
+}
+
+
+def envelopes(
+    result: ComparisonResult,
+    vehicle: str,
+    path: Union[str, os.PathLike],
+    which: str = "position",
+) -> str:
+    """Error envelopes (``which``: ``"position"`` or ``"rotation"``) of every controller on
+    every condition of ``vehicle``; values below the axis (converged to within 1e-4 m or
+    1e-5 rad) are clipped."""
+    ylabel, name, ylim = _ERRORS[which]
+    conditions = _conditions(result, vehicle)
+    labels = [s.label for s in result.controllers]
+    cols = min(4, len(conditions))
+    rows = math.ceil(len(conditions) / cols)
+    fig, axes = plt.subplots(
+        rows, cols, figsize=(3.4 * cols, 2.6 * rows + 0.8), squeeze=False, sharey=True
+    )
+    for ax, condition in zip(axes.flat, conditions):
+        for i, label in enumerate(labels):
+            tr = result.traces.get((condition, vehicle, label))
+            if tr is None:
+                continue
+            pos = np.asarray(tr[which], dtype=float)
+            with warnings.catch_warnings():  # all-NaN columns (every run stopped) stay NaN
+                warnings.simplefilter("ignore", RuntimeWarning)
+                q = np.nanpercentile(pos, [5, 50, 95], axis=0)
+            color = COLORS[i % len(COLORS)]
+            if pos.shape[0] > 1:
+                ax.fill_between(tr["t"], q[0], q[2], color=color, alpha=0.15, linewidth=0)
+            ax.plot(tr["t"], q[1], color=color, linewidth=1.2, label=label)
+        ax.set_yscale("log")
+        ax.set_ylim(*ylim)
+        runs = result.runs_of(condition)
+        ax.set_title(f"{condition} ({runs} run{'s' if runs > 1 else ''})", fontsize=9)
+        ax.grid(True, alpha=0.3)
+        ax.tick_params(labelsize=8)
+    for ax in axes.flat[len(conditions) :]:
+        ax.set_visible(False)
+    for ax in axes[:, 0]:
+        ax.set_ylabel(ylabel, fontsize=8)
+    for ax in axes[-1, :]:
+        ax.set_xlabel("t (s)", fontsize=8)
+    handles, names = axes.flat[0].get_legend_handles_labels()
+    fig.suptitle(f"{name} on {vehicle}: median and 5-95 % band over the runs", fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 0.92))
+    fig.legend(
+        handles,
+        names,
+        loc="upper center",
+        bbox_to_anchor=(0.5, 0.965),
+        ncol=len(names),
+        fontsize=9,
+        frameon=False,
+    )
+    out = safe_io.savefig(fig, path, dpi=DPI)
+    plt.close(fig)
+    return out
+
+
+def success_bars(result: ComparisonResult, path: Union[str, os.PathLike]) -> str:
+    """Success rates per condition and controller with 95 % Wilson intervals, per vehicle."""
+    vehicles = _vehicles(result)
+    labels = [s.label for s in result.controllers]
+    n = len(labels)
+    fig, axes = plt.subplots(len(vehicles), 1, figsize=(13.0, 3.0 * len(vehicles) + 0.6))
+    axes = np.atleast_1d(axes)
+    width = 0.8 / n
+    for ax, vehicle in zip(axes, vehicles):
+        conditions = _conditions(result, vehicle)
+        x = np.arange(len(conditions))
+        for i, label in enumerate(labels):
+            rate, low, high, xs = [], [], [], []
+            for j, c in enumerate(conditions):
+                cell = result.cells.get((c, vehicle, label))
+                if cell is None:
+                    continue
+                rate.append(100 * cell["success_rate"])
+                low.append(100 * (cell["success_rate"] - cell["wilson_low"]))
+                high.append(100 * (cell["wilson_high"] - cell["success_rate"]))
+                xs.append(x[j] - 0.4 + width * (i + 0.5))
+            ax.bar(
+                xs,
+                rate,
+                width=width,
+                color=COLORS[i % len(COLORS)],
+                yerr=[low, high],
+                error_kw={"elinewidth": 0.8, "capsize": 1.5, "ecolor": "0.25"},
+                label=label,
+            )
+        ax.set_xticks(x)
+        ax.set_xticklabels(conditions, fontsize=8, rotation=20, ha="right")
+        ax.set_ylim(0, 105)
+        ax.set_ylabel("success (%)", fontsize=9)
+        ax.set_title(vehicle, fontsize=10)
+        ax.grid(True, axis="y", alpha=0.3)
+    fig.suptitle("Success rate per condition (bars: 95 % Wilson interval)", fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 0.92))
+    handles, names = axes[0].get_legend_handles_labels()
+    fig.legend(
+        handles,
+        names,
+        loc="upper center",
+        bbox_to_anchor=(0.5, 0.96),
+        ncol=n,
+        fontsize=9,
+        frameon=False,
+    )
+    out = safe_io.savefig(fig, path, dpi=DPI)
+    plt.close(fig)
+    return out
+
+
+def effort_accuracy(result: ComparisonResult, path: Union[str, os.PathLike]) -> str:
+    """Effort (mean |u_i| over the run and the six inputs) against accuracy (RMS position
+    error), per vehicle: for each controller the median over every run of the suite with the
+    interquartile range as bars (bold), and the median of each condition (faint)."""
+    vehicles = _vehicles(result)
+    labels = [s.label for s in result.controllers]
+    fig, axes = plt.subplots(1, len(vehicles), figsize=(5.6 * len(vehicles), 4.6), squeeze=False)
+    for ax, vehicle in zip(axes[0], vehicles):
+        for i, label in enumerate(labels):
+            st = _style(i)
+            cx, cy = [], []
+            for (_c, v, k), cell in result.cells.items():
+                if v == vehicle and k == label:
+                    e = cell["mean_abs_u_mean"]["median"]
+                    r = cell["rms_position_error"]["median"]
+                    if e is not None and r is not None and e > 0 and r > 0:
+                        cx.append(e)
+                        cy.append(r)
+            ax.scatter(cx, cy, s=14, color=st["color"], marker=st["marker"], alpha=0.3, lw=0)
+            runs = [
+                (r["mean_abs_u_mean"], r["rms_position_error"])
+                for r in result.rows
+                if r["vehicle"] == vehicle and r["controller"] == label and r["error"] is None
+            ]
+            xy = np.array([p for p in runs if p[0] > 0 and p[1] > 0], dtype=float)
+            if not xy.size:
+                continue
+            qx = np.percentile(xy[:, 0], [25, 50, 75])
+            qy = np.percentile(xy[:, 1], [25, 50, 75])
+            ax.errorbar(
+                qx[1],
+                qy[1],
+                xerr=[[qx[1] - qx[0]], [qx[2] - qx[1]]],
+                yerr=[[qy[1] - qy[0]], [qy[2] - qy[1]]],
+                color=st["color"],
+                marker=st["marker"],
+                markersize=8,
+                capsize=3,
+                lw=1.2,
+                label=label,
+            )
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("mean |u_i| over the run and the 6 inputs (N, N m)", fontsize=9)
+        ax.set_ylabel("RMS position error (m)", fontsize=9)
+        ax.set_title(vehicle, fontsize=10)
+        ax.grid(True, which="both", alpha=0.25)
+        ax.legend(fontsize=8, loc="best")
+    fig.suptitle(
+        "Effort against accuracy (lower left is better): median over all runs, bars "
+        "25-75 %; faint: median of each condition",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    out = safe_io.savefig(fig, path, dpi=DPI)
+    plt.close(fig)
+    return out
+
+
+def write_all(result: ComparisonResult, out_dir: Union[str, os.PathLike], fmt: str = "png") -> dict:
+    """Writes every figure into ``out_dir``; returns figure id to path (ids: ``success``,
+    ``effort``, ``envelopes_position_<vehicle>``, ``envelopes_rotation_<vehicle>``)."""
+    out = Path(out_dir)
+    figures = {
+        "success": success_bars(result, out / f"success_rates.{fmt}"),
+        "effort": effort_accuracy(result, out / f"effort_accuracy.{fmt}"),
+    }
+    for vehicle in _vehicles(result):
+        for which in _ERRORS:
+            figures[f"envelopes_{which}_{vehicle}"] = envelopes(
+                result, vehicle, out / f"envelopes_{which}_{vehicle}.{fmt}", which
+            )
+    return figures
