@@ -18,6 +18,7 @@ run diverges, is a failed run in the results, never the end of the comparison. T
 from __future__ import annotations
 
 import concurrent.futures as cf
+import functools
 import os
 import time
 from dataclasses import dataclass, field
@@ -175,7 +176,7 @@ def _ideal_jobs(
         jobs.append(_Job([key(s) for s in native], batch))
     for s in specs:
         if not s.native:
-            jobs.append(_Job([key(s)], lambda s=s: single(s)))
+            jobs.append(_Job([key(s)], functools.partial(single, s)))
     return jobs
 
 
@@ -210,7 +211,7 @@ def _scenario_jobs(
     return [
         _Job(
             [((condition.name, label, s.label), d.index, d.seed)],
-            lambda s=s, d=d: one(s, d),
+            functools.partial(one, s, d),
         )
         for s in specs
         for d in draws

@@ -70,7 +70,7 @@ class ControllerSpec:
             For gains the controller refuses (naming the controller).
         """
         gains = dict(self.gains)
-        if self.kind == "builtin" and "vehicle" in _builtin_class(self.spec).GAINS:
+        if self.kind == "builtin" and "vehicle" in getattr(_builtin_class(self.spec), "GAINS", ()):
             gains.setdefault("vehicle", vehicle)
         try:
             return self._factory(**gains)

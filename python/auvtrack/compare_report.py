@@ -211,13 +211,13 @@ def blocks(result: ComparisonResult, figures: dict[str, str]) -> list[Block]:
                 ("h", 3, f"{c} on {vehicle}"),
                 ("table", ["rank", "controller", "success", *[h for _, h, _ in _COLUMNS]], rows),
             ]
-    failures = [r for r in result.rows if r.get("error")]
-    diverged = [r for r in result.rows if r.get("diverged")]
+    failures = [run_row for run_row in result.rows if run_row.get("error")]
+    diverged = [run_row for run_row in result.rows if run_row.get("diverged")]
     out.append(("h", 2, "Runs that failed"))
     if diverged:
         counts: dict[str, int] = {}
-        for r in diverged:
-            counts[r["controller"]] = counts.get(r["controller"], 0) + 1
+        for run_row in diverged:
+            counts[run_row["controller"]] = counts.get(run_row["controller"], 0) + 1
         out.append(
             (
                 "p",
@@ -228,8 +228,8 @@ def blocks(result: ComparisonResult, figures: dict[str, str]) -> list[Block]:
         )
     if failures:
         seen: dict[tuple[str, str], list[dict[str, Any]]] = {}
-        for r in failures:
-            seen.setdefault((r["controller"], r["error"]), []).append(r)
+        for run_row in failures:
+            seen.setdefault((run_row["controller"], run_row["error"]), []).append(run_row)
         out.append(("p", "Raised an exception (the run counts as a failure):"))
         out.append(
             (
