@@ -18,6 +18,7 @@ run diverges, is a failed run in the results, never the end of the comparison. T
 from __future__ import annotations
 
 import concurrent.futures as cf
+import copy
 import functools
 import os
 import time
@@ -227,6 +228,7 @@ def run(
     progress: Union[bool, Callable[[int, int], None]] = True,
     max_workers: Optional[int] = None,
     fmt: str = "png",
+    runs: Optional[int] = None,
 ) -> ComparisonResult:
     """Runs a comparison and, with ``out``, writes its report.
 
@@ -248,6 +250,9 @@ def run(
         Threads of the pool (default: the number of CPUs).
     fmt : {"png", "pdf", "svg"}
         Format of the figure files (the HTML report embeds PNGs whatever it is).
+    runs : int, optional
+        Runs of every Monte-Carlo set instead of the suite's (e.g. a quick look with few runs);
+        the draws stay those of the sets' seeds (run i is the same whatever ``runs``).
 
     Returns
     -------
@@ -266,6 +271,14 @@ def run(
         safe_io.prepare_output_dir(out, force=force, what="out")
     specs = parse_all(controllers)
     st = suite if isinstance(suite, Suite) else compare_suite.load(suite)
+    if runs is not None:
+        if isinstance(runs, bool) or not isinstance(runs, int) or runs < 1:
+            raise ValueError(f"runs must be an integer >= 1, got {runs!r}")
+        st = copy.deepcopy(st)
+        for c in st.conditions:
+            if "montecarlo" in c.data:
+                c.data["montecarlo"]["runs"] = runs
+                c.runs = runs
     settle = (float(st.metrics["settle_position"]), float(st.metrics["settle_rotation"]))
     jobs: list[_Job] = []
     meta: dict[tuple[str, str], Condition] = {}

@@ -58,6 +58,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         default="png",
         help="figure file format (default: png)",
     )
+    p.add_argument(
+        "--runs",
+        type=int,
+        default=None,
+        metavar="N",
+        help="runs of every Monte-Carlo set instead of the suite's (same draws for run i)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument(
         "--copy-suite",
@@ -92,9 +99,10 @@ def main(args: argparse.Namespace) -> int:
     if not args.controllers:
         print(f"{name}: error: give at least one CONTROLLER", file=sys.stderr)
         return 2
-    if args.workers is not None and args.workers < 1:
-        print(f"{name}: error: --workers must be >= 1", file=sys.stderr)
-        return 2
+    for option, value in (("--workers", args.workers), ("--runs", args.runs)):
+        if value is not None and value < 1:
+            print(f"{name}: error: {option} must be >= 1", file=sys.stderr)
+            return 2
     try:
         from . import safe_io
         from .compare import run
@@ -106,6 +114,7 @@ def main(args: argparse.Namespace) -> int:
             progress=not args.quiet,
             max_workers=args.workers,
             fmt=args.fig_format,
+            runs=args.runs,
         )
     except ValueError as e:
         print(f"{name}: error: {e}", file=sys.stderr)
