@@ -38,6 +38,7 @@ MODULES = [
     ("auvtrack.compare_figures", "Envelopes, success rates and effort against accuracy"),
     ("auvtrack.compare_cli", "The compare sub-command's arguments"),
     ("auvtrack.reproduce", "The paper's Section 5 reproduction"),
+    ("auvtrack.paper_plots", "The paper's Figs. 1-6 and A.1-A.4 from the reproduction's runs"),
     ("auvtrack.reproduction_evidence", "The reproduction's claim scores and computed evidence"),
     ("auvtrack.identification", "The vehicle identified from the paper's published inputs"),
     ("auvtrack.paper_values", "The paper's published numbers"),

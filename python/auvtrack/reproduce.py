@@ -18,7 +18,7 @@ paper's gains and initial state, and writes into an output directory
 
 ``*.png``
     The paper's Figs. 1-6 and A.1-A.4, 3-D paths and a pitch-loop overview
-    (see :data:`auvtrack.plotting.FIGURE_FILES`).
+    (see :data:`auvtrack.paper_plots.FIGURE_FILES`).
 
 The runs are made on two vehicles, reported side by side: the a-priori ODIN surrogate and the
 vehicle identified from the paper's Tables 3-4 (``identify_vehicle.py``, ``make identify``). On the
@@ -781,7 +781,7 @@ def run_paper(
 
     import auvtrack
 
-    from . import plotting
+    from . import paper_plots
 
     label, vehicle_obj = resolve_vehicle(vehicle)
     out_dir = os.fspath(out_dir)
@@ -838,7 +838,7 @@ def run_paper(
     ev.write_csvs(out_dir, tables_by_vehicle, claims)
 
     rows = table_rows(results)
-    figures = plotting.paper_figures(results, out_dir, fmt=fig_format, dpi=dpi)
+    figures = paper_plots.paper_figures(results, out_dir, fmt=fig_format, dpi=dpi)
     gain_figures = gain_plots.adaptive_gain_figures(results, out_dir)
     animation_path = None
     if animation:

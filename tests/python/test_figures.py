@@ -8,7 +8,7 @@ from types import SimpleNamespace
 import matplotlib
 import numpy as np
 import pytest
-from auvtrack import cli, plotting, scenario_plots
+from auvtrack import cli, paper_plots, plotting, scenario_plots
 from PIL import Image
 
 N = 200
@@ -96,8 +96,8 @@ def test_final_values_are_above_the_panels_not_over_the_data():
 def test_paper_figures_name_the_pitch_of_R_d_in_every_format(tmp_path):
     runs = {(c, tr): _run() for tr in ("helix", "pitch_loop") for c in ("1", "1+", "2", "2+")}
     with matplotlib.rc_context({"svg.fonttype": "none"}):  # text stays text in the SVG
-        written = plotting.paper_figures(runs, tmp_path, fmt="svg", dpi=150)
-    assert set(written) == set(plotting.FIGURE_FILES)
+        written = paper_plots.paper_figures(runs, tmp_path, fmt="svg", dpi=150)
+    assert set(written) == set(paper_plots.FIGURE_FILES)
     assert all(f.endswith(".svg") for f in written.values())
     with open(written["fig3"], encoding="utf-8") as f:
         fig3 = f.read()
@@ -105,7 +105,7 @@ def test_paper_figures_name_the_pitch_of_R_d_in_every_format(tmp_path):
     with open(written["pitch_loop_all"], encoding="utf-8") as f:
         assert "pitch of R_d = -90°" in f.read()
     with pytest.raises(ValueError, match="fmt must be one of"):
-        plotting.paper_figures(runs, tmp_path, fmt="jpg")
+        paper_plots.paper_figures(runs, tmp_path, fmt="jpg")
 
 
 def test_long_titles_wrap_inside_the_figure(tmp_path, captured):

@@ -7,7 +7,7 @@ import re
 import struct
 
 import pytest
-from auvtrack import cli, paper_values, plotting
+from auvtrack import cli, paper_plots, paper_values
 from auvtrack.reproduce import RUNS, run_paper
 
 pytestmark = pytest.mark.slow  # the module-scoped reproduction runs for many seconds
@@ -43,8 +43,8 @@ def test_every_file_exists_and_is_non_trivial(reproduction):
     out, summary, _ = reproduction
     assert (out / "report.md").stat().st_size > 3000
     assert (out / "tables.csv").stat().st_size > 500
-    assert set(summary["figures"]) == set(plotting.FIGURE_FILES)
-    for key, name in plotting.FIGURE_FILES.items():
+    assert set(summary["figures"]) == set(paper_plots.FIGURE_FILES)
+    for key, name in paper_plots.FIGURE_FILES.items():
         path = out / name
         assert path.is_file(), name
         assert path.stat().st_size > 15000, f"{name} looks empty"
@@ -147,7 +147,7 @@ def test_report_sections(reproduction):
     assert f"dt = {DT:g} s" in report
     # the paper's printed values appear next to ours
     assert "| u1 | 190 |" in report and "| 406 |" in report
-    for name in plotting.FIGURE_FILES.values():
+    for name in paper_plots.FIGURE_FILES.values():
         assert f"({name})" in report
 
 
