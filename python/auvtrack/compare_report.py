@@ -25,6 +25,7 @@ import base64
 import csv
 import html
 import io
+import math
 import os
 import re
 from collections.abc import Sequence
@@ -215,15 +216,32 @@ def blocks(result: ComparisonResult, figures: dict[str, str]) -> list[Block]:
     diverged = [run_row for run_row in result.rows if run_row.get("diverged")]
     out.append(("h", 2, "Runs that failed"))
     if diverged:
-        counts: dict[str, int] = {}
+        groups: dict[tuple[str, str, str], list[dict[str, Any]]] = {}
         for run_row in diverged:
-            counts[run_row["controller"]] = counts.get(run_row["controller"], 0) + 1
+            key = (run_row["controller"], run_row["condition"], run_row["vehicle"])
+            groups.setdefault(key, []).append(run_row)
         out.append(
             (
                 "p",
-                "Diverged (stopped on a non-finite or absurd value, or a controller fault): "
-                + ", ".join(f"{k}: {n} runs" for k, n in counts.items())
-                + ".",
+                "Diverged (the run stopped on a non-finite or absurd value, or a controller "
+                "fault):",
+            )
+        )
+        out.append(
+            (
+                "table",
+                ["controller", "condition", "vehicle", "runs", "earliest at (s)", "fault"],
+                [
+                    [
+                        k,
+                        c,
+                        v,
+                        f"{len(g)}/{result.runs_of(c)}",
+                        _g(min(x["diverged_at"] or math.inf for x in g)),
+                        ", ".join(sorted({str(x["fault"]) for x in g})),
+                    ]
+                    for (k, c, v), g in groups.items()
+                ],
             )
         )
     if failures:

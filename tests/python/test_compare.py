@@ -244,7 +244,7 @@ def test_failing_user_controllers_are_reported_not_fatal(user_module, tmp_path):
     assert result.controllers[3].gains == {"kp": 80}
     report = (tmp_path / "report" / "report.md").read_text()
     assert "Raised an exception" in report and "sensor lost" in report
-    assert "Diverging: 4 runs" in report
+    assert "| Diverging | noisy | odin | 3/3 |" in report
     ranks = result.ranks[("noisy", "odin")]
     assert ranks["1+"] < ranks["Raising"]
 
