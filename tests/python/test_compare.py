@@ -305,3 +305,26 @@ def test_cli_compare(tmp_path, capsys, user_module):
     assert cli.main(["compare", "1+", "--suite", str(tmp_path / "none.toml")]) == 2
     assert cli.main(["compare", "--copy-suite", str(tmp_path)]) == 0
     assert compare_suite.load(tmp_path / "standard.toml").name == "standard"
+
+
+def test_robustness_suite_runs_what_the_study_runs():
+    """A condition of the robustness suite gives, run for run, what auvtrack.montecarlo gives for
+    the same scenario (tools/robustness_study.py's way of running it)."""
+    from auvtrack import montecarlo, scenario
+
+    suite = compare_suite.load("robustness")
+    suite.conditions = suite.conditions[:1]
+    result = compare.run(["1+"], suite=suite, runs=2, progress=False)
+    condition = suite.conditions[0]
+    data = condition.scenario_mapping("odin")
+    data["controller"] = {"type": "1+"}
+    sc = scenario.from_mapping(data, base_dir=suite.base_dir)
+    study = montecarlo.run(sc, runs=2, progress=False)
+    mine = [r for r in result.rows if r["condition"] == condition.name]
+    assert [r["run"] for r in mine] == [0, 1]
+    for ours, theirs in zip(mine, study.rows):
+        assert ours["seed"] == theirs["seed"]
+        assert ours["success"] == theirs["success"]
+        for key in ("final_position_error", "rms_position_error", "control_energy"):
+            assert ours[key] == theirs[key], key
+        assert ours["saturated_time"] == theirs["saturated_time"]
