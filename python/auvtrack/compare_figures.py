@@ -120,12 +120,12 @@ def envelopes(
         ax.set_xlabel("t (s)", fontsize=8)
     handles, names = axes.flat[0].get_legend_handles_labels()
     fig.suptitle(f"{name} on {vehicle}: median and 5-95 % band over the runs", fontsize=10)
-    fig.tight_layout(rect=(0, 0, 1, 0.92))
+    fig.tight_layout(rect=(0, 0, 1, 0.94))
     fig.legend(
         handles,
         names,
         loc="upper center",
-        bbox_to_anchor=(0.5, 0.965),
+        bbox_to_anchor=(0.5, 0.97),
         ncol=len(names),
         fontsize=9,
         frameon=False,
