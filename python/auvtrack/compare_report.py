@@ -267,9 +267,9 @@ def blocks(result: ComparisonResult, figures: dict[str, str]) -> list[Block]:
     if not diverged and not failures:
         out.append(("p", "None: every run ended without divergence or exception."))
     out.append(("h", 2, "Error envelopes"))
-    for key, path in figures.items():
-        if key.startswith("envelopes_"):
-            out.append(("img", key.replace("_", " "), path))
+    for fig_id, fig_path in figures.items():
+        if fig_id.startswith("envelopes_"):
+            out.append(("img", fig_id.replace("_", " "), fig_path))
     out.append(("h", 2, "Effort against accuracy"))
     if "effort" in figures:
         out.append(("img", "effort against accuracy", figures["effort"]))
