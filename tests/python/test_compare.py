@@ -328,3 +328,15 @@ def test_robustness_suite_runs_what_the_study_runs():
         for key in ("final_position_error", "rms_position_error", "control_energy"):
             assert ours[key] == theirs[key], key
         assert ours["saturated_time"] == theirs["saturated_time"]
+
+
+def test_the_documented_own_controller_runs_by_one_argument(monkeypatch, tmp_path):
+    """examples/compare/my_pd.py, the controller of docs/compare-example.md."""
+    from pathlib import Path
+
+    folder = Path(__file__).resolve().parents[2] / "examples" / "compare"
+    monkeypatch.syspath_prepend(str(folder))
+    result = compare.run(["1+", "my_pd:BodyPD"], suite=small_suite(), progress=False)
+    mine = [r for r in result.rows if r["controller"] == "BodyPD"]
+    assert len(mine) == 4 and all(r["error"] is None and not r["diverged"] for r in mine)
+    assert all(r["rms_position_error"] < 5.0 for r in mine)
