@@ -94,6 +94,7 @@ def envelopes(
         rows, cols, figsize=(3.4 * cols, 2.6 * rows + 0.8), squeeze=False, sharey=True
     )
     for ax, condition in zip(axes.flat, conditions):
+        shown = False
         for i, label in enumerate(labels):
             tr = result.traces.get((condition, vehicle, label))
             if tr is None:
@@ -106,8 +107,20 @@ def envelopes(
             if pos.shape[0] > 1:
                 ax.fill_between(tr["t"], q[0], q[2], color=color, alpha=0.15, linewidth=0)
             ax.plot(tr["t"], q[1], color=color, linewidth=1.2, label=label)
+            shown = shown or bool(np.any(q[2] > ylim[0]))
         ax.set_yscale("log")
         ax.set_ylim(*ylim)
+        if not shown:  # e.g. the position error of a pure rotation: say so, not a blank panel
+            ax.text(
+                0.5,
+                0.5,
+                f"below {ylim[0]:g} throughout\nfor every controller",
+                transform=ax.transAxes,
+                ha="center",
+                va="center",
+                fontsize=9,
+                color="0.3",
+            )
         runs = result.runs_of(condition)
         ax.set_title(f"{condition} ({runs} run{'s' if runs > 1 else ''})", fontsize=9)
         ax.grid(True, alpha=0.3)
