@@ -340,3 +340,34 @@ def test_the_documented_own_controller_runs_by_one_argument(monkeypatch, tmp_pat
     mine = [r for r in result.rows if r["controller"] == "BodyPD"]
     assert len(mine) == 4 and all(r["error"] is None and not r["diverged"] for r in mine)
     assert all(r["rms_position_error"] < 5.0 for r in mine)
+
+
+CFUNC_MODULE = """
+import numpy as np
+import auvtrack
+
+
+def _pd(inputs, state, u, user_data):
+    x = np.ctypeslib.as_array(inputs, (44,))
+    for i in range(6):
+        u[i] = -300.0 * x[13 + i] - 200.0 * (x[10 + i] - x[28 + i] if i < 3 else 0.0)
+    return 0
+
+
+pd = auvtrack.controllers.CFUNCTYPE(_pd)
+"""
+
+
+def test_a_c_abi_function_by_module_and_name(tmp_path, monkeypatch):
+    (tmp_path / "cmp_cfunc_ctl.py").write_text(CFUNC_MODULE)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    spec = compare_controllers.parse("cmp_cfunc_ctl:pd")
+    assert (spec.kind, spec.native, spec.label) == ("cfunc", True, "pd")
+    suite = small_suite()
+    result = compare.run(["1+", spec], suite=suite, progress=False)
+    (row,) = [r for r in result.rows if (r["controller"], r["condition"]) == ("pd", "helix")]
+    assert row["error"] is None
+    from auvtrack import Vehicle, metrics, simulate, trajectories
+
+    alone = simulate(Vehicle.odin(), spec.make(), trajectories.Helix(), 4.0, dt=0.002)
+    assert row["rms_position_error"] == metrics.rms_errors(alone).position
