@@ -229,6 +229,7 @@ def run(
     max_workers: Optional[int] = None,
     fmt: str = "png",
     runs: Optional[int] = None,
+    what: str = "out",
 ) -> ComparisonResult:
     """Runs a comparison and, with ``out``, writes its report.
 
@@ -253,6 +254,8 @@ def run(
     runs : int, optional
         Runs of every Monte-Carlo set instead of the suite's (e.g. a quick look with few runs);
         the draws stay those of the sets' seeds (run i is the same whatever ``runs``).
+    what : str
+        How error messages name ``out`` (the CLI says ``--out``).
 
     Returns
     -------
@@ -267,10 +270,12 @@ def run(
     """
     from . import safe_io
 
-    if out is not None:
-        safe_io.prepare_output_dir(out, force=force, what="out")
+    if fmt not in ("png", "pdf", "svg"):
+        raise ValueError(f"fmt must be png, pdf or svg, got {fmt!r}")
     specs = parse_all(controllers)
     st = suite if isinstance(suite, Suite) else compare_suite.load(suite)
+    if out is not None:  # checked once the arguments are known good, before any run
+        safe_io.prepare_output_dir(out, force=force, what=what)
     if runs is not None:
         if isinstance(runs, bool) or not isinstance(runs, int) or runs < 1:
             raise ValueError(f"runs must be an integer >= 1, got {runs!r}")

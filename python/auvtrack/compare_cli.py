@@ -104,30 +104,30 @@ def main(args: argparse.Namespace) -> int:
             print(f"{name}: error: {option} must be >= 1", file=sys.stderr)
             return 2
     try:
-        from . import safe_io
         from .compare import run
 
-        safe_io.prepare_output_dir(args.out, force=args.force, what="--out")
         result = run(
             args.controllers,
             args.suite,
+            out=args.out,
+            force=args.force,
             progress=not args.quiet,
             max_workers=args.workers,
             fmt=args.fig_format,
             runs=args.runs,
+            what="--out",
         )
     except ValueError as e:
         print(f"{name}: error: {e}", file=sys.stderr)
         return 2
-    try:
-        written = result.write(args.out, force=True, fmt=args.fig_format)
     except OSError as e:
         print(f"{name}: error: cannot write to {args.out!r}: {e}", file=sys.stderr)
         return 1
+    written = sorted(p.name for p in Path(args.out).iterdir())
     failed = sum(r["error"] is not None for r in result.rows)
     print(
         f"{len(result.rows)} runs in {result.wall_time:.1f} s"
         + (f" ({failed} raised: see the report)" if failed else "")
-        + f"; wrote {len(written)} files into {args.out}"
+        + f"; {len(written)} files in {args.out}"
     )
     return 0

@@ -303,6 +303,10 @@ def test_cli_compare(tmp_path, capsys, user_module):
     assert "not empty" in capsys.readouterr().err
     assert cli.main([*argv, "--quiet", "--force"]) == 0
     assert cli.main(["compare", "1+", "--suite", str(tmp_path / "none.toml")]) == 2
+    bad_out = tmp_path / "never"
+    assert cli.main(["compare", "pid,kq=1", "--suite", str(suite), "--out", str(bad_out)]) == 2
+    assert "unknown gain 'kq'" in capsys.readouterr().err
+    assert not bad_out.exists()  # refused before anything was created
     assert cli.main(["compare", "--copy-suite", str(tmp_path)]) == 0
     assert compare_suite.load(tmp_path / "standard.toml").name == "standard"
 
