@@ -4,8 +4,8 @@
   envelope (median and 5-95 % band over the runs; log scale).
 - :func:`success_bars`: success rate per condition and controller with its 95 % Wilson
   interval, one row per vehicle.
-- :func:`effort_accuracy`: effort (median control energy) against accuracy (median RMS position
-  error), one point per controller and condition, one panel per vehicle.
+- :func:`effort_accuracy`: effort (mean |u_i|) against accuracy (final position error): the
+  median over all runs per controller, and per condition, one panel per vehicle.
 
 All render with matplotlib's Agg backend and are written atomically (:mod:`auvtrack.safe_io`).
 """
@@ -23,6 +23,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
+from matplotlib.ticker import NullFormatter  # noqa: E402
 
 from . import safe_io  # noqa: E402
 
@@ -202,26 +203,20 @@ def success_bars(result: ComparisonResult, path: Union[str, os.PathLike]) -> str
 
 
 def effort_accuracy(result: ComparisonResult, path: Union[str, os.PathLike]) -> str:
-    """Effort (mean |u_i| over the run and the six inputs) against accuracy (RMS position
-    error), per vehicle: for each controller the median over every run of the suite with the
-    interquartile range as bars (bold), and the median of each condition (faint)."""
+    """Effort (mean |u_i| over the run and the six inputs) against accuracy (the final position
+    error, averaged over the success window), per vehicle: for each controller the median over
+    every run of the suite that raised nothing, with the interquartile ranges as bars (bold), and
+    the median of each condition (faint). The axes span the bold points; the faint points of
+    runs far outside (divergences) are left out."""
     vehicles = _vehicles(result)
     labels = [s.label for s in result.controllers]
     fig, axes = plt.subplots(1, len(vehicles), figsize=(5.6 * len(vehicles), 4.6), squeeze=False)
     for ax, vehicle in zip(axes[0], vehicles):
+        span: list[np.ndarray] = []
         for i, label in enumerate(labels):
             st = _style(i)
-            cx, cy = [], []
-            for (_c, v, k), cell in result.cells.items():
-                if v == vehicle and k == label:
-                    e = cell["mean_abs_u_mean"]["median"]
-                    r = cell["rms_position_error"]["median"]
-                    if e is not None and r is not None and e > 0 and r > 0:
-                        cx.append(e)
-                        cy.append(r)
-            ax.scatter(cx, cy, s=14, color=st["color"], marker=st["marker"], alpha=0.3, lw=0)
             runs = [
-                (r["mean_abs_u_mean"], r["rms_position_error"])
+                (r["mean_abs_u_mean"], r["final_position_error"])
                 for r in result.rows
                 if r["vehicle"] == vehicle and r["controller"] == label and r["error"] is None
             ]
@@ -230,6 +225,7 @@ def effort_accuracy(result: ComparisonResult, path: Union[str, os.PathLike]) -> 
                 continue
             qx = np.percentile(xy[:, 0], [25, 50, 75])
             qy = np.percentile(xy[:, 1], [25, 50, 75])
+            span += [qx, qy]
             ax.errorbar(
                 qx[1],
                 qy[1],
@@ -241,11 +237,27 @@ def effort_accuracy(result: ComparisonResult, path: Union[str, os.PathLike]) -> 
                 capsize=3,
                 lw=1.2,
                 label=label,
+                zorder=3,
             )
+            cx, cy = [], []
+            for (_c, v, k), cell in result.cells.items():
+                if v == vehicle and k == label:
+                    e = cell["mean_abs_u_mean"]["median"]
+                    f = cell["final_position_error"]["median"]
+                    if e is not None and f is not None and e > 0 and f > 0:
+                        cx.append(e)
+                        cy.append(f)
+            ax.scatter(cx, cy, s=14, color=st["color"], marker=st["marker"], alpha=0.3, lw=0)
         ax.set_xscale("log")
         ax.set_yscale("log")
+        if span:
+            xs = np.concatenate(span[0::2])
+            ys = np.concatenate(span[1::2])
+            ax.set_xlim(xs.min() / 3.0, xs.max() * 3.0)
+            ax.set_ylim(ys.min() / 10.0, ys.max() * 10.0)
+        ax.xaxis.set_minor_formatter(NullFormatter())  # a narrow log range labels its minor ticks
         ax.set_xlabel("mean |u_i| over the run and the 6 inputs (N, N m)", fontsize=9)
-        ax.set_ylabel("RMS position error (m)", fontsize=9)
+        ax.set_ylabel("final position error (m)", fontsize=9)
         ax.set_title(vehicle, fontsize=10)
         ax.grid(True, which="both", alpha=0.25)
         ax.legend(fontsize=8, loc="best")
