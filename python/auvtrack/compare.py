@@ -1,0 +1,396 @@
+"""``auvtrack compare``: any set of controllers on a suite of conditions, one report out.
+
+>>> from auvtrack import compare                                          # doctest: +SKIP
+>>> result = compare.run(["1+", "2+", "pid", "mypkg.ctl:MyController"], out="cmp")  # doctest: +SKIP
+
+:func:`run` runs every controller (:mod:`auvtrack.compare_controllers`) on every condition and
+vehicle of a suite (:mod:`auvtrack.compare_suite`, the standard one by default). Conditions on
+ideal actuators without disturbances go through :func:`auvtrack.simulate_batch` (all the
+built-in and C-ABI controllers of a condition in one batch on C++ threads); the others through
+the scenario loop (:func:`auvtrack.scenario.run`) on a thread pool, the C++ loop releasing the
+GIL, with the runs of a Monte-Carlo set drawn by :func:`auvtrack.montecarlo.sample` from the
+condition's fixed seed, the same draws for every controller. A controller that raises, or whose
+run diverges, is a failed run in the results, never the end of the comparison. The metrics are
+:mod:`auvtrack.compare_metrics`; :meth:`ComparisonResult.write` writes the report
+(:mod:`auvtrack.compare_report`, figures :mod:`auvtrack.compare_figures`).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import copy
+import functools
+import os
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Optional, Union
+
+import numpy as np
+
+from . import compare_metrics as cm
+from . import compare_suite
+from . import scenario as scn
+from .compare_controllers import ControllerSpec, parse_all
+from .compare_suite import Condition, Suite
+
+__all__ = ["ComparisonResult", "run", "vehicle_label"]
+
+Key = tuple[str, str, str]  # (condition, vehicle, controller)
+
+
+def vehicle_label(vehicle: str) -> str:
+    """The short name of a suite's vehicle: a built-in name, or a file's stem."""
+    return vehicle if vehicle in scn.BUILTIN_VEHICLES else Path(vehicle).stem
+
+
+@dataclass
+class ComparisonResult:
+    """The outcome of a comparison.
+
+    Attributes
+    ----------
+    suite : Suite
+    controllers : list of ControllerSpec
+    rows : list of dict
+        One per run: ``condition``, ``group``, ``vehicle``, ``controller``, ``run``, ``seed``
+        and the metrics of :func:`auvtrack.compare_metrics.run_metrics`.
+    cells : dict
+        ``(condition, vehicle, controller)`` to :func:`auvtrack.compare_metrics.aggregate`.
+    ranks : dict
+        ``(condition, vehicle)`` to the controllers' ranks (:func:`compare_metrics.rank`).
+    traces : dict
+        ``(condition, vehicle, controller)`` to ``{"t", "position", "rotation"}``: the error
+        traces of its runs (runs x points, NaN after a divergence or for a run that raised).
+    wall_time : float
+        Seconds the runs took.
+    load_average : tuple of float
+        The 1, 5 and 15-minute load averages when the runs ended (``os.getloadavg``).
+    """
+
+    suite: Suite
+    controllers: list[ControllerSpec]
+    rows: list[dict[str, Any]]
+    cells: dict[Key, dict[str, Any]]
+    ranks: dict[tuple[str, str], dict[str, int]]
+    traces: dict[Key, dict[str, np.ndarray]]
+    wall_time: float
+    load_average: tuple[float, float, float] = field(default=(float("nan"),) * 3)
+
+    def __repr__(self) -> str:
+        """Sizes and time, not the tables."""
+        return (
+            f"ComparisonResult({len(self.controllers)} controllers on suite "
+            f"{self.suite.name!r}: {len(self.rows)} runs in {self.wall_time:.1f} s)"
+        )
+
+    def runs_of(self, condition: str) -> int:
+        """Runs per controller and vehicle of a condition of the suite."""
+        return next(c.runs for c in self.suite.conditions if c.name == condition)
+
+    def write(
+        self, out_dir: Union[str, os.PathLike], *, force: bool = False, fmt: str = "png"
+    ) -> list[str]:
+        """Writes the report (``report.md``, ``report.html``, ``results.csv``, ``runs.csv``,
+        ``results.json`` and the figures) into ``out_dir`` (see :mod:`auvtrack.compare_report`);
+        returns the files written."""
+        from . import compare_report
+
+        return compare_report.write(self, out_dir, force=force, fmt=fmt)
+
+
+def _applies(condition: Condition, spec: ControllerSpec) -> bool:
+    return condition.controllers is None or bool(
+        {spec.label, spec.spec} & set(condition.controllers)
+    )
+
+
+def _message(e: BaseException) -> str:
+    return f"{type(e).__name__}: {e}"
+
+
+class _Job:
+    """One unit of work of the pool: a batch of ideal runs, or one scenario run."""
+
+    def __init__(self, keys: list[tuple[Key, int, int]], fn: Callable[[], list[Any]]):
+        self.keys = keys  # (cell, run index, seed) of each result fn returns
+        self.fn = fn
+
+
+def _ideal_jobs(
+    condition: Condition,
+    vehicle: str,
+    sc: scn.Scenario,
+    specs: list[ControllerSpec],
+    grid: np.ndarray,
+    success: dict,
+    settle: tuple[float, float],
+) -> list[_Job]:
+    """The built-in and C controllers in one ``simulate_batch``, each Python one on its own."""
+    from .batch import simulate_batch
+    from .simulation import simulate
+
+    label = vehicle_label(vehicle)
+
+    def key(s: ControllerSpec) -> tuple[Key, int, int]:
+        return ((condition.name, label, s.label), 0, 0)
+
+    def measured(result: Any) -> tuple[dict[str, Any], tuple[np.ndarray, np.ndarray]]:
+        return cm.run_metrics(result, success, *settle), cm.error_traces(result, grid)
+
+    def single(s: ControllerSpec) -> list[Any]:
+        try:
+            result = simulate(
+                sc.plant,
+                s.make(sc.vehicle),
+                sc.trajectory,
+                sc.duration,
+                dt=sc.dt,
+                initial=sc.initial,
+                control_period=sc.control_period,
+                record_every=sc.record_every,
+            )
+        except Exception as e:  # noqa: BLE001 - a user's controller may raise anything
+            return [(cm.failed_run(_message(e)), None)]
+        return [measured(result)]
+
+    jobs = []
+    native = [s for s in specs if s.native]
+    if native:
+
+        def batch() -> list[Any]:
+            try:
+                res = simulate_batch(
+                    sc.plant,
+                    [s.make(sc.vehicle) for s in native],
+                    sc.trajectory,
+                    sc.duration,
+                    dt=sc.dt,
+                    initial=sc.initial,
+                    control_period=sc.control_period,
+                    record_every=sc.record_every,
+                )
+            except Exception:  # noqa: BLE001 - one bad controller: run them one by one
+                return [x for s in native for x in single(s)]
+            return [measured(res.run(i)) for i in range(len(native))]
+
+        jobs.append(_Job([key(s) for s in native], batch))
+    for s in specs:
+        if not s.native:
+            jobs.append(_Job([key(s)], functools.partial(single, s)))
+    return jobs
+
+
+def _scenario_jobs(
+    condition: Condition,
+    vehicle: str,
+    sc: scn.Scenario,
+    specs: list[ControllerSpec],
+    grid: np.ndarray,
+    success: dict,
+    settle: tuple[float, float],
+) -> list[_Job]:
+    """One job per controller and run; the runs are the condition's Monte-Carlo draws."""
+    from . import montecarlo
+
+    label = vehicle_label(vehicle)
+    if sc.montecarlo is not None:
+        draws = montecarlo.sample(sc)
+    else:
+        draws = [montecarlo.RunSpec(0, sc.seed, sc.data, sc.base_dir, sc.source, {}, len(grid))]
+
+    def one(s: ControllerSpec, draw: Any) -> list[Any]:
+        try:
+            run_sc = scn.from_mapping(draw.data, base_dir=draw.base_dir, source=draw.source)
+            # The comparison's controller replaces the suite's placeholder.
+            setattr(run_sc, "make_controller", lambda: s.make(run_sc.vehicle))  # noqa: B010
+            result = scn.run(run_sc, seed=draw.seed)
+        except Exception as e:  # noqa: BLE001 - a user's controller may raise anything
+            return [(cm.failed_run(_message(e)), None)]
+        return [(cm.run_metrics(result, success, *settle), cm.error_traces(result, grid))]
+
+    return [
+        _Job(
+            [((condition.name, label, s.label), d.index, d.seed)],
+            functools.partial(one, s, d),
+        )
+        for s in specs
+        for d in draws
+    ]
+
+
+def run(
+    controllers: Any,
+    suite: Union[str, os.PathLike, Suite] = "standard",
+    out: Union[None, str, os.PathLike] = None,
+    *,
+    force: bool = False,
+    progress: Union[bool, Callable[[int, int], None]] = True,
+    max_workers: Optional[int] = None,
+    fmt: str = "png",
+    runs: Optional[int] = None,
+    what: str = "out",
+) -> ComparisonResult:
+    """Runs a comparison and, with ``out``, writes its report.
+
+    Parameters
+    ----------
+    controllers : list
+        Specifications (``"1+"``, ``"pid,kp=2"``, ``"mypkg.ctl:MyController"``; see
+        :mod:`auvtrack.compare_controllers`) or ``ControllerSpec`` objects.
+    suite : str, path or Suite
+        A shipped suite name (``standard``, ``paper``), a suite file, or a loaded suite.
+    out : path, optional
+        The report's directory, checked before any run (:func:`auvtrack.safe_io.prepare_output_dir`:
+        a non-empty directory needs ``force``).
+    force : bool
+        Allow a non-empty ``out`` (the report's files are replaced).
+    progress : bool or callable
+        A tqdm progress bar on stderr, or ``progress(done, total)`` after each job.
+    max_workers : int, optional
+        Threads of the pool (default: the number of CPUs).
+    fmt : {"png", "pdf", "svg"}
+        Format of the figure files (the HTML report embeds PNGs whatever it is).
+    runs : int, optional
+        Runs of every Monte-Carlo set instead of the suite's (e.g. a quick look with few runs);
+        the draws stay those of the sets' seeds (run i is the same whatever ``runs``).
+    what : str
+        How error messages name ``out`` (the CLI says ``--out``).
+
+    Returns
+    -------
+    ComparisonResult
+
+    Raises
+    ------
+    ValueError
+        For a bad controller specification, suite file (naming the file, condition and key)
+        or output directory. A controller that raises during a run does not raise here: the
+        run is reported as failed, with the error.
+    """
+    from . import safe_io
+
+    if fmt not in ("png", "pdf", "svg"):
+        raise ValueError(f"fmt must be png, pdf or svg, got {fmt!r}")
+    specs = parse_all(controllers)
+    st = suite if isinstance(suite, Suite) else compare_suite.load(suite)
+    if out is not None:  # checked once the arguments are known good, before any run
+        safe_io.prepare_output_dir(out, force=force, what=what)
+    if runs is not None:
+        if isinstance(runs, bool) or not isinstance(runs, int) or runs < 1:
+            raise ValueError(f"runs must be an integer >= 1, got {runs!r}")
+        st = copy.deepcopy(st)
+        for c in st.conditions:
+            if "montecarlo" in c.data:
+                c.data["montecarlo"]["runs"] = runs
+                c.runs = runs
+    settle = (float(st.metrics["settle_position"]), float(st.metrics["settle_rotation"]))
+    jobs: list[_Job] = []
+    meta: dict[tuple[str, str], Condition] = {}
+    for condition in st.conditions:
+        chosen = [s for s in specs if _applies(condition, s)]
+        if not chosen:
+            continue
+        for vehicle in condition.vehicles:
+            sc = scn.from_mapping(
+                condition.scenario_mapping(vehicle),
+                base_dir=st.base_dir,
+                source=f"{st.source}: condition {condition.name!r}",
+            )
+            grid = np.linspace(0.0, sc.duration, int(st.metrics["envelope_points"]))
+            make = _ideal_jobs if condition.ideal else _scenario_jobs
+            jobs.extend(make(condition, vehicle, sc, chosen, grid, sc.success, settle))
+            meta[(condition.name, vehicle_label(vehicle))] = condition
+    total = sum(len(j.keys) for j in jobs)
+    bar = None
+    callback = progress if callable(progress) else None
+    if progress is True:
+        from tqdm import tqdm
+
+        bar = tqdm(total=total, desc=f"compare {st.name}"[:40], unit="run", leave=False)
+    t0 = time.perf_counter()
+    done = 0
+    collected: list[tuple[tuple[Key, int, int], dict[str, Any], Any]] = []
+    with cf.ThreadPoolExecutor(max_workers=max_workers or os.cpu_count() or 2) as pool:
+        futures = {pool.submit(j.fn): j for j in jobs}
+        for fut in cf.as_completed(futures):
+            job = futures[fut]
+            for k, (row, traces) in zip(job.keys, fut.result()):
+                collected.append((k, row, traces))
+            done += len(job.keys)
+            if bar is not None:
+                bar.update(len(job.keys))
+            if callback is not None:
+                callback(done, total)
+    if bar is not None:
+        bar.close()
+    wall = time.perf_counter() - t0
+    result = _assemble(st, specs, meta, collected, wall)
+    if out is not None:
+        result.write(out, force=True, fmt=fmt)  # checked (and created) before the runs
+    return result
+
+
+def _assemble(
+    st: Suite,
+    specs: list[ControllerSpec],
+    meta: dict[tuple[str, str], Condition],
+    collected: list[tuple[tuple[Key, int, int], dict[str, Any], Any]],
+    wall: float,
+) -> ComparisonResult:
+    order_c = {c.name: i for i, c in enumerate(st.conditions)}
+    order_v = {vehicle_label(v): i for i, v in enumerate(st.vehicles())}
+    order_s = {s.label: i for i, s in enumerate(specs)}
+    collected.sort(
+        key=lambda x: (order_c[x[0][0][0]], order_v[x[0][0][1]], order_s[x[0][0][2]], x[0][1])
+    )
+    rows: list[dict[str, Any]] = []
+    by_cell: dict[Key, list[dict[str, Any]]] = {}
+    trace_lists: dict[Key, list[Any]] = {}
+    for (cell, index, seed), row, traces in collected:
+        condition = meta[(cell[0], cell[1])]
+        full = {
+            "condition": cell[0],
+            "group": condition.group,
+            "vehicle": cell[1],
+            "controller": cell[2],
+            "run": index,
+            "seed": seed,
+            **row,
+        }
+        rows.append(full)
+        by_cell.setdefault(cell, []).append(full)
+        trace_lists.setdefault(cell, []).append(traces)
+    cells = {cell: cm.aggregate(r) for cell, r in by_cell.items()}
+    ranks: dict[tuple[str, str], dict[str, int]] = {}
+    for cond_vehicle in meta:
+        here = {c[2]: agg for c, agg in cells.items() if (c[0], c[1]) == cond_vehicle}
+        ranks[cond_vehicle] = cm.rank(here)
+    traces_out: dict[Key, dict[str, np.ndarray]] = {}
+    for cell, items in trace_lists.items():
+        points = int(st.metrics["envelope_points"])
+        missing = np.full(points, np.nan)  # a run that raised has no trace
+        pos = np.vstack([missing if t is None else t[0] for t in items])
+        rot = np.vstack([missing if t is None else t[1] for t in items])
+        traces_out[cell] = {"position": pos, "rotation": rot}
+    for cond_vehicle, condition in meta.items():
+        sc_duration = _duration(condition)
+        grid = np.linspace(0.0, sc_duration, int(st.metrics["envelope_points"]))
+        for cell in traces_out:
+            if (cell[0], cell[1]) == cond_vehicle:
+                traces_out[cell]["t"] = grid
+    load = os.getloadavg() if hasattr(os, "getloadavg") else (float("nan"),) * 3
+    return ComparisonResult(
+        suite=st,
+        controllers=specs,
+        rows=rows,
+        cells=cells,
+        ranks=ranks,
+        traces=traces_out,
+        wall_time=wall,
+        load_average=(float(load[0]), float(load[1]), float(load[2])),
+    )
+
+
+def _duration(condition: Condition) -> float:
+    return float(condition.data.get("simulation", {}).get("duration", 0.0))
