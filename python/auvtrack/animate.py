@@ -511,7 +511,7 @@ def paper_animation(
     Parameters
     ----------
     results : mapping
-        ``(controller, trajectory)`` to run, as for :func:`auvtrack.plotting.paper_figures`;
+        ``(controller, trajectory)`` to run, as for :func:`auvtrack.paper_plots.paper_figures`;
         the four ``(c, "pitch_loop")`` runs are used.
     out_dir : str or os.PathLike
         Existing folder.
