@@ -1,4 +1,4 @@
-"""``python -m auvtrack``: the same command line as the ``auvtrack`` script (:mod:`auvtrack.cli`)."""
+"""``python -m auvtrack``: the command line of the ``auvtrack`` script (:mod:`auvtrack.cli`)."""
 
 import sys
 
