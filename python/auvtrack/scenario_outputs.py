@@ -1,0 +1,113 @@
+"""What a scenario run writes: its metrics (:func:`summarize`) and its output files."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Union
+
+import numpy as np
+
+from . import metrics
+
+if TYPE_CHECKING:
+    from .scenario import Scenario
+    from .scenario_result import ScenarioResult
+
+__all__ = ["summarize", "write_outputs"]
+
+
+def summarize(result: ScenarioResult, sc: Scenario) -> dict[str, Any]:
+    """The metrics of a run (uses :mod:`auvtrack.metrics`).
+
+    Returns
+    -------
+    dict
+        ``success`` (not diverged and both final errors under ``[success]``'s thresholds),
+        ``diverged``, ``diverged_at``, ``fault``, ``final_position_error`` (m) and
+        ``final_rotation_error`` (rad) averaged over the last ``[success] window`` seconds,
+        ``rms_position_error``, ``rms_rotation_error``, ``max_position_error``,
+        ``max_rotation_error``, ``settling_time`` (position under the success threshold, s, or
+        None), ``max_abs_u`` and ``mean_abs_u`` (applied wrench, 6 each), ``max_abs_u_command``,
+        ``peak_thrust``, ``peak_command``, ``saturated_time`` (s), ``saturated_fraction``,
+        ``control_energy`` (of the applied wrench), ``duration`` (covered, s).
+    """
+    s = sc.success
+    final = metrics.final_errors(result, last=s["window"])
+    rms = metrics.rms_errors(result)
+    mx = metrics.max_errors(result)
+    max_u, mean_u = metrics.input_amplitudes(result)
+    max_uc = np.abs(result.u_command).max(axis=0)
+    covered = float(result.t[-1] - result.t[0]) if result.t.size > 1 else 0.0
+    ok = (not result.diverged) and final.position < s["position"] and final.rotation < s["rotation"]
+    return {
+        "success": bool(ok),
+        "diverged": bool(result.diverged),
+        "diverged_at": result.diverged_at,
+        "fault": result.fault,
+        "final_position_error": final.position,
+        "final_rotation_error": final.rotation,
+        "rms_position_error": rms.position,
+        "rms_rotation_error": rms.rotation,
+        "max_position_error": mx.position,
+        "max_rotation_error": mx.rotation,
+        "settling_time": metrics.settling_time(result, s["position"]),
+        "max_abs_u": max_u.tolist(),
+        "mean_abs_u": mean_u.tolist(),
+        "max_abs_u_command": max_uc.tolist(),
+        "peak_thrust": result.peak_thrust,
+        "peak_command": result.peak_command,
+        "saturated_time": result.saturated_time,
+        "saturated_fraction": result.saturated_time / sc.duration if sc.duration > 0 else 0.0,
+        "control_energy": metrics.control_energy(result),
+        "duration": covered,
+    }
+
+
+def _json_default(x: object) -> Any:
+
+    if isinstance(x, (np.floating, np.integer)):
+        return x.item()
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    raise TypeError(type(x).__name__)
+
+
+def write_outputs(
+    result: ScenarioResult, sc: Scenario, out_dir: Union[str, os.PathLike]
+) -> list[str]:
+    """Writes what ``[outputs]`` asks for into ``out_dir`` (created if needed).
+
+    - ``result.npz``: every recorded array (:meth:`ScenarioResult.save_npz`);
+    - ``metrics.json`` and ``metrics.csv``: :func:`summarize`;
+    - ``errors.png``, ``wrench.png``, ``thrusters.png`` (with thrusters), ``path3d.png``.
+
+    Returns
+    -------
+    list of str
+        The files written.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    if sc.outputs["npz"]:
+        written.append(result.save_npz(out / "result.npz"))
+    if sc.outputs["metrics"]:
+        summary = summarize(result, sc)
+        summary = {"scenario": sc.name, "controller": sc.controller_key, **summary}
+        with open(out / "metrics.json", "w") as f:
+            json.dump(summary, f, indent=2, default=_json_default)
+        written.append(str(out / "metrics.json"))
+        with open(out / "metrics.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["metric", "value"])
+            for k, v in summary.items():
+                w.writerow([k, json.dumps(v, default=_json_default) if isinstance(v, list) else v])
+        written.append(str(out / "metrics.csv"))
+    if sc.outputs["plots"]:
+        from . import scenario_plots
+
+        written.extend(scenario_plots.scenario_figures(result, sc, out))
+    return written
