@@ -19,17 +19,28 @@ from typing import Any, Optional, Union
 
 import numpy as np
 
-from . import _core
+from . import _core, resources
 from . import controllers as _controllers
 from . import trajectories as _trajectories
 from .controllers import ALL
-from .simulation import SimulationResult, _positive, paper_initial_state
+from .simulation import (
+    _SAMPLE_BYTES,
+    SimulationResult,
+    _positive,
+    cancel_kwargs,
+    check_recording,
+    paper_initial_state,
+)
 from .trajectories import Trajectory
 
 __all__ = ["BatchResult", "simulate_batch"]
 
 _ARRAYS = ("t", "p", "R", "V", "u", "p_d", "R_d", "position_error", "rotation_error")
 _CONTROLLERS = tuple(ALL.values())
+MAX_STEPS = resources.MAX_STEPS
+
+#: Most threads a batch may ask for (each is an OS thread with its own stack).
+MAX_THREADS = 4096
 
 
 @dataclass(frozen=True)
@@ -121,6 +132,8 @@ def simulate_batch(
     record_every: int = 1,
     gains: Optional[Sequence[Mapping[str, Any]]] = None,
     threads: Optional[int] = None,
+    *,
+    cancel: Optional[Any] = None,
 ) -> BatchResult:
     """Runs many independent closed loops in C++ threads (GIL released) and stacks the results.
 
@@ -158,6 +171,9 @@ def simulate_batch(
         One dict of constructor keyword arguments per run: run i uses ``controller(**gains[i])``.
     threads : int, optional
         Number of threads, >= 1 (the number of CPUs, at most the number of runs, if omitted).
+    cancel : auvtrack._core.CancelToken, optional
+        A token another thread may ``cancel()`` to stop every run (``RunCancelled`` is raised);
+        Ctrl-C stops the batch without one.
 
     Returns
     -------
@@ -166,15 +182,23 @@ def simulate_batch(
     Raises
     ------
     ValueError
-        On invalid arguments, naming the argument (and the list index).
+        On invalid arguments, naming the argument (and the list index); also when the recorded
+        samples of all the runs would not fit in the memory this process may use, or a run
+        would have more than 2**53 steps.
     """
     duration = _positive(duration, "duration", allow_zero=True)
     dt = _positive(dt, "dt")
+    steps = resources.step_count(duration, dt, "duration")
     if control_period is None:
         control_every = 1
     else:
         control_period = _positive(control_period, "control_period")
         ratio = control_period / dt
+        if not ratio <= resources.MAX_STEPS:
+            raise ValueError(
+                "control_period / dt must be <= 2**53, got "
+                f"control_period={control_period!r}, dt={dt!r}"
+            )
         control_every = int(round(ratio))
         if control_every < 1 or abs(ratio - control_every) > 1e-9 * max(1.0, ratio):
             raise ValueError(
@@ -182,15 +206,19 @@ def simulate_batch(
                 f"{control_period}"
             )
     if (
-        isinstance(record_every, bool)
+        isinstance(record_every, (bool, np.bool_))
         or not isinstance(record_every, (int, np.integer))
-        or record_every < 1
+        or not 1 <= record_every <= MAX_STEPS
     ):
-        raise ValueError(f"record_every must be an integer >= 1, got {record_every!r}")
+        raise ValueError(f"record_every must be an integer >= 1 and <= 2**53, got {record_every!r}")
     if threads is not None and (
-        isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1
+        isinstance(threads, (bool, np.bool_))
+        or not isinstance(threads, (int, np.integer))
+        or not 1 <= threads <= MAX_THREADS
     ):
-        raise ValueError(f"threads must be an integer >= 1 or None, got {threads!r}")
+        raise ValueError(
+            f"threads must be an integer >= 1 and <= {MAX_THREADS}, or None, got {threads!r}"
+        )
 
     if gains is not None:
         if not (
@@ -233,6 +261,8 @@ def simulate_batch(
             f"the lists must have the same length (one entry per run), got lengths {lengths}"
         )
     runs = next(iter(lengths.values()), 1)
+    # The results are allocated as (runs, samples) arrays before the first step.
+    check_recording(steps, int(record_every), runs, "duration", _SAMPLE_BYTES)
     per_run = {name: (list(x) if _is_many(x) else [x] * runs) for name, x in args.items()}
 
     for name, values in per_run.items():
@@ -274,6 +304,7 @@ def simulate_batch(
         control_every,
         int(record_every),
         int(threads),
+        **cancel_kwargs(cancel),
     )
     return BatchResult(
         **{k: raw[k] for k in _ARRAYS},

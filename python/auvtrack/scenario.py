@@ -32,7 +32,7 @@ from typing import Any, Optional, Union
 
 import numpy as np
 
-from . import _core
+from . import _core, resources
 from . import controllers as _controllers
 from . import thrusters as thr
 from . import trajectories as _trajectories
@@ -59,8 +59,10 @@ from .scenario_schema import (
     _trajectory,
     _vehicle,
     _Where,
+    check_scenario_recording,
     read_mapping,
 )
+from .simulation import _record_arg, cancel_kwargs
 from .trajectories import Trajectory
 from .vehicles import Vehicle
 
@@ -282,6 +284,7 @@ def _run_raw(
     record_every: Optional[int] = None,
     seed: Optional[int] = None,
     record: tuple[str, ...] = (),
+    cancel: Optional[Any] = None,
 ) -> dict:
     controller = _controllers.native(sc.make_controller())
     return _core.scenario._run_scenario(
@@ -299,6 +302,7 @@ def _run_raw(
         sc.noise if noise is None else noise,
         int(sc.seed if seed is None else seed),
         list(record),
+        **cancel_kwargs(cancel),
     )
 
 
@@ -308,6 +312,7 @@ def run(
     seed: Optional[int] = None,
     record_every: Optional[int] = None,
     record: Any = (),
+    cancel: Optional[Any] = None,
 ) -> ScenarioResult:
     """Runs a scenario in C++ (the GIL is released) and returns the recorded samples.
 
@@ -322,20 +327,36 @@ def run(
     record : tuple of str
         Optional recordings, as for ``auvtrack.simulate``: "virtual_velocity" (V_r, V_r_dot)
         and "internal" (the controller's internal state).
+    cancel : auvtrack._core.CancelToken, optional
+        A token another thread may ``cancel()`` to stop the run (``RunCancelled`` is raised);
+        Ctrl-C stops a run without one.
+
+    Raises
+    ------
+    ValueError
+        On an invalid seed, record_every or record; when an overriding ``record_every`` makes
+        the recording too large for the memory this process may use.
     """
     if seed is not None and (
-        isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0
+        isinstance(seed, (bool, np.bool_))
+        or not isinstance(seed, (int, np.integer))
+        or not 0 <= seed < 2**64
     ):
-        raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
-    if record_every is not None and (
-        isinstance(record_every, bool)
-        or not isinstance(record_every, (int, np.integer))
-        or record_every < 1
-    ):
-        raise ValueError(f"record_every must be an integer >= 1, got {record_every!r}")
-    from .simulation import _record_arg
-
-    raw = _run_raw(sc, seed=seed, record_every=record_every, record=_record_arg(record))
+        raise ValueError(f"seed must be an integer >= 0 and < 2**64, got {seed!r}")
+    if record_every is not None:
+        if (
+            isinstance(record_every, (bool, np.bool_))
+            or not isinstance(record_every, (int, np.integer))
+            or not 1 <= record_every <= resources.MAX_STEPS
+        ):
+            raise ValueError(
+                f"record_every must be an integer >= 1 and <= 2**53, got {record_every!r}"
+            )
+        steps = resources.step_count(sc.duration, sc.dt, f"{sc.source}: [simulation].duration")
+        check_scenario_recording(steps, int(record_every), 1, "record_every")
+    raw = _run_raw(
+        sc, seed=seed, record_every=record_every, record=_record_arg(record), cancel=cancel
+    )
     n = raw["samples"]
     return ScenarioResult(
         **{k: raw[k][:n] for k in ScenarioResult.ARRAYS},

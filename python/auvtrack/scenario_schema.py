@@ -19,7 +19,7 @@ from typing import Any, Optional, Union
 
 import numpy as np
 
-from . import _core, so3
+from . import _core, resources, so3
 from . import controllers as _controllers
 from . import thrusters as thr
 from .controllers import ALL as CONTROLLERS
@@ -101,7 +101,10 @@ def _num(
 ) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ValueError(f"{where} must be a number, got {value!r}")
-    x = float(value)
+    try:
+        x = float(value)
+    except OverflowError:  # an integer beyond float64 (from a mapping; TOML stops at int64)
+        raise ValueError(f"{where} must be finite, got {value!r}") from None
     if not math.isfinite(x):
         raise ValueError(f"{where} must be finite, got {value!r}")
     if positive and not x > 0:
@@ -481,7 +484,13 @@ def _simulation(t: Mapping, where: _Where) -> dict:
     duration = _num(t["duration"], where("simulation", "duration"), nonneg=True)
     dt = _num(t.get("dt", 1e-3), where("simulation", "dt"), positive=True)
     period = _num(t.get("control_period", dt), where("simulation", "control_period"), positive=True)
+    steps = resources.step_count(duration, dt, where("simulation", "duration"))
     ratio = period / dt
+    if not ratio <= resources.MAX_STEPS:
+        raise ValueError(
+            f"{where('simulation', 'control_period')} / dt must be <= 2**53, got {period!r} / "
+            f"{dt!r}"
+        )
     if round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio):
         raise ValueError(
             f"{where('simulation', 'control_period')} must be a positive integer multiple of "
@@ -495,13 +504,38 @@ def _simulation(t: Mapping, where: _Where) -> dict:
             integer=True,
         )
     )
+    if record_every > resources.MAX_STEPS:
+        raise ValueError(
+            f"{where('simulation', 'record_every')} must be <= 2**53, got {record_every!r}"
+        )
+    check_scenario_recording(steps, record_every, 1, where("simulation", "duration"))
     seed = int(_num(t.get("seed", 0), where("simulation", "seed"), nonneg=True, integer=True))
+    if seed >= 2**64:
+        raise ValueError(f"{where('simulation', 'seed')} must be < 2**64, got {seed!r}")
     return dict(
         duration=duration,
         dt=dt,
         control_period=dt * round(ratio),
         record_every=record_every,
         seed=seed,
+    )
+
+
+#: Bytes of one recorded sample of a scenario run, at most: 70 float64 of state, reference,
+#: wrenches, current and disturbance, and two forces for each of at most eight thrusters.
+SCENARIO_SAMPLE_BYTES = (70 + 2 * 8) * 8
+
+
+def check_scenario_recording(steps: int, record_every: int, runs: int, what: str) -> None:
+    """Refuses ``runs`` scenario runs whose recorded samples would not fit in the memory this
+    process may use (:func:`auvtrack.resources.check_memory`); ``what`` names file and key."""
+    samples = steps // record_every + 1
+    limit = resources.usable_memory()
+    need = math.ceil(float(runs) * steps * SCENARIO_SAMPLE_BYTES / limit.bytes) if limit else 1
+    resources.check_memory(
+        float(runs) * samples * SCENARIO_SAMPLE_BYTES,
+        f"{what}: {runs} run(s) of {samples} recorded samples",
+        f"raise [simulation] record_every (>= {max(need, 1)}) or shorten the run",
     )
 
 

@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import math
 import numbers
-import os
 from dataclasses import dataclass
 from typing import Any, Optional, Union
 
 import numpy as np
 
-from . import _core
+from . import _core, resources
 from . import controllers as _controllers
 from . import trajectories as _trajectories
 from .controllers import AnyController
@@ -155,20 +154,51 @@ def _thrusters_arg(thrusters: Any, vehicle: _core.Vehicle) -> Any:
     return thrusters
 
 
-#: Largest number of integration steps a run may have: the step index k and t_k = k dt stay exact
-#: in float64 and int64 (round(duration / dt) beyond this is rejected).
-MAX_STEPS = 2**53
+#: Largest number of integration steps a run may have (:data:`auvtrack.resources.MAX_STEPS`).
+MAX_STEPS = resources.MAX_STEPS
 
 #: Bytes of one recorded sample (t, p, R, V, u, p_d, R_d and the two errors: 39 float64).
 _SAMPLE_BYTES = 39 * 8
 
 
-def _physical_memory() -> Optional[int]:
-    """Bytes of physical memory of this machine, or None where the OS does not say."""
-    try:
-        return int(os.sysconf("SC_PHYS_PAGES")) * int(os.sysconf("SC_PAGE_SIZE"))
-    except (AttributeError, ValueError, OSError):  # pragma: no cover - non-POSIX systems
-        return None
+def check_recording(steps: int, record_every: int, runs: int, what: str, per_sample: int) -> None:
+    """Refuses a recording of ``runs`` x (steps // record_every + 1) samples that would not fit
+    in the memory this process may use (:func:`auvtrack.resources.check_memory`).
+
+    ``what`` names the duration in the message (an argument, or a scenario file and key).
+    """
+    samples = steps // record_every + 1
+    total = float(runs) * float(samples) * per_sample
+    limit = resources.usable_memory()
+    need = math.ceil(float(runs) * steps * per_sample / limit.bytes) if limit else 1
+    resources.check_memory(
+        total,
+        f"{what}: {runs} run(s) of {samples} recorded samples",
+        f"raise record_every (>= {max(need, 1)}) or shorten the run",
+    )
+
+
+def cancel_kwargs(cancel: Any, name: str = "cancel") -> dict[str, Any]:
+    """``{"cancel": cancel}`` for the core's run functions, or ``{}`` when ``cancel`` is None.
+
+    Passing nothing when there is no token keeps the Python layer working with a compiled module
+    that predates cancellation tokens.
+
+    Raises
+    ------
+    ValueError
+        ``cancel`` is neither None nor an ``auvtrack._core.CancelToken``.
+    """
+    if cancel is None:
+        return {}
+    token_type = getattr(_core, "CancelToken", None)
+    if token_type is None:
+        raise ValueError(f"{name}: this build of auvtrack's core has no CancelToken")
+    if not isinstance(cancel, token_type):
+        raise ValueError(
+            f"{name} must be an auvtrack._core.CancelToken or None, got {type(cancel).__name__}"
+        )
+    return {"cancel": cancel}
 
 
 def _positive(value: object, name: str, allow_zero: bool = False) -> float:
@@ -199,6 +229,7 @@ def simulate(
     *,
     thrusters: Union[None, str, Any] = None,
     record: Any = (),
+    cancel: Optional[Any] = None,
 ) -> SimulationResult:
     """Runs the closed loop in C++ and returns the recorded samples.
 
@@ -236,6 +267,9 @@ def simulate(
     record : tuple of str
         Optional recordings: "virtual_velocity" (V_r, V_r' of 1+ and 2+) and "internal" (the
         controller's internal state); see SimulationResult.
+    cancel : auvtrack._core.CancelToken, optional
+        A token another thread may ``cancel()`` to stop the run (the C++ loop polls it); the run
+        then raises ``auvtrack._core.RunCancelled``. Ctrl-C stops a run without one.
 
     Returns
     -------
@@ -246,18 +280,13 @@ def simulate(
     ValueError
         On invalid arguments: a non-number, NaN or Inf; duration < 0; dt <= 0; more than
         ``MAX_STEPS`` = 2**53 steps; a control period that is not a positive integer multiple of
-        dt; record_every not an integer >= 1; more recorded samples than fit in this machine's
-        physical memory; a trajectory whose ``at(0.0)`` does not return a Reference.
+        dt; record_every not an integer >= 1; more recorded samples than fit in the memory this
+        process may use (:func:`auvtrack.resources.usable_memory`: physical memory, MemAvailable,
+        rlimits, cgroup limits); a trajectory whose ``at(0.0)`` does not return a Reference.
     """
     duration = _positive(duration, "duration", allow_zero=True)
     dt = _positive(dt, "dt")
-    steps_real = duration / dt
-    if not steps_real <= MAX_STEPS:  # also catches an overflow to inf
-        raise ValueError(
-            f"duration / dt must be <= 2**53 steps (so that the step index and t stay exact), "
-            f"got duration={duration!r}, dt={dt!r}: {steps_real:.3g} steps"
-        )
-    steps = int(round(steps_real))
+    steps = resources.step_count(duration, dt, "duration")
     if control_period is None:
         control_every = 1
     else:
@@ -277,18 +306,10 @@ def simulate(
     if (
         isinstance(record_every, (bool, np.bool_))
         or not isinstance(record_every, (int, np.integer))
-        or record_every < 1
+        or not 1 <= record_every <= MAX_STEPS
     ):
-        raise ValueError(f"record_every must be an integer >= 1, got {record_every!r}")
-    samples = steps // int(record_every) + 1
-    memory = _physical_memory()
-    if memory is not None and samples * _SAMPLE_BYTES > memory:
-        raise ValueError(
-            f"the run would record {samples} samples "
-            f"({samples * _SAMPLE_BYTES / 2**30:.1f} GiB), more than "
-            f"this machine's {memory / 2**30:.1f} GiB of memory: raise record_every (>= "
-            f"{math.ceil(steps * _SAMPLE_BYTES / memory)}) or shorten the run"
-        )
+        raise ValueError(f"record_every must be an integer >= 1 and <= 2**53, got {record_every!r}")
+    check_recording(steps, int(record_every), 1, "duration", _SAMPLE_BYTES)
     if not isinstance(vehicle, _core.Vehicle):
         raise ValueError(f"vehicle must be an auvtrack.Vehicle, got {type(vehicle).__name__}")
     if initial is None:
@@ -299,6 +320,7 @@ def simulate(
     native_trajectory = _trajectories.native(trajectory)
     recordings = _record_arg(record)
     thruster_set = _thrusters_arg(thrusters, vehicle)
+    extra_kw = cancel_kwargs(cancel)
     if thruster_set is None:
         raw = _core._simulate(
             vehicle,
@@ -310,6 +332,7 @@ def simulate(
             control_every,
             int(record_every),
             list(recordings),
+            **extra_kw,
         )
         u_key = "u"
     else:
@@ -328,6 +351,7 @@ def simulate(
             _core.scenario.SensorNoise(),
             0,
             list(recordings),
+            **extra_kw,
         )
         u_key = "u_applied"
     n = raw["samples"]
