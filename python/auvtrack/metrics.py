@@ -17,6 +17,12 @@ Every function takes a *result*: any object with the attributes of
 
 Statistics over time are taken over the recorded samples. A simulation records at a fixed
 step, so the sample mean is the time average over the covered interval.
+
+Zero and one sample: a result without a sample (a run that diverged at t = 0) is refused by
+every function with a ``ValueError`` saying so (there is no statistic over no time;
+:func:`auvtrack.scenario.summarize` and Monte-Carlo studies report NaN for such a run instead).
+A single sample is a valid result: its statistics are that sample's values, and
+:func:`control_energy` is 0.
 """
 
 from __future__ import annotations
@@ -63,8 +69,14 @@ def _arrays(
         t = np.asarray(result.t, dtype=float)
     except AttributeError:
         raise ValueError("result has no attribute 't' (expected a SimulationResult)") from None
-    if t.ndim != 1 or t.size == 0:
+    if t.ndim != 1:
         raise ValueError(f"result.t must be a non-empty 1-D array, got shape {t.shape}")
+    if t.size == 0:
+        # A run that diverged at t = 0 records nothing; no statistic over time exists.
+        raise ValueError(
+            "result holds no sample (result.t is empty: the run diverged at t = 0); "
+            "result.t must be a non-empty 1-D array"
+        )
     if not np.all(np.isfinite(t)):
         raise ValueError("result.t contains non-finite values")
     if t.size > 1 and np.any(np.diff(t) <= 0.0):

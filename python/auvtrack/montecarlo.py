@@ -26,7 +26,6 @@ import concurrent.futures as cf
 import contextlib
 import copy
 import csv
-import json
 import math
 import os
 import warnings
@@ -37,14 +36,16 @@ from typing import Any, Callable, Optional, Union
 
 import numpy as np
 
+from . import _core, resources, safe_io, so3
 from . import scenario as scn
-from . import so3
+from .scenario_schema import check_scenario_recording
 
 __all__ = [
     "DISTRIBUTION_KEYS",
     "MonteCarloResult",
     "NothingRandomWarning",
     "RunSpec",
+    "StudyInterrupted",
     "dask_client",
     "random_sources",
     "run",
@@ -77,6 +78,26 @@ class NothingRandomWarning(UserWarning):
     """A Monte-Carlo study whose runs are all the same: its scenario samples nothing (no
     ``[montecarlo.*]`` distribution that varies) and has no random process (sensor noise, a
     Gauss-Markov current or disturbance)."""
+
+
+class StudyInterrupted(KeyboardInterrupt):
+    """Ctrl-C (or another ``KeyboardInterrupt``) during :func:`run`: the queued runs were
+    cancelled, and ``result`` holds the runs that had finished (``summary["partial"]`` is
+    true). Catch it to write them: ``except StudyInterrupted as e: e.result.write(...)``."""
+
+    def __init__(self, result: MonteCarloResult):
+        super().__init__(
+            f"interrupted after {len(result.rows)} of {result.summary['runs_requested']} runs"
+        )
+        self.result = result
+
+
+#: Bytes a queued run holds besides its traces: its RunSpec (a deep copy of the scenario
+#: mapping) and its row of metrics, a generous bound measured on the shipped scenarios.
+_RUN_OVERHEAD_BYTES = 64 * 1024
+
+#: The statuses of a run in ``rows`` and runs.csv.
+STATUSES = ("ok", "diverged", "failed")
 
 
 class _Distribution:
@@ -291,6 +312,33 @@ def random_sources(sc: scn.Scenario) -> list[str]:
     return out
 
 
+def check_study_memory(sc: scn.Scenario, runs: int, envelope_points: int, workers: int = 1) -> None:
+    """Refuses a study whose bookkeeping or concurrent recordings would not fit in memory.
+
+    A study holds, for each of its ``runs`` runs, its spec and metrics and three traces of
+    ``envelope_points`` float64 (t and the two errors), and each of its ``workers`` concurrent
+    runs records the scenario's samples (:func:`auvtrack.scenario_schema.check_scenario_recording`).
+    Both are checked against :func:`auvtrack.resources.usable_memory` before any run starts.
+
+    Raises
+    ------
+    ValueError
+        Naming the file and the keys (``[montecarlo] runs`` and ``envelope_points``, or
+        ``[simulation] duration``).
+    """
+    per_run = _RUN_OVERHEAD_BYTES + 3 * 8 * float(envelope_points)
+    resources.check_memory(
+        float(runs) * per_run,
+        f"{sc.source}: [montecarlo].runs x [montecarlo].envelope_points: {runs} runs x "
+        f"{envelope_points} points",
+        "lower runs or envelope_points",
+    )
+    steps = resources.step_count(sc.duration, sc.dt, f"{sc.source}: [simulation].duration")
+    check_scenario_recording(
+        steps, sc.record_every, workers, f"{sc.source}: [simulation].duration ({workers} workers)"
+    )
+
+
 def sample(
     sc: scn.Scenario, runs: Optional[int] = None, seed: Optional[int] = None
 ) -> list[RunSpec]:
@@ -317,6 +365,7 @@ def sample(
         raise ValueError(f"runs must be an integer >= 1, got {runs!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
+    check_study_memory(sc, int(runs), cfg["envelope_points"])
     dists = cfg["distributions"]
     base = copy.deepcopy(sc.data)
     children = np.random.SeedSequence(int(seed)).spawn(int(runs))
@@ -437,55 +486,133 @@ def _flatten(summary: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
-def run_one(spec: RunSpec) -> dict[str, Any]:
+def trace_grid(sc: scn.Scenario, points: int) -> np.ndarray:
+    """The times of a study's error traces: ``points`` from 0 to the last recorded sample.
+
+    The last sample of a run that does not diverge is at ``(steps // record_every) *
+    record_every * dt`` with ``steps = round(duration / dt)``, which is before ``duration``
+    when the duration is not a multiple of the recording period; a grid to ``duration`` would
+    end in NaN for every run.
+    """
+    steps = int(round(sc.duration / sc.dt))
+    end = (steps // sc.record_every) * sc.record_every * sc.dt
+    return np.linspace(0.0, end, points)
+
+
+def failed_row(spec: RunSpec, error: BaseException) -> dict[str, Any]:
+    """The row of a run that raised: ``status`` "failed", its error, NaN metrics and traces."""
+    row: dict[str, Any] = {
+        "index": spec.index,
+        "seed": spec.seed,
+        "status": "failed",
+        "error": f"{type(error).__name__}: {error}".strip(),
+        "success": False,
+        "diverged": False,
+    }
+    row.update({k: float("nan") for k in _SUMMARY_KEYS})
+    row.update(spec.sampled)
+    return row
+
+
+def _traces(row: dict[str, Any], grid: np.ndarray, t: np.ndarray, errors: dict) -> None:
+    """Writes the error traces of a run into ``row``, resampled on ``grid`` (NaN where the run
+    recorded nothing: after a divergence, or everywhere for a run without a sample)."""
+    tol = 1e-9 * max(1.0, float(grid[-1])) if grid.size else 0.0
+    inside = grid <= t[-1] + tol if t.size else np.zeros(grid.shape, dtype=bool)
+    for name, values in errors.items():
+        trace = np.full(grid.shape, np.nan)
+        if t.size:
+            trace[inside] = np.interp(grid[inside], t, values)
+        row[f"_{name}_error"] = trace
+    row["_t"] = grid
+
+
+def run_one(spec: RunSpec, cancel: Optional[Any] = None) -> dict[str, Any]:
     """Runs one sampled run (rebuilding the scenario from its plain data) and returns its metrics.
+
+    A run that diverges (at t = 0 or later) or raises is recorded, never lost: ``status`` is
+    "ok", "diverged" or "failed" and ``error`` says why ("" for a run that went well).
+    ``KeyboardInterrupt`` and a cancellation (``auvtrack._core.RunCancelled``) are not failures
+    of the run and propagate.
+
+    Parameters
+    ----------
+    spec : RunSpec
+    cancel : auvtrack._core.CancelToken, optional
+        Passed to the C++ loop, which stops when it is cancelled.
 
     Returns
     -------
     dict
-        ``index``, ``seed``, the sampled values, the flattened metrics of
-        :func:`auvtrack.scenario.summarize`, and ``_t``, ``_position_error``, ``_rotation_error``:
-        the errors resampled on ``envelope_points`` times over the duration (NaN after a
-        divergence).
+        ``index``, ``seed``, ``status``, ``error``, the sampled values, the flattened metrics of
+        :func:`auvtrack.scenario.summarize` (NaN for a run without a sample), and ``_t``,
+        ``_position_error``, ``_rotation_error``: the errors resampled on ``envelope_points``
+        times from 0 to the last recorded sample (:func:`trace_grid`; NaN after a divergence).
     """
-    sc = scn.from_mapping(spec.data, base_dir=spec.base_dir, source=spec.source)
-    result = scn.run(sc, seed=spec.seed)
+    cancelled = getattr(_core, "RunCancelled", None)
+    try:
+        sc = scn.from_mapping(spec.data, base_dir=spec.base_dir, source=spec.source)
+        result = scn.run(sc, seed=spec.seed, cancel=cancel)
+        summary = scn.summarize(result, sc)
+    except Exception as e:  # noqa: BLE001 - a failed run is recorded, the study goes on
+        if cancelled is not None and isinstance(e, cancelled):
+            raise
+        failed = failed_row(spec, e)
+        for name in ("position", "rotation"):
+            failed[f"_{name}_error"] = np.full(spec.envelope_points, np.nan)
+        return failed
     row: dict[str, Any] = {"index": spec.index, "seed": spec.seed}
-    row.update(_flatten(scn.summarize(result, sc)))
+    if result.diverged:
+        at = result.diverged_at
+        row["status"] = "diverged"
+        row["error"] = (f"diverged at t = {at:.6g} s" if at is not None else "diverged") + (
+            f" ({result.fault})" if result.fault != "none" else ""
+        )
+    else:
+        row["status"], row["error"] = "ok", ""
+    row.update(_flatten(summary))
     row.update(spec.sampled)
-    grid = np.linspace(0.0, sc.duration, spec.envelope_points)
-    t = result.t
-    inside = grid <= t[-1] + 1e-12
-    for name, values in (("position", result.position_error), ("rotation", result.rotation_error)):
-        trace = np.full(grid.shape, np.nan)
-        trace[inside] = np.interp(grid[inside], t, values)
-        row[f"_{name}_error"] = trace
-    row["_t"] = grid
+    _traces(
+        row,
+        trace_grid(sc, spec.envelope_points),
+        result.t,
+        {"position": result.position_error, "rotation": result.rotation_error},
+    )
     return row
 
 
+#: The per-run metrics whose percentiles the summary gives.
+_SUMMARY_KEYS = (
+    "final_position_error",
+    "final_rotation_error",
+    "rms_position_error",
+    "max_position_error",
+    "peak_thrust",
+    "peak_command",
+    "saturated_time",
+    "saturated_fraction",
+    "control_energy",
+)
+
+
 def summarize_rows(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
-    """Success rate and percentiles (5, 25, 50, 75, 95 and max) of the main per-run metrics."""
+    """Success rate and percentiles (5, 25, 50, 75, 95 and max) of the main per-run metrics.
+
+    ``failed`` counts the runs that raised (their metrics are NaN and left out of the
+    percentiles, as are the NaN metrics of runs without a sample); with no row at all the rate
+    is NaN and every statistic empty.
+    """
     n = len(rows)
-    succ = sum(bool(r["success"]) for r in rows)
+    succ = sum(bool(r.get("success", False)) for r in rows)
     out: dict[str, Any] = {
         "runs": n,
         "successes": succ,
         "success_rate": succ / n if n else float("nan"),
-        "diverged": sum(bool(r["diverged"]) for r in rows),
+        "diverged": sum(bool(r.get("diverged", False)) for r in rows),
+        "failed": sum(r.get("status") == "failed" for r in rows),
     }
-    for key in (
-        "final_position_error",
-        "final_rotation_error",
-        "rms_position_error",
-        "max_position_error",
-        "peak_thrust",
-        "peak_command",
-        "saturated_time",
-        "saturated_fraction",
-        "control_energy",
-    ):
-        v = np.array([r[key] for r in rows], dtype=float)
+    for key in _SUMMARY_KEYS:
+        v = np.array([r.get(key, np.nan) for r in rows], dtype=float)
         finite = v[np.isfinite(v)]
         stats = (
             {f"p{q}": float(np.percentile(finite, q)) for q in _PERCENTILES} if finite.size else {}
@@ -497,6 +624,13 @@ def summarize_rows(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     return out
 
 
+def _csv_cell(v: Any) -> Any:
+    """A runs.csv cell: None and non-finite numbers are empty cells."""
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return ""
+    return v
+
+
 @dataclass
 class MonteCarloResult:
     """The outcome of a study.
@@ -505,13 +639,16 @@ class MonteCarloResult:
     ----------
     name : str
     rows : list of dict
-        Per-run metrics and sampled values, in run order (no traces).
+        Per-run metrics and sampled values, in run order (no traces); ``status`` ("ok",
+        "diverged" or "failed") and ``error`` say how each run ended.
     t : ndarray (P,)
-        Times of the error traces, s.
+        Times of the error traces, s (0 to the last recorded sample: :func:`trace_grid`).
     position_error, rotation_error : ndarray (runs, P)
-        Error traces (NaN after a divergence).
+        Error traces (NaN after a divergence, and everywhere for a failed run).
     summary : dict
-        :func:`summarize_rows`, plus ``seed`` and ``scenario``.
+        :func:`summarize_rows`, plus ``seed``, ``scenario``, ``runs_requested`` and
+        ``partial`` (true when the study was interrupted and ``rows`` holds only the runs that
+        had finished).
     """
 
     name: str
@@ -522,12 +659,16 @@ class MonteCarloResult:
     summary: dict[str, Any]
 
     def __repr__(self) -> str:
+        """Runs, outcome and trace sizes, not the arrays."""
         s = self.summary
         rate = s.get("success_rate", float("nan"))
+        end = float(self.t[-1]) if self.t.size else 0.0
+        partial = ", partial" if s.get("partial") else ""
         return (
-            f"MonteCarloResult({self.name!r}: {s.get('runs', len(self.rows))} runs, seed "
-            f"{s.get('seed')}, success {100 * rate:.1f} %, diverged {s.get('diverged')}; traces "
-            f"{self.position_error.shape[0]} x {self.t.size} over {self.t[-1]:.4g} s)"
+            f"MonteCarloResult({self.name!r}: {s.get('runs', len(self.rows))} runs{partial}, seed "
+            f"{s.get('seed')}, success {100 * rate:.1f} %, diverged {s.get('diverged')}, failed "
+            f"{s.get('failed', 0)}; traces {self.position_error.shape[0]} x {self.t.size} over "
+            f"{end:.4g} s)"
         )
 
     def write(
@@ -540,46 +681,58 @@ class MonteCarloResult:
     ) -> list[str]:
         """Writes ``runs.csv``, ``summary.json``, ``summary.md``, ``traces.npz`` and (with plots)
         ``histograms.<fmt>`` and ``envelopes.<fmt>`` (``fmt`` png, pdf or svg; ``dpi`` the
-        resolution) into ``out_dir``; returns the files written."""
+        resolution) into ``out_dir``; returns the files written.
+
+        Every file is written to a temporary name and renamed over its target
+        (:mod:`auvtrack.safe_io`), so a failed write leaves a previous file as it was.
+        ``summary.json`` is standard JSON: NaN and infinities are written as ``null``; in
+        ``runs.csv`` they (and None) are empty cells. Whether ``out_dir`` may already hold files
+        is the caller's choice (``auvtrack montecarlo`` refuses a non-empty one without
+        ``--force``)."""
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         written = []
         columns: list[str] = []
         for r in self.rows:
             columns.extend(k for k in r if k not in columns)
-        with open(out / f"{prefix}runs.csv", "w", newline="") as f:
+        with safe_io.atomic_writer(out / f"{prefix}runs.csv", "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=columns)
             w.writeheader()
             for r in self.rows:
-                w.writerow({k: ("" if r.get(k) is None else r.get(k, "")) for k in columns})
+                w.writerow({k: _csv_cell(r.get(k)) for k in columns})
         written.append(str(out / f"{prefix}runs.csv"))
-        with open(out / f"{prefix}summary.json", "w") as f:
-            json.dump(self.summary, f, indent=2)
-        written.append(str(out / f"{prefix}summary.json"))
-        with open(out / f"{prefix}summary.md", "w") as f:
-            f.write(self.markdown())
-        written.append(str(out / f"{prefix}summary.md"))
-        np.savez_compressed(
-            out / f"{prefix}traces.npz",
-            t=self.t,
-            position_error=self.position_error,
-            rotation_error=self.rotation_error,
+        written.append(safe_io.write_json(out / f"{prefix}summary.json", self.summary))
+        written.append(safe_io.write_text(out / f"{prefix}summary.md", self.markdown()))
+        written.append(
+            safe_io.savez(
+                out / f"{prefix}traces.npz",
+                t=self.t,
+                position_error=self.position_error,
+                rotation_error=self.rotation_error,
+            )
         )
-        written.append(str(out / f"{prefix}traces.npz"))
-        if plots:
+        if plots and self.rows:
             from .scenario_plots import montecarlo_figures
 
             written.extend(montecarlo_figures(self, out, prefix=prefix, fmt=fmt, dpi=dpi))
         return written
 
     def markdown(self) -> str:
-        """The summary as a Markdown table."""
+        """The summary as a Markdown table (with a line saying so when the study is partial)."""
         s = self.summary
-        lines = [
-            f"# {self.name}",
-            "",
+        rate = s["success_rate"]
+        lines = [f"# {self.name}", ""]
+        if s.get("partial"):
+            lines += [
+                f"**Partial study**: interrupted after {s['runs']} of "
+                f"{s.get('runs_requested', '?')} runs had finished; the statistics below are of "
+                "those runs only.",
+                "",
+            ]
+        lines += [
             f"{s['runs']} runs (seed {s.get('seed')}): success rate "
-            f"{100 * s['success_rate']:.1f} % ({s['successes']}), diverged {s['diverged']}.",
+            + (f"{100 * rate:.1f} %" if math.isfinite(rate) else "n/a")
+            + f" ({s['successes']}), diverged {s['diverged']}, failed {s.get('failed', 0)}.",
             "",
             "| metric | p5 | p25 | median | p75 | p95 | max |",
             "|---|---|---|---|---|---|---|",
@@ -599,7 +752,36 @@ class MonteCarloResult:
                     + " | ".join(f"{st[k]:.4g}" for k in ("p5", "p25", "p50", "p75", "p95", "max"))
                     + " |"
                 )
+        failed = [r for r in self.rows if r.get("status") == "failed"]
+        if failed:
+            lines += ["", "Failed runs:", ""]
+            lines += [f"- run {r['index']} (seed {r['seed']}): {r['error']}" for r in failed]
         return "\n".join(lines) + "\n"
+
+
+def _assemble(
+    sc: scn.Scenario,
+    rows: list[dict[str, Any]],
+    points: int,
+    seed: int,
+    requested: int,
+    partial: bool,
+) -> MonteCarloResult:
+    """The result of the finished ``rows`` (sorted by run, traces stacked)."""
+    rows.sort(key=lambda r: r["index"])
+    t = trace_grid(sc, points)
+    empty = np.empty((0, points))
+    pos = np.vstack([r.pop("_position_error") for r in rows]) if rows else empty
+    rot = np.vstack([r.pop("_rotation_error") for r in rows]) if rows else empty.copy()
+    for r in rows:
+        r.pop("_t", None)
+    summary = summarize_rows(rows)
+    summary.update(
+        seed=int(seed), scenario=sc.name, runs_requested=int(requested), partial=bool(partial)
+    )
+    return MonteCarloResult(
+        name=sc.name, rows=rows, t=t, position_error=pos, rotation_error=rot, summary=summary
+    )
 
 
 def run(
@@ -636,6 +818,19 @@ def run(
     Returns
     -------
     MonteCarloResult
+        Every run is in it: one that diverged or raised has its ``status`` and ``error``
+        (a failure of the executor, e.g. a worker process that died, is recorded the same way).
+
+    Raises
+    ------
+    ValueError
+        For a bad ``[montecarlo]`` section or argument, or a study that does not fit in the
+        memory this process may use (:func:`check_study_memory`), before any run starts.
+    StudyInterrupted
+        On Ctrl-C: the runs not started are cancelled; with the default executor and a core
+        with cancellation tokens the runs in flight are stopped too (otherwise they are waited
+        for). The exception (a ``KeyboardInterrupt``) carries the finished runs as
+        ``.result``, with ``summary["partial"]`` true.
 
     Warns
     -----
@@ -645,7 +840,16 @@ def run(
     """
     if client is not None and executor is not None:
         raise ValueError("give an executor or a Dask client, not both")
+    if max_workers is not None and (
+        isinstance(max_workers, bool)
+        or not isinstance(max_workers, (int, np.integer))
+        or not 1 <= max_workers <= 4096
+    ):
+        raise ValueError(f"max_workers must be an integer >= 1 and <= 4096, got {max_workers!r}")
     specs = sample(sc, runs=runs, seed=seed)
+    workers = int(max_workers or os.cpu_count() or 2)
+    if executor is None and client is None:
+        check_study_memory(sc, len(specs), specs[0].envelope_points, min(workers, len(specs)))
     if len(specs) > 1 and not random_sources(sc):
         warnings.warn(
             f"{sc.source}: the {len(specs)} runs of this study are all the same: the scenario "
@@ -658,12 +862,13 @@ def run(
     if client is not None:
         executor = client.get_executor()
     cfg_seed = _parse(sc.montecarlo or {}, sc.source)["seed"] if seed is None else seed
+    own_threads = executor is None
     own = executor is None or client is not None
-    pool = (
-        cf.ThreadPoolExecutor(max_workers=max_workers or os.cpu_count() or 2)
-        if executor is None
-        else executor
-    )
+    pool = cf.ThreadPoolExecutor(max_workers=workers) if executor is None else executor
+    # The default executor's runs share a token: on Ctrl-C it stops the runs in flight (a core
+    # without tokens runs them to their end). Other executors get the spec alone (picklable).
+    token_type = getattr(_core, "CancelToken", None)
+    token = token_type() if own_threads and token_type is not None else None
     bar = None
     callback = progress if callable(progress) else None
     if progress is True:
@@ -671,31 +876,68 @@ def run(
 
         bar = tqdm(total=len(specs), desc=sc.name[:40], unit="run", leave=False)
     rows: list[dict[str, Any]] = []
+    futures: dict[cf.Future, RunSpec] = {}
+    interrupted = False
     try:
-        futures = [pool.submit(run_one, s) for s in specs]
+        for spec in specs:
+            if token is not None:
+                futures[pool.submit(run_one, spec, token)] = spec
+            else:
+                futures[pool.submit(run_one, spec)] = spec
         for fut in cf.as_completed(futures):
-            rows.append(fut.result())
+            rows.append(_row_of(fut, futures[fut]))
             if bar is not None:
                 bar.update(1)
             if callback is not None:
                 callback(len(rows), len(specs))
+    except KeyboardInterrupt:
+        interrupted = True
+        if token is not None:
+            token.cancel()
+        for fut in futures:
+            fut.cancel()
     finally:
         if bar is not None:
             bar.close()
         if own:
-            pool.shutdown(wait=True)
+            pool.shutdown(wait=True, cancel_futures=True)
+    if interrupted:
+        # Keep what finished, also the runs that completed while the pool shut down.
+        seen = {r["index"] for r in rows}
+        for fut, spec in futures.items():
+            if spec.index in seen or not fut.done() or fut.cancelled():
+                continue
+            if fut.exception() is not None and not _is_failure(fut.exception()):
+                continue  # stopped by the cancellation: not a result
+            rows.append(_row_of(fut, spec))
+        result = _assemble(sc, rows, specs[0].envelope_points, cfg_seed, len(specs), True)
+        raise StudyInterrupted(result)
+    return _assemble(sc, rows, specs[0].envelope_points, cfg_seed, len(specs), False)
 
-    rows.sort(key=lambda r: r["index"])
-    t = rows[0]["_t"]
-    pos = np.vstack([r.pop("_position_error") for r in rows])
-    rot = np.vstack([r.pop("_rotation_error") for r in rows])
-    for r in rows:
-        r.pop("_t")
-    summary = summarize_rows(rows)
-    summary.update(seed=int(cfg_seed), scenario=sc.name)
-    return MonteCarloResult(
-        name=sc.name, rows=rows, t=t, position_error=pos, rotation_error=rot, summary=summary
-    )
+
+def _is_failure(error: Optional[BaseException]) -> bool:
+    """Whether a future's exception is a failed run (recorded) rather than a cancellation."""
+    if error is None:
+        return False
+    cancelled = getattr(_core, "RunCancelled", None)
+    if cancelled is not None and isinstance(error, cancelled):
+        return False
+    return not isinstance(error, (KeyboardInterrupt, cf.CancelledError))
+
+
+def _row_of(fut: cf.Future, spec: RunSpec) -> dict[str, Any]:
+    """The row of a finished future: its result, or a failed row for what the executor raised
+    (run_one records the run's own errors; this catches the executor's, e.g. a dead worker)."""
+    error = fut.exception()
+    if error is None:
+        done: dict[str, Any] = fut.result()
+        return done
+    if not _is_failure(error):
+        raise error
+    row = failed_row(spec, error)
+    for name in ("position", "rotation"):
+        row[f"_{name}_error"] = np.full(spec.envelope_points, np.nan)
+    return row
 
 
 @contextlib.contextmanager

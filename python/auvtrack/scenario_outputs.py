@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Union
 
 import numpy as np
 
-from . import metrics
+from . import metrics, safe_io
 
 if TYPE_CHECKING:
     from .scenario import Scenario
@@ -33,8 +34,14 @@ def summarize(result: ScenarioResult, sc: Scenario) -> dict[str, Any]:
         None), ``max_abs_u`` and ``mean_abs_u`` (applied wrench, 6 each), ``max_abs_u_command``,
         ``peak_thrust``, ``peak_command``, ``saturated_time`` (s), ``saturated_fraction``,
         ``control_energy`` (of the applied wrench), ``duration`` (covered, s).
+
+        A run that recorded no sample (it diverged at t = 0) has every statistic NaN (None
+        for ``settling_time``; written as ``null`` in JSON), ``success`` false and
+        ``duration`` 0.
     """
     s = sc.success
+    if result.t.size == 0:
+        return _no_sample_summary(result, sc)
     final = metrics.final_errors(result, last=s["window"])
     rms = metrics.rms_errors(result)
     mx = metrics.max_errors(result)
@@ -66,13 +73,40 @@ def summarize(result: ScenarioResult, sc: Scenario) -> dict[str, Any]:
     }
 
 
-def _json_default(x: object) -> Any:
+def _no_sample_summary(result: ScenarioResult, sc: Scenario) -> dict[str, Any]:
+    """:func:`summarize` of a run without a sample: nothing to average, every statistic NaN."""
+    nan = float("nan")
+    return {
+        "success": False,
+        "diverged": bool(result.diverged),
+        "diverged_at": result.diverged_at,
+        "fault": result.fault,
+        "final_position_error": nan,
+        "final_rotation_error": nan,
+        "rms_position_error": nan,
+        "rms_rotation_error": nan,
+        "max_position_error": nan,
+        "max_rotation_error": nan,
+        "settling_time": None,
+        "max_abs_u": [nan] * 6,
+        "mean_abs_u": [nan] * 6,
+        "max_abs_u_command": [nan] * 6,
+        "peak_thrust": result.peak_thrust,
+        "peak_command": result.peak_command,
+        "saturated_time": result.saturated_time,
+        "saturated_fraction": result.saturated_time / sc.duration if sc.duration > 0 else 0.0,
+        "control_energy": nan,
+        "duration": 0.0,
+    }
 
-    if isinstance(x, (np.floating, np.integer)):
-        return x.item()
-    if isinstance(x, np.ndarray):
-        return x.tolist()
-    raise TypeError(type(x).__name__)
+
+def _csv_value(v: Any) -> Any:
+    """A metrics.csv cell: lists as strict JSON (non-finite entries null), None and NaN empty."""
+    if isinstance(v, list):
+        return json.dumps(safe_io.to_strict_json(v), allow_nan=False)
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return ""
+    return v
 
 
 def write_outputs(
@@ -83,6 +117,12 @@ def write_outputs(
     - ``result.npz``: every recorded array (:meth:`ScenarioResult.save_npz`);
     - ``metrics.json`` and ``metrics.csv``: :func:`summarize`;
     - ``errors.png``, ``wrench.png``, ``thrusters.png`` (with thrusters), ``path3d.png``.
+
+    Each file is written to a temporary name and renamed over its target
+    (:mod:`auvtrack.safe_io`): a failed write leaves a previous file as it was. ``metrics.json``
+    is standard JSON: NaN and infinities are written as ``null``; in ``metrics.csv`` they are
+    empty cells. Whether ``out_dir`` may already hold files is the caller's choice (``auvtrack
+    simulate`` refuses a non-empty one without ``--force``: :func:`safe_io.prepare_output_dir`).
 
     Returns
     -------
@@ -97,14 +137,12 @@ def write_outputs(
     if sc.outputs["metrics"]:
         summary = summarize(result, sc)
         summary = {"scenario": sc.name, "controller": sc.controller_key, **summary}
-        with open(out / "metrics.json", "w") as f:
-            json.dump(summary, f, indent=2, default=_json_default)
-        written.append(str(out / "metrics.json"))
-        with open(out / "metrics.csv", "w", newline="") as f:
+        written.append(safe_io.write_json(out / "metrics.json", summary))
+        with safe_io.atomic_writer(out / "metrics.csv", "w", newline="") as f:
             w = csv.writer(f)
             w.writerow(["metric", "value"])
             for k, v in summary.items():
-                w.writerow([k, json.dumps(v, default=_json_default) if isinstance(v, list) else v])
+                w.writerow([k, _csv_value(v)])
         written.append(str(out / "metrics.csv"))
     if sc.outputs["plots"]:
         from . import scenario_plots

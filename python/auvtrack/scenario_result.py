@@ -8,6 +8,8 @@ from typing import Any, Optional, Union
 
 import numpy as np
 
+from . import safe_io
+
 __all__ = ["ScenarioResult"]
 
 
@@ -126,7 +128,8 @@ class ScenarioResult:
         )
 
     def save_npz(self, path: Union[str, os.PathLike]) -> str:
-        """Writes every array and scalar to a compressed ``.npz`` file; returns the path."""
+        """Writes every array and scalar to a compressed ``.npz`` file, atomically
+        (:func:`auvtrack.safe_io.savez`); returns the path."""
         scalars = dict(
             diverged=self.diverged,
             diverged_at=np.nan if self.diverged_at is None else self.diverged_at,
@@ -139,5 +142,5 @@ class ScenarioResult:
         )
         arrays: dict[str, Any] = {k: getattr(self, k) for k in self.ARRAYS}
         arrays.update({k: np.asarray(v) for k, v in scalars.items()})
-        np.savez_compressed(path, **arrays)
-        return os.fspath(path)
+        # Written to a temporary file and renamed: a failed write leaves a previous file intact.
+        return safe_io.savez(path, **arrays)
