@@ -38,6 +38,7 @@ MODULES = [
     ("auvtrack.identification", "The vehicle identified from the paper's published inputs"),
     ("auvtrack.paper_values", "The paper's published numbers"),
     ("auvtrack.safe_io", "Checked output directories, atomic writes, strict JSON"),
+    ("auvtrack.resources", "Step and memory limits: the memory this process may use"),
     ("auvtrack.pil", "Processor in the loop: the firmware image in QEMU flies the plant"),
     ("auvtrack.cli", "The auvtrack command"),
     ("auvtrack._core", "The compiled core: state, pose, vehicle, virtual velocity, RK4"),

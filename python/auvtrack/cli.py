@@ -2,12 +2,12 @@
 
 Usage::
 
-    auvtrack reproduce [--out DIR] [--dt DT] [--control-period T]
+    auvtrack reproduce [--out DIR] [--force] [--dt DT] [--control-period T]
                        [--vehicle identified|surrogate|FILE] [--format png|pdf|svg]
                        [--dpi N] [--no-animation] [--quiet]
-    auvtrack simulate SCENARIO.toml [--out DIR] [--seed N] [--format png|pdf|svg] [--dpi N]
-                      [--no-plots] [--quiet]
-    auvtrack montecarlo SCENARIO.toml [--runs N] [--seed N] [--out DIR] [--workers N]
+    auvtrack simulate SCENARIO.toml [--out DIR] [--force] [--seed N] [--format png|pdf|svg]
+                      [--dpi N] [--no-plots] [--quiet]
+    auvtrack montecarlo SCENARIO.toml [--runs N] [--seed N] [--out DIR] [--force] [--workers N]
                         [--processes | --dask local|tcp://HOST:PORT] [--format F] [--dpi N]
                         [--no-plots] [--quiet]
     auvtrack pil [--controller 1+|2+] [--trajectory helix|pitch_loop] [--duration S]
@@ -20,8 +20,15 @@ Usage::
 
 ``SCENARIO.toml`` is a file, or the name of a shipped scenario (``auvtrack scenarios list``).
 
+``--out DIR`` must be a new or empty directory: a directory holding files is refused unless
+``--force`` is given (then the files auvtrack writes are replaced, each atomically, and other
+files are left alone), and ``''`` is refused. The directory is checked (created, and a probe
+file written) before any simulation runs, and every file is written to a temporary name and
+renamed over its target, so an interrupted or failed write never leaves a truncated file.
+
 Exit codes: 0 on success, 1 if the command failed (e.g. the output could not be written),
-2 for invalid usage.
+2 for invalid usage (including a refused ``--out``), 130 when interrupted by Ctrl-C (``auvtrack
+montecarlo`` first writes the runs that had finished, marked as partial).
 """
 
 from __future__ import annotations
@@ -113,6 +120,7 @@ def build_parser() -> argparse.ArgumentParser:
         "(default: identified, the vehicle identified from the paper's Tables 3-4, the best "
         "estimate of the model the paper simulated)",
     )
+    _force_option(rep)
     rep.add_argument("--quiet", action="store_true", help="do not print progress")
     _figure_options(rep)
     rep.add_argument(
@@ -134,6 +142,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="the scenario file, or the name of a shipped one (auvtrack scenarios list)",
     )
     sim.add_argument("--out", default="out", metavar="DIR", help="output directory (default: out)")
+    _force_option(sim)
     sim.add_argument(
         "--seed",
         type=_count(0),
@@ -172,6 +181,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="seed of the study (default: [montecarlo] seed)",
     )
     mc.add_argument("--out", default="out", metavar="DIR", help="output directory (default: out)")
+    _force_option(mc)
     mc.add_argument(
         "--workers",
         type=_count(1),
@@ -258,6 +268,32 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _force_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="write into a --out directory that already holds files (the files written are "
+        "replaced; without --force such a directory is refused)",
+    )
+
+
+def _output_dir(command: str, args: argparse.Namespace) -> Optional[str]:
+    """Checks and creates ``--out`` before any work; None (after printing why) if refused."""
+    from . import safe_io
+
+    try:
+        safe_io.prepare_output_dir(args.out, force=args.force, what="--out")
+    except ValueError as exc:
+        print(f"auvtrack {command}: error: {exc}", file=sys.stderr)
+        return None
+    return str(args.out)
+
+
+def _interrupted(command: str) -> int:
+    print(f"auvtrack {command}: interrupted", file=sys.stderr)
+    return 130
+
+
 def _figure_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--format",
@@ -320,15 +356,23 @@ def _simulate(args: argparse.Namespace) -> int:
 
     try:
         sc = scenario.load(_scenario_file(args.scenario))
+    except ValueError as exc:
+        print(f"auvtrack simulate: error: {exc}", file=sys.stderr)
+        return 2
+    if _output_dir("simulate", args) is None:
+        return 2
+    try:
         plots = bool(sc.outputs["plots"]) and not args.no_plots
         sc.outputs["plots"] = False  # drawn below, in the format asked for
         result = scenario.run(sc, seed=args.seed)
     except ValueError as exc:
         print(f"auvtrack simulate: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        return _interrupted("simulate")
     try:
         files = scenario.write_outputs(result, sc, args.out)
-        if plots:
+        if plots and result.t.size:
             files += scenario_plots.scenario_figures(
                 result, sc, args.out, fmt=args.fig_format, dpi=args.dpi
             )
@@ -343,7 +387,7 @@ def _simulate(args: argparse.Namespace) -> int:
             else ("success" if s["success"] else "no success")
         )
         print(
-            f"{sc.name}: {state}; final errors {s['final_position_error']:.4g} m, "
+            f"{sc.name}: {state}; final errors {s['final_position_error']:.4g} m, "  # NaN: none
             f"{s['final_rotation_error']:.4g} rad; peak thrust {s['peak_thrust']:.4g} N; "
             f"saturated {s['saturated_time']:.3g} s"
         )
@@ -370,6 +414,9 @@ def _montecarlo(args: argparse.Namespace) -> int:
     except ValueError as exc:
         print(f"auvtrack montecarlo: error: {exc}", file=sys.stderr)
         return 2
+    if _output_dir("montecarlo", args) is None:
+        return 2
+    partial = False
     with contextlib.ExitStack() as stack:
         executor: Optional[cf.Executor] = None
         client = None
@@ -398,6 +445,11 @@ def _montecarlo(args: argparse.Namespace) -> int:
         except ValueError as exc:
             print(f"auvtrack montecarlo: error: {exc}", file=sys.stderr)
             return 2
+        except montecarlo.StudyInterrupted as exc:
+            study, partial = exc.result, True
+            caught = []
+        except KeyboardInterrupt:  # before the study started (e.g. starting the cluster)
+            return _interrupted("montecarlo")
         for w in caught:
             if issubclass(w.category, montecarlo.NothingRandomWarning):
                 print(f"auvtrack montecarlo: warning: {w.message}", file=sys.stderr)
@@ -408,12 +460,21 @@ def _montecarlo(args: argparse.Namespace) -> int:
     except OSError as exc:
         print(f"auvtrack montecarlo: error: cannot write to {args.out!r}: {exc}", file=sys.stderr)
         return 1
+    if partial:
+        s = study.summary
+        print(
+            f"auvtrack montecarlo: interrupted: wrote the {s['runs']} of {s['runs_requested']} "
+            f"runs that had finished (partial) into {args.out}",
+            file=sys.stderr,
+        )
+        return 130
     if not args.quiet:
         s = study.summary
         fp = s["final_position_error"]
         print(
             f"{sc.name}: {s['runs']} runs, success {100 * s['success_rate']:.1f} %, diverged "
-            f"{s['diverged']}; final position error median {fp.get('p50', float('nan')):.4g} m, "
+            f"{s['diverged']}, failed {s['failed']}; final position error median "
+            f"{fp.get('p50', float('nan')):.4g} m, "
             f"p95 {fp.get('p95', float('nan')):.4g} m"
         )
         for f in files:
@@ -518,6 +579,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         except ImportError as exc:
             print(f"auvtrack: error: cannot load the simulation core: {exc}", file=sys.stderr)
             return 1
+        if _output_dir("reproduce", args) is None:
+            return 2
         try:
             run_paper(
                 args.out,
@@ -537,6 +600,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         except ValueError as exc:
             print(f"auvtrack reproduce: error: {exc}", file=sys.stderr)
             return 2
+        except KeyboardInterrupt:
+            return _interrupted("reproduce")
         return 0
     if args.command == "pil":
         return int(args.func(args))

@@ -16,8 +16,8 @@ from typing import TYPE_CHECKING, Optional, Union
 import numpy as np
 from matplotlib.ticker import MaxNLocator
 
-from . import plotting
-from .plotting import plt, save_figure, set_min_yrange, wrap_title
+from . import plotting, safe_io
+from .plotting import plt, set_min_yrange, wrap_title
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -41,6 +41,28 @@ _AXES = ("surge X (N)", "sway Y (N)", "heave Z (N)", "roll K (N m)", "pitch M (N
 #: (forces, torques) in the run, and at least 1e-6 N or N m: a channel that is zero up to
 #: rounding shows as a flat line instead of noise stretched to the panel's height.
 MIN_WRENCH_RANGE = 1e-3
+
+
+def save_figure(
+    fig: Figure, path: Union[str, Path], dpi: Optional[float] = None, fmt: Optional[str] = None
+) -> str:
+    """Writes ``fig`` to ``path`` (its suffix replaced by ``fmt``) atomically and releases it.
+
+    The contract of :func:`auvtrack.plotting.save_figure`, but through
+    :func:`auvtrack.safe_io.savefig`: a failed write leaves a previous figure as it was.
+    """
+    path = Path(path)
+    try:
+        if fmt is None:
+            fmt = path.suffix.lstrip(".").lower()
+        if fmt not in plotting.FORMATS:
+            raise ValueError(f"fmt must be one of {plotting.FORMATS}, got {fmt!r}")
+        dpi = plotting.DPI if dpi is None else dpi
+        if not (isinstance(dpi, (int, float)) and np.isfinite(dpi) and dpi > 0):
+            raise ValueError(f"dpi must be a positive number, got {dpi!r}")
+        return safe_io.savefig(fig, path.with_suffix("." + fmt), dpi=dpi, format=fmt)
+    finally:
+        plt.close(fig)
 
 
 def scenario_figures(

@@ -156,7 +156,9 @@ def test_cli_simulate_format_and_dpi(tmp_path, capsys):
     assert code == 0
     assert {p.name for p in out.glob("*.svg")} == {"errors.svg", "wrench.svg", "path3d.svg"}
     assert not list(out.glob("*.png"))
-    code = cli.main(["simulate", "paper-helix-2plus", "--out", str(out), "--dpi", "200", "--quiet"])
+    code = cli.main(
+        ["simulate", "paper-helix-2plus", "--out", str(out), "--dpi", "200", "--quiet", "--force"]
+    )
     assert code == 0
     with Image.open(out / "errors.png") as im:
         assert im.size == (1400, 1120)
@@ -172,6 +174,6 @@ def test_cli_montecarlo_format_and_dpi(tmp_path):
     args = ["montecarlo", str(path), "--runs", "2", "--out", str(out), "--quiet"]
     assert cli.main([*args, "--format", "svg"]) == 0
     assert {p.name for p in out.glob("*.svg")} == {"histograms.svg", "envelopes.svg"}
-    assert cli.main([*args, "--dpi", "60"]) == 0
+    assert cli.main([*args, "--dpi", "60", "--force"]) == 0
     with Image.open(out / "envelopes.png") as im:
         assert im.size == (420, 360)  # 7 x 6 in at 60 dpi
