@@ -154,7 +154,7 @@ def read_mapping(path: Union[str, os.PathLike]) -> dict:
     Raises
     ------
     ValueError
-        If the file is missing or not valid TOML.
+        If the file is missing, unreadable (a directory, no permission) or not valid TOML.
     """
     path = Path(path)
     try:
@@ -164,6 +164,10 @@ def read_mapping(path: Union[str, os.PathLike]) -> dict:
         raise ValueError(f"scenario file not found: {path}") from None
     except tomllib.TOMLDecodeError as e:
         raise ValueError(f"{path}: not valid TOML: {e}") from None
+    except RecursionError:  # arrays or inline tables nested thousands deep
+        raise ValueError(f"{path}: not valid TOML: nested too deeply") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise ValueError(f"{path}: cannot read the scenario file: {e}") from None
 
 
 def _vehicle(t: Mapping, base_dir: str, where: _Where) -> Vehicle:

@@ -61,10 +61,32 @@ _SECTION_KEYS = {
 }
 
 
+#: Deepest nesting of a number in a vehicle file (a matrix is a list of lists).
+_MAX_DEPTH = 2
+
+
+def _plain_numbers(value: Any, depth: int = 0) -> bool:
+    """Whether ``value`` is a real number or (nested) lists of them, never a bool, a string,
+    bytes or a complex number (which ``np.asarray(..., dtype=float)`` would accept or turn
+    into a number without a word: ``true`` as 1, ``"125"`` as 125). Numpy arrays of integers
+    or floats (from a mapping built in Python) are accepted as they are."""
+    if isinstance(value, np.ndarray):
+        return value.dtype.kind in "iuf" and value.ndim <= _MAX_DEPTH - depth
+    if isinstance(value, (bool, np.bool_)):
+        return False
+    if isinstance(value, (int, float, np.integer, np.floating)):
+        return True
+    if isinstance(value, (list, tuple)) and depth < _MAX_DEPTH:
+        return all(_plain_numbers(v, depth + 1) for v in value)
+    return False
+
+
 def _array(value: Any, where: str, shapes: tuple) -> np.ndarray:
+    if not _plain_numbers(value):
+        raise ValueError(f"{where} must be numbers, got {value!r}")
     try:
         a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):  # ragged lists, ints beyond float64
         raise ValueError(f"{where} must be numbers, got {value!r}") from None
     if a.shape not in shapes:
         allowed = " or ".join(str(s) for s in shapes)
@@ -179,9 +201,11 @@ def thrusters_from_mapping(section: Mapping[str, Any], where: str = "vehicle") -
 
 
 def _is_numeric(value: Any) -> bool:
+    if not _plain_numbers(value):
+        return False
     try:
         np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         return False
     return True
 
@@ -315,7 +339,13 @@ class Vehicle(_core.Vehicle):
         name: str = "custom vehicle",
         thruster_info: Optional[dict] = None,
     ) -> None:
-
+        if "name" in self.__dict__:
+            # pybind11 would keep the first M, D, ... and only the Python attributes would
+            # change: a vehicle named after one model and simulating another.
+            raise ValueError(
+                f"{self.__dict__['name']!r} is already initialised; build a new Vehicle instead "
+                "of calling __init__ again"
+            )
         super().__init__(
             M=M, D_linear=D_linear, D_quadratic=D_quadratic, W=W, B=B, r_g=r_g, r_b=r_b
         )
@@ -347,6 +377,10 @@ class Vehicle(_core.Vehicle):
             raise ValueError(f"vehicle file not found: {path}") from None
         except tomllib.TOMLDecodeError as e:
             raise ValueError(f"{path}: not valid TOML: {e}") from None
+        except RecursionError:  # arrays nested thousands deep
+            raise ValueError(f"{path}: not valid TOML: nested too deeply") from None
+        except (OSError, UnicodeDecodeError) as e:  # a directory, no permission, not UTF-8
+            raise ValueError(f"{path}: cannot read the vehicle file: {e}") from None
         params = parameters_from_mapping(data, where=str(path))
         info = (
             thrusters_from_mapping(data["thrusters"], where=str(path))
