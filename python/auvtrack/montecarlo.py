@@ -207,15 +207,19 @@ def _parse(mc: Mapping, source: str) -> dict[str, Any]:
         for key, value in t.items():
             w = f"{source}: [montecarlo.{table}].{key}"
             if (table, key) == ("current", "direction"):
-                if value in ("horizontal", "any"):
+                if isinstance(value, str) and value in ("horizontal", "any"):
                     d[key] = value
                 elif (
                     isinstance(value, list)
                     and len(value) == 3
-                    and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in value)
-                    and any(value)
+                    and all(
+                        isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+                        for x in value
+                    )
+                    and math.isfinite(norm := math.hypot(*value))  # no overflow warning
+                    and norm > 0
                 ):
-                    d[key] = np.asarray(value, dtype=float) / np.linalg.norm(value)
+                    d[key] = np.asarray(value, dtype=float) / norm
                 else:
                     raise ValueError(
                         f"{w} must be 'horizontal', 'any' or a non-zero [x, y, z], got {value!r}"

@@ -220,7 +220,10 @@ def from_mapping(
     outputs = _outputs(tables["outputs"], where)
     success = _success(tables["success"], where)
     montecarlo = dict(tables["montecarlo"]) if "montecarlo" in data else None
-    plant = mismatch.apply(vehicle)
+    try:
+        plant = mismatch.apply(vehicle)
+    except ValueError as e:  # finite factors whose product with the model overflows
+        raise ValueError(f"{where('mismatch')}: {e}") from None
     thrusters, has_thrusters, peak_fraction = _thrusters(
         tables["thrusters"], "thrusters" in data, vehicle, where
     )

@@ -178,7 +178,7 @@ def _vehicle(t: Mapping, base_dir: str, where: _Where) -> Vehicle:
         )
     if "builtin" in t:
         name = t["builtin"]
-        if name not in BUILTIN_VEHICLES:
+        if not isinstance(name, str) or name not in BUILTIN_VEHICLES:
             raise ValueError(
                 f"{where('vehicle', 'builtin')} must be one of {sorted(BUILTIN_VEHICLES)}, "
                 f"got {name!r}"
@@ -202,7 +202,7 @@ def _thrusters(
     if not present:
         return thr.direct(), False, None
     use = t.get("use", "vehicle")
-    if use not in ("vehicle", "custom", "direct"):
+    if not isinstance(use, str) or use not in ("vehicle", "custom", "direct"):
         raise ValueError(
             f"{where('thrusters', 'use')} must be 'vehicle', 'custom' or 'direct', got {use!r}"
         )
@@ -247,7 +247,7 @@ def _thrusters(
         if key in t:  # +-inf (TOML's inf) means no limit
             kwargs[key] = _limits(t[key], n, where("thrusters", key))
     if "saturation" in t:
-        if t["saturation"] not in ("scale", "clip", "none"):
+        if not isinstance(t["saturation"], str) or t["saturation"] not in ("scale", "clip", "none"):
             raise ValueError(
                 f"{where('thrusters', 'saturation')} must be 'scale', 'clip' or 'none', "
                 f"got {t['saturation']!r}"
@@ -323,7 +323,7 @@ def _is_number(text: str) -> bool:
 
 def _trajectory(t: Mapping, where: _Where, base_dir: str = ".") -> Trajectory:
     kind = t.get("type")
-    if kind not in _TRAJECTORY_KEYS:
+    if not isinstance(kind, str) or kind not in _TRAJECTORY_KEYS:
         raise ValueError(
             f"{where('trajectory', 'type')} must be one of {sorted(_TRAJECTORY_KEYS)}, got {kind!r}"
         )
@@ -369,7 +369,7 @@ def _controller_spec(t: Mapping, where: _Where) -> tuple[str, dict[str, Any]]:
                 f"auvtrack.controllers.Controller) for type = 'python', got {path!r}"
             )
         key = "python:" + path
-    elif key not in CONTROLLERS:
+    elif not isinstance(key, str) or key not in CONTROLLERS:
         raise ValueError(
             f"{where('controller', 'type')} must be one of {sorted(CONTROLLERS)} "
             f"(1+ and 2+ the paper's hierarchical ones) or 'python', got {key!r}"
