@@ -189,7 +189,10 @@ def envelope_axes(
     ax.fill_between(t, q[0], q[4], color=color, alpha=0.15, linewidth=0)
     ax.fill_between(t, q[1], q[3], color=color, alpha=0.3, linewidth=0)
     ax.plot(t, q[2], color=color, linewidth=1.3, label=label)
-    if logy:
+    positive = q[np.isfinite(q)] > 0
+    if not positive.any():  # every run failed or diverged at t = 0: nothing to scale
+        ax.text(0.5, 0.5, "no finite values", ha="center", va="center", transform=ax.transAxes)
+    elif logy:
         ax.set_yscale("log")
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
