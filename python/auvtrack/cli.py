@@ -399,6 +399,7 @@ def _simulate(args: argparse.Namespace) -> int:
 def _montecarlo(args: argparse.Namespace) -> int:
     import concurrent.futures as cf
     import contextlib
+    import os
     import warnings
 
     from . import montecarlo, scenario
@@ -411,6 +412,12 @@ def _montecarlo(args: argparse.Namespace) -> int:
     try:
         sc = scenario.load(_scenario_file(args.scenario))
         montecarlo.sample(sc, runs=1, seed=0)  # validates [montecarlo] before any work
+        # The memory of the whole study, before --out is created (run() checks it again).
+        cfg = montecarlo._parse(sc.montecarlo or {}, sc.source)
+        runs = args.runs if args.runs is not None else cfg["runs"]
+        local = args.dask is None and not args.processes  # runs in this process's threads
+        workers = (args.workers or os.cpu_count() or 2) if local else 1
+        montecarlo.check_study_memory(sc, runs, cfg["envelope_points"], min(workers, runs))
     except ValueError as exc:
         print(f"auvtrack montecarlo: error: {exc}", file=sys.stderr)
         return 2

@@ -123,3 +123,67 @@ def test_simulate_batch_argument_errors_name_the_argument(kwargs, name):
     args.update(kwargs)
     with pytest.raises(ValueError, match=name):
         simulate_batch(Vehicle.odin(), HierarchicalAdaptive(), Helix(), **args)
+
+
+_ODD = [
+    True,
+    "x",
+    ["a"],
+    {"k": 1},
+    10**30,
+    [[1, 2], [3]],
+    [True, 1, 2],
+    -1,
+    0,
+    1e308,
+    [],
+    [1e308] * 3,
+    {"uniform": [True, 2]},
+    {"normal": ["a", 1]},
+    {"uniform": [0, 1], "shared": "yes"},
+]
+
+
+def _key_paths(data):
+    """(section, key) and (montecarlo, table, key) of every key a scenario may hold."""
+    from auvtrack import montecarlo
+
+    paths = []
+    for sec, t in data.items():
+        if not isinstance(t, dict):
+            continue
+        for k in set(t) | set(scenario.SECTIONS.get(sec, ())):
+            if sec == "montecarlo" and k in montecarlo.DISTRIBUTION_KEYS:
+                keys = set(t.get(k, {})) | set(montecarlo.DISTRIBUTION_KEYS[k])
+                paths += [(sec, k, kk) for kk in sorted(keys)]
+            elif not isinstance(t.get(k), dict):
+                paths.append((sec, k))
+    return sorted(paths)
+
+
+@pytest.mark.parametrize("name", ["helix-thrusters-current", "pitch-loop-saturated-mc"])
+def test_every_key_of_a_shipped_scenario_given_odd_values_is_a_named_value_error(name):
+    import copy
+
+    from auvtrack import data_files, montecarlo
+
+    path = data_files.scenario_path(name)
+    base_dir = str(path.parent)
+    data = scenario.read_mapping(path)
+    for table in montecarlo.DISTRIBUTION_KEYS:
+        data.setdefault("montecarlo", {}).setdefault(table, {})
+    data["simulation"]["duration"] = min(data["simulation"]["duration"], 0.2)
+    tried = 0
+    for key_path in _key_paths(data):
+        for value in _ODD:
+            d = copy.deepcopy(data)
+            target = d
+            for part in key_path[:-1]:
+                target = target[part]
+            target[key_path[-1]] = value
+            tried += 1
+            try:
+                montecarlo.sample(scenario.from_mapping(d, base_dir=base_dir, source="f.toml"), 1)
+            except ValueError as e:
+                assert str(e).startswith("f.toml"), (key_path, value, e)
+    assert tried > 700

@@ -182,3 +182,16 @@ def test_write_outputs_leaves_no_temporary_when_interrupted(tmp_path, monkeypatc
         scenario.write_outputs(result, sc, out)
     assert _snapshot(out) == before
     assert sorted(os.listdir(out)) == sorted(before)
+
+
+def test_montecarlo_beyond_the_memory_is_refused_before_out_is_created(tmp_path, monkeypatch):
+    from auvtrack import resources
+
+    path = tmp_path / "s.toml"
+    path.write_text(SCENARIO + "[montecarlo]\nruns = 100\nenvelope_points = 1000000000\n")
+    monkeypatch.setattr(
+        resources, "READERS", [lambda: [resources.MemoryLimit(2**30, "cgroup v2 memory.max")]]
+    )
+    out = tmp_path / "never"
+    assert cli.main(["montecarlo", str(path), "--out", str(out), "--quiet"]) == 2
+    assert not out.exists()
