@@ -293,9 +293,11 @@ def _sampled(t: Mapping, where: _Where, base_dir: str) -> Trajectory:
     try:
         if path.suffix == ".npz":
             with np.load(path) as data:
-                times, positions, quaternions = (
-                    np.asarray(data[k], dtype=float) for k in ("times", "positions", "quaternions")
-                )
+                arrays = [data[k] for k in ("times", "positions", "quaternions")]
+            for k, a in zip(("times", "positions", "quaternions"), arrays):
+                if a.dtype.kind not in "iuf":  # complex would lose its imaginary part
+                    raise ValueError(f"{k} must hold real numbers, got dtype {a.dtype}")
+            times, positions, quaternions = (np.asarray(a, dtype=float) for a in arrays)
         else:
             with open(path, newline="") as f:
                 rows = [r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]

@@ -187,3 +187,21 @@ def test_every_key_of_a_shipped_scenario_given_odd_values_is_a_named_value_error
             except ValueError as e:
                 assert str(e).startswith("f.toml"), (key_path, value, e)
     assert tried > 700
+
+
+@pytest.mark.parametrize("bad", ["complex", "folder", "missing key"])
+def test_sampled_trajectory_files_that_cannot_be_used(tmp_path, bad):
+    t = np.linspace(0.0, 1.0, 5)
+    arrays = dict(times=t, positions=np.zeros((5, 3)), quaternions=np.tile([0, 0, 0, 1.0], (5, 1)))
+    if bad == "complex":
+        arrays["positions"] = arrays["positions"] + 1j
+    if bad == "missing key":
+        del arrays["quaternions"]
+    if bad == "folder":
+        (tmp_path / "s.npz").mkdir()
+    else:
+        np.savez(tmp_path / "s.npz", **arrays)
+    data = {k: dict(v) for k, v in BASE.items()}
+    data["trajectory"] = {"type": "sampled", "file": "s.npz"}
+    with pytest.raises(ValueError, match=r"^s.toml: \[trajectory\].file: cannot read samples"):
+        scenario.from_mapping(data, base_dir=tmp_path, source="s.toml")
