@@ -278,3 +278,44 @@ def test_scenario_pickles_and_deep_copies(tmp_path):
         assert repr(twin) == repr(sc) and twin.data == sc.data
         a, b = scenario.run(sc, seed=3), scenario.run(twin, seed=3)
         assert np.array_equal(a.p, b.p) and np.array_equal(a.u, b.u)
+
+
+def test_cancel_must_be_a_token():
+    from auvtrack import Vehicle, simulate, simulate_batch
+    from auvtrack.controllers import HierarchicalAdaptive
+    from auvtrack.trajectories import Helix
+
+    args = (Vehicle.odin(), HierarchicalAdaptive(), Helix(), 0.01)
+    with pytest.raises(ValueError, match=r"^cancel.*CancelToken"):
+        simulate(*args, cancel="stop")
+    with pytest.raises(ValueError, match=r"^cancel.*CancelToken"):
+        simulate_batch(*args, cancel=object())
+
+
+@pytest.mark.parametrize("path", ["simulate", "batch", "scenario"])
+def test_a_token_cancelled_from_another_thread_stops_a_long_run(tmp_path, path):
+    # Needs auvtrack._core.CancelToken and RunCancelled, polled by the C++ loops.
+    import threading
+
+    from auvtrack import Vehicle, _core, simulate, simulate_batch
+    from auvtrack.controllers import HierarchicalAdaptive
+    from auvtrack.trajectories import Helix
+
+    token = _core.CancelToken()
+    long = (Vehicle.odin(), HierarchicalAdaptive(), Helix(), 5000.0)
+    runs = {
+        "simulate": lambda: simulate(*long, record_every=10000, cancel=token),
+        "batch": lambda: simulate_batch(*long, record_every=10000, cancel=token),
+        "scenario": lambda: scenario.run(
+            _load(tmp_path, STUDY.replace("duration = 0.5", "duration = 5000.0")),
+            record_every=10000,
+            cancel=token,
+        ),
+    }
+    timer = threading.Timer(0.3, token.cancel)
+    timer.start()
+    start = time.monotonic()
+    with pytest.raises(_core.RunCancelled):
+        runs[path]()
+    assert time.monotonic() - start < 0.3 + 0.5
+    assert token.cancelled
