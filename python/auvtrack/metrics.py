@@ -34,6 +34,8 @@ from typing import Any, NamedTuple, Optional
 import numpy as np
 import numpy.typing as npt
 
+from . import resources
+
 __all__ = [
     "ErrorPair",
     "window_mask",
@@ -61,14 +63,35 @@ class ErrorPair(NamedTuple):
     rotation: float
 
 
+def _real(value: Any, name: str) -> npt.NDArray[np.float64]:
+    """``value`` as a float64 array, refusing what a cast would change or could not do: complex
+    (the imaginary part would be dropped with a ComplexWarning), bool, strings, objects."""
+    try:
+        a = np.asarray(value)
+    except (TypeError, ValueError, OverflowError) as e:  # ragged lists, ints beyond int64
+        raise ValueError(f"{name} must be an array of real numbers: {e}") from None
+    if a.dtype.kind not in "iuf":
+        raise ValueError(
+            f"{name} must hold real numbers (an integer or floating dtype), got dtype {a.dtype}"
+        )
+    with np.errstate(over="raise"):
+        try:
+            return a.astype(float, copy=False)
+        except FloatingPointError:  # a longdouble beyond float64
+            raise ValueError(f"{name} holds values beyond the float64 range") from None
+
+
 def _arrays(
     result: Any, need_u: bool = False, need_errors: bool = False
 ) -> dict[str, npt.NDArray[np.float64]]:
     """Fetch and check the arrays of ``result``; raise ValueError naming ``result``."""
     try:
-        t = np.asarray(result.t, dtype=float)
+        t = _real(result.t, "result.t")
     except AttributeError:
         raise ValueError("result has no attribute 't' (expected a SimulationResult)") from None
+    # The statistics allocate a few arrays of len(t) (e.g. np.diff); a huge broadcast view
+    # would pass every shape check and then exhaust memory.
+    resources.check_memory(4.0 * 8.0 * t.size, f"result.t of {t.size} samples")
     if t.ndim != 1:
         raise ValueError(f"result.t must be a non-empty 1-D array, got shape {t.shape}")
     if t.size == 0:
@@ -84,7 +107,7 @@ def _arrays(
     out = {"t": t}
     if need_u:
         try:
-            u = np.asarray(result.u, dtype=float)
+            u = _real(result.u, "result.u")
         except AttributeError:
             raise ValueError("result has no attribute 'u' (expected a SimulationResult)") from None
         if u.ndim != 2 or u.shape != (t.size, 6):
@@ -93,7 +116,7 @@ def _arrays(
     if need_errors:
         for name in ("position_error", "rotation_error"):
             try:
-                e = np.asarray(getattr(result, name), dtype=float)
+                e = _real(getattr(result, name), f"result.{name}")
             except AttributeError:
                 raise ValueError(
                     f"result has no attribute {name!r} (expected a SimulationResult)"

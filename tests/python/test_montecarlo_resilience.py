@@ -319,3 +319,36 @@ def test_a_token_cancelled_from_another_thread_stops_a_long_run(tmp_path, path):
         runs[path]()
     assert time.monotonic() - start < 0.3 + 0.5
     assert token.cancelled
+
+
+@pytest.mark.parametrize(
+    "name, value",
+    [
+        ("t", np.linspace(0.0, 1.0, 5) + 0j),
+        ("position_error", [1j] * 5),
+        ("u", np.ones((5, 6), dtype=object)),
+        ("rotation_error", np.array(["a"] * 5)),
+        ("t", np.broadcast_to(0.0, (10**12,))),
+        ("t", np.full(5, np.longdouble(10) ** 4000)),
+    ],
+)
+def test_metrics_refuse_arrays_a_cast_would_change(name, value):
+    # Complex would lose its imaginary part, a huge broadcast view would exhaust memory, a
+    # longdouble beyond float64 would become inf: each is a ValueError naming the array (also
+    # with warnings as errors, where the cast's warning would have been the exception).
+    arrays = dict(
+        t=np.linspace(0.0, 1.0, 5),
+        u=np.ones((5, 6)),
+        position_error=np.ones(5),
+        rotation_error=np.ones(5),
+    )
+    arrays[name] = value
+    users = {  # the functions that read each array
+        "t": (metrics.rms_errors, metrics.input_amplitudes, metrics.final_errors),
+        "u": (metrics.input_amplitudes, metrics.control_energy),
+        "position_error": (metrics.rms_errors, metrics.max_errors, metrics.final_errors),
+        "rotation_error": (metrics.rms_errors, metrics.max_errors, metrics.final_errors),
+    }
+    for f in users[name]:
+        with pytest.raises(ValueError, match=rf"result\.{name}"):
+            f(SimpleNamespace(**arrays))
