@@ -29,7 +29,7 @@ from typing import Any, Optional, Union
 import numpy as np
 from matplotlib.ticker import MaxNLocator
 
-from . import plotting
+from . import plotting, safe_io
 from .plotting import plt
 
 __all__ = [
@@ -462,7 +462,10 @@ def animate(
             fps=int(fps), codec="libx264", extra_args=["-pix_fmt", "yuv420p"]
         )
     try:
-        anim.save(path, writer=writer, dpi=dpi)
+        # Written beside the target and renamed over it: a failed or interrupted encoding never
+        # leaves a truncated animation in place of a good one.
+        with safe_io.atomic_path(path) as tmp:
+            anim.save(tmp, writer=writer, dpi=dpi)
     finally:
         plt.close(fig)
     return path

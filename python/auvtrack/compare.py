@@ -203,8 +203,7 @@ def _scenario_jobs(
         try:
             run_sc = scn.from_mapping(draw.data, base_dir=draw.base_dir, source=draw.source)
             # The comparison's controller replaces the suite's placeholder.
-            setattr(run_sc, "make_controller", lambda: s.make(run_sc.vehicle))  # noqa: B010
-            result = scn.run(run_sc, seed=draw.seed)
+            result = scn.run(run_sc, seed=draw.seed, controller=s.make(run_sc.vehicle))
         except Exception as e:  # noqa: BLE001 - a user's controller may raise anything
             return [(cm.failed_run(_message(e)), None)]
         return [(cm.run_metrics(result, success, *settle), cm.error_traces(result, grid))]

@@ -15,6 +15,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 
+from . import safe_io  # noqa: E402
+
 __all__ = ["FILE", "adaptive_gain_figures", "report_lines"]
 
 #: File name of the figure.
@@ -55,8 +57,10 @@ def adaptive_gain_figures(
     axes[-1].set_xlabel("t (s)")
     fig.tight_layout()
     path = os.path.join(os.fspath(out_dir), FILE)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    try:
+        safe_io.savefig(fig, path, dpi=120)
+    finally:
+        plt.close(fig)
     return {"adaptive_gains": path}
 
 

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any, Union
 import numpy as np
 
 from . import paper_values as pv
+from . import safe_io
 from .paper_metrics import (
     CONVERGED_POSITION,
     CONVERGED_ROTATION,
@@ -347,7 +348,7 @@ def _pitch_loop_lines(entry: Mapping[tuple[str, str], Mapping[str, Any]]) -> lis
 
 
 def _write_csv(path: Union[str, os.PathLike[str]], rows: Sequence[Mapping[str, Any]]) -> None:
-    with open(path, "w", newline="", encoding="utf-8") as fh:
+    with safe_io.atomic_writer(path, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["table", "controller", "input", "statistic", "paper", "auvtrack", "ratio"])
         for r in rows:

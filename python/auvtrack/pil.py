@@ -38,6 +38,8 @@ from typing import TYPE_CHECKING, Any, Optional, Union
 
 import numpy as np
 
+from . import safe_io
+
 if TYPE_CHECKING:  # the compiled core is imported when a run starts, so the CLI loads without it
     from . import _core
     from .simulation import SimulationResult
@@ -832,7 +834,7 @@ def save_result(
     out.mkdir(parents=True, exist_ok=True)
     r = run.result
     npz = out / "pil.npz"
-    np.savez_compressed(
+    safe_io.savez(
         npz,
         t=r.t,
         p=r.p,
@@ -858,7 +860,7 @@ def save_result(
     )
     written = [npz]
     summary = out / "summary.txt"
-    summary.write_text("".join(f"{k}: {v}\n" for k, v in run.summary().items()))
+    safe_io.write_text(summary, "".join(f"{k}: {v}\n" for k, v in run.summary().items()))
     written.append(summary)
     if plots and len(r.t):
         import matplotlib
@@ -914,12 +916,24 @@ def add_subparser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--source", default=None, help="the auvtrack source tree (default: found)")
     p.add_argument("--image", default=None, help="a prebuilt PIL ELF to boot")
     p.add_argument("--out", default="results/pil", help="output directory (default results/pil)")
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="write into a --out directory that already holds files (the files written are "
+        "replaced; without --force such a directory is refused)",
+    )
     p.add_argument("--no-plots", action="store_true", help="write the npz and summary only")
     p.set_defaults(func=_command)
     return p
 
 
 def _command(args: argparse.Namespace) -> int:
+    # The output directory is checked (and created) before the image is built and booted.
+    try:
+        safe_io.prepare_output_dir(args.out, force=args.force, what="--out")
+    except ValueError as e:
+        print(f"auvtrack pil: error: {e}", file=sys.stderr)
+        return 2
     try:
         run = run_pil(
             args.controller,

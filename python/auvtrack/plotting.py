@@ -29,6 +29,8 @@ import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first
 import numpy as np  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
+from . import safe_io  # noqa: E402
+
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
@@ -636,6 +638,8 @@ def save_figure(
     if not (isinstance(dpi, (int, float)) and math.isfinite(dpi) and dpi > 0):
         plt.close(fig)
         raise ValueError(f"dpi must be a positive number, got {dpi!r}")
-    fig.savefig(path, dpi=dpi, format=fmt)
-    plt.close(fig)
+    try:
+        safe_io.savefig(fig, path, dpi=dpi, format=fmt)  # atomic: a failed write keeps the old file
+    finally:
+        plt.close(fig)
     return path

@@ -36,7 +36,7 @@ import time
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, Callable, Optional, Union
 
-from . import gain_plots
+from . import gain_plots, safe_io
 from . import paper_values as pv
 
 if TYPE_CHECKING:
@@ -338,8 +338,7 @@ def run_paper(
         ]
 
     report_path = os.path.join(out_dir, "report.md")
-    with open(report_path, "w", encoding="utf-8") as fh:
-        fh.write("\n".join(lines))
+    safe_io.write_text(report_path, "\n".join(lines))
 
     say(f"report written to {report_path}")
     return {

@@ -22,7 +22,7 @@ from typing import Any, Callable, Optional
 
 import numpy as np
 
-from . import metrics
+from . import metrics, safe_io
 from . import paper_values as pv
 
 __all__ = [
@@ -320,8 +320,10 @@ def k1_figure(mech: Mapping[str, Any], path: str) -> str:
     bx.grid(alpha=0.3)
     bx.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    try:
+        safe_io.savefig(fig, path, dpi=110)
+    finally:
+        plt.close(fig)
     return path
 
 
@@ -771,7 +773,7 @@ def write_csvs(
     import os
 
     tpath = os.path.join(out_dir, "tables_vehicles.csv")
-    with open(tpath, "w", newline="", encoding="utf-8") as fh:
+    with safe_io.atomic_writer(tpath, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(
             [
@@ -803,7 +805,7 @@ def write_csvs(
                     ]
                 )
     cpath = os.path.join(out_dir, "claims.csv")
-    with open(cpath, "w", newline="", encoding="utf-8") as fh:
+    with safe_io.atomic_writer(cpath, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["vehicle", "claim", "reproduced", "statement", "evidence"])
         for v, cs in claims.items():

@@ -30,6 +30,7 @@ from typing import IO, Any, Union
 import numpy as np
 
 __all__ = [
+    "atomic_path",
     "atomic_writer",
     "check_output_file",
     "json_text",
@@ -141,6 +142,29 @@ def atomic_writer(path: PathLike, mode: str = "w", **open_kwargs: Any) -> Iterat
             f.flush()
             os.fsync(f.fileno())
         # mkstemp creates 0600; give the file the permissions a plain open() would have.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+@contextlib.contextmanager
+def atomic_path(path: PathLike) -> Iterator[str]:
+    """A temporary path beside ``path`` (same suffix) for writers that need a file name.
+
+    For libraries that open the file themselves (matplotlib's movie writers, ffmpeg): write to
+    the yielded name; on success it replaces ``path`` atomically, on failure it is removed and
+    ``path`` is left as it was.
+    """
+    target = Path(os.fspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=target.suffix, dir=target.parent)
+    os.close(fd)
+    try:
+        yield tmp
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)

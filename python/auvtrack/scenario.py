@@ -288,11 +288,12 @@ def _run_raw(
     seed: Optional[int] = None,
     record: tuple[str, ...] = (),
     cancel: Optional[Any] = None,
+    controller: Optional[Controller] = None,
 ) -> dict:
-    controller = _controllers.native(sc.make_controller())
+    native = _controllers.native(sc.make_controller() if controller is None else controller)
     return _core.scenario._run_scenario(
         sc.plant if plant is None else plant,
-        controller,
+        native,
         _trajectories.native(sc.trajectory),
         sc.thrusters if thrusters is None else thrusters,
         sc.initial if initial is None else initial,
@@ -316,6 +317,7 @@ def run(
     record_every: Optional[int] = None,
     record: Any = (),
     cancel: Optional[Any] = None,
+    controller: Optional[Controller] = None,
 ) -> ScenarioResult:
     """Runs a scenario in C++ (the GIL is released) and returns the recorded samples.
 
@@ -333,6 +335,9 @@ def run(
     cancel : auvtrack._core.CancelToken, optional
         A token another thread may ``cancel()`` to stop the run (``RunCancelled`` is raised);
         Ctrl-C stops a run without one.
+    controller : Controller, optional
+        Run this controller instead of a new one made from the file's ``[controller]`` (e.g. a
+        comparison of controllers on the same condition). It is reset at the start of the run.
 
     Raises
     ------
@@ -358,7 +363,12 @@ def run(
         steps = resources.step_count(sc.duration, sc.dt, f"{sc.source}: [simulation].duration")
         check_scenario_recording(steps, int(record_every), 1, "record_every")
     raw = _run_raw(
-        sc, seed=seed, record_every=record_every, record=_record_arg(record), cancel=cancel
+        sc,
+        seed=seed,
+        record_every=record_every,
+        record=_record_arg(record),
+        cancel=cancel,
+        controller=controller,
     )
     n = raw["samples"]
     return ScenarioResult(

@@ -7,7 +7,7 @@ from pathlib import Path
 import auvtrack
 import numpy as np
 import pytest
-from auvtrack import cli, scenario
+from auvtrack import cli, data_files, scenario
 from auvtrack.reproduce import RUNS, make_controller, make_trajectory
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -278,3 +278,12 @@ def test_python_waypoints_derivatives_match_finite_differences():
 def test_peak_window_needs_peak_fraction():
     with pytest.raises(ValueError, match=r"\[thrusters\].peak_window needs 'peak_fraction'"):
         scenario.from_mapping(with_(thrusters={"use": "vehicle", "peak_window": 5.0}))
+
+
+def test_run_with_a_given_controller_equals_the_files_own():
+    """scenario.run(controller=...) runs that controller on the condition (compare uses it)."""
+    sc = scenario.load(data_files.scenario_path("helix-thrusters-current"))
+    own = scenario.run(sc)
+    given = scenario.run(sc, controller=sc.make_controller())
+    np.testing.assert_array_equal(own.p, given.p)
+    np.testing.assert_array_equal(own.u_applied, given.u_applied)
