@@ -20,6 +20,7 @@ endforeach()
 
 pybind11_add_module(_core
   module.cpp
+  bind_interrupt.cpp
   bind_so3.cpp
   bind_vehicle.cpp
   bind_trajectories.cpp

@@ -10,7 +10,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <system_error>
 #include <thread>
@@ -19,6 +23,7 @@
 #include "auvtrack/simulate.hpp"
 #include "closed_loop.hpp"
 #include "convert.hpp"
+#include "interrupt.hpp"
 #include "recording.hpp"
 
 namespace auvtrack::bindings {
@@ -57,18 +62,76 @@ T value_arg(const py::handle& obj, const char* name, const char* type, std::size
   return obj.cast<T>();
 }
 
+/// Runs the jobs on `workers` threads while the calling thread waits in slices of
+/// kSignalPollInterval, checking for signals and the token between slices: on Ctrl-C or a
+/// cancelled token it sets the shared abort flag, which every worker's stop request reads at its
+/// next poll, and joins the workers. If no thread can be started, the calling thread runs the
+/// jobs itself and polls through its own stop request.
+void run_jobs(std::size_t runs, std::size_t workers, StopState& stop_state,
+              const std::shared_ptr<CancelToken>& token,
+              const std::function<void(std::size_t, RunStop&)>& run_one) {
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> finished_workers{0};
+  std::mutex m;
+  std::condition_variable done;
+  RunStop worker_stop(stop_state, token, /*check_signals=*/false);
+  const auto work = [&](RunStop stop) noexcept {
+    for (std::size_t i; !stop_state.abort.load() &&
+                        (i = next.fetch_add(1, std::memory_order_relaxed)) < runs;)
+      run_one(i, stop);
+  };
+  const auto worker = [&]() noexcept {
+    work(worker_stop);
+    {
+      const std::lock_guard<std::mutex> lock(m);
+      finished_workers.fetch_add(1);
+    }
+    done.notify_one();
+  };
+  RunStop caller_stop(stop_state, token, /*check_signals=*/true);
+  const bool main_thread = on_main_thread();
+  py::gil_scoped_release release;
+  std::vector<std::thread> pool;
+  pool.reserve(workers);
+  try {
+    for (std::size_t k = 0; k < workers; ++k) pool.emplace_back(worker);
+  } catch (const std::system_error&) {
+    // Fewer threads than asked for: those started do the runs, and none at all means the
+    // calling thread does them (below).
+  }
+  if (pool.empty()) {
+    work(caller_stop);
+    return;
+  }
+  std::unique_lock<std::mutex> lock(m);
+  while (finished_workers.load() < pool.size()) {
+    done.wait_for(lock, kSignalPollInterval);
+    if (stop_state.abort.load()) continue;
+    if (token && token->cancelled()) {
+      stop_state.cancelled.store(true);
+      stop_state.abort.store(true);
+      continue;
+    }
+    if (main_thread) {
+      lock.unlock();
+      {
+        py::gil_scoped_acquire gil;
+        stop_state.check_signals();
+      }
+      lock.lock();
+    }
+  }
+  lock.unlock();
+  for (std::thread& thread : pool) thread.join();
+}
+
 py::dict run_batch(const py::list& vehicles, const py::list& controllers,
-                   const py::list& trajectories, const py::list& initials, double duration,
-                   double dt, std::int64_t control_every, std::int64_t record_every,
-                   std::int64_t threads) {
-  SimulationOptions<double> options;
-  options.duration = positive_arg(duration, "duration", /*allow_zero=*/true);
-  options.dt = positive_arg(dt, "dt");
-  if (control_every < 1) fail("control_every must be >= 1");
-  if (record_every < 1) fail("record_every must be >= 1");
-  if (threads < 1) fail("threads must be >= 1, got " + std::to_string(threads));
-  options.control_every = control_every;
-  options.record_every = record_every;
+                   const py::list& trajectories, const py::list& initials, const Real& duration,
+                   const Real& dt, const Integer& control_every, const Integer& record_every,
+                   const Integer& threads, const py::object& cancel) {
+  const SimulationOptions<double> options = loop_options(duration, dt, control_every, record_every);
+  const std::int64_t thread_count = integer_arg(threads, "threads", 1, 4096);
+  const std::shared_ptr<CancelToken> token = cancel_arg(cancel);
   const std::size_t runs = vehicles.size();
   if (runs == 0) fail("a batch needs at least one run");
   if (controllers.size() != runs || trajectories.size() != runs || initials.size() != runs)
@@ -89,28 +152,15 @@ py::dict run_batch(const py::list& vehicles, const py::list& controllers,
     writers.push_back(rec.writer(static_cast<std::int64_t>(i)));
   std::vector<SimulationOutcome<double>> outcomes(runs);
 
-  std::atomic<std::size_t> next{0};
-  const auto work = [&]() noexcept {
-    for (std::size_t i; (i = next.fetch_add(1, std::memory_order_relaxed)) < runs;) {
-      outcomes[i] = jobs[i]->run(options, writers[i]);
-      writers[i].fill_nan(outcomes[i].samples, samples);
-    }
-  };
-  const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(threads), runs);
-  {
-    py::gil_scoped_release release;
-    std::vector<std::thread> pool;
-    pool.reserve(workers - 1);
-    try {
-      for (std::size_t k = 1; k < workers; ++k) pool.emplace_back(work);
-    } catch (const std::system_error&) {
-      // Fewer threads than asked for: the calling thread and those started do all the runs.
-    }
-    work();
-    for (std::thread& thread : pool) thread.join();
-  }
+  StopState stop_state;
+  const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(thread_count), runs);
+  run_jobs(runs, workers, stop_state, token, [&](std::size_t i, RunStop& stop) noexcept {
+    outcomes[i] = jobs[i]->run(options, writers[i], stop);
+    writers[i].fill_nan(outcomes[i].samples, samples);
+  });
 
   for (const auto& job : jobs) job->rethrow();
+  stop_state.raise_if_stopped();
   py::dict d = rec.arrays();
   py::array_t<std::int64_t> n_samples(static_cast<py::ssize_t>(runs));
   py::array_t<bool> diverged(static_cast<py::ssize_t>(runs));
@@ -139,8 +189,12 @@ void register_batch_controller(const py::type& type, BatchJobFactory factory) {
 void bind_batch(py::module_& m) {
   m.def("_simulate_batch", &run_batch, "vehicles"_a, "controllers"_a, "trajectories"_a,
         "initials"_a, "duration"_a, "dt"_a, "control_every"_a, "record_every"_a, "threads"_a,
+        py::kw_only(), "cancel"_a = py::none(),
         "Low-level batch of independent closed-loop runs on C++ threads (GIL released); use\n"
-        "auvtrack.simulate_batch, which validates, broadcasts and wraps the result.");
+        "auvtrack.simulate_batch, which validates, broadcasts and wraps the result. The calling\n"
+        "thread waits in 10 ms slices: Ctrl-C stops every run and raises KeyboardInterrupt,\n"
+        "cancel (a CancelToken) stops them and raises RunCancelled. Each run uses its own copy\n"
+        "of its controller.");
 }
 
 }  // namespace auvtrack::bindings

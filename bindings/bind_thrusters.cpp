@@ -37,29 +37,33 @@ std::string saturation_name(Saturation s) {
   return "unknown";
 }
 
-/// A limit vector of length N from a scalar or an (N,) array; +-inf allowed, NaN not.
+/// A limit vector of length N from a real number or an (N,) array; +-inf allowed, NaN not.
 template <int N>
-Eigen::Matrix<double, N, 1> limit_arg(const py::object& obj, const char* name) {
-  Eigen::Matrix<double, N, 1> v;
-  if (py::isinstance<py::float_>(obj) || py::isinstance<py::int_>(obj)) {
-    v.setConstant(obj.cast<double>());
-  } else {
-    Array a = Array::ensure(obj);
-    if (!a)
-      fail(std::string(name) + " must be a number or an array of shape (" + std::to_string(N) +
-           ",)");
-    if (a.ndim() == 0) {
-      v.setConstant(*a.data());
-    } else {
-      if (a.ndim() != 1 || a.shape(0) != N)
-        fail(std::string(name) + " must have shape (" + std::to_string(N) + ",), got " +
-             shape_string(a));
-      v = Eigen::Map<const Eigen::Matrix<double, N, 1>>(a.data());
-    }
-  }
-  for (int i = 0; i < N; ++i)
-    if (std::isnan(v[i])) fail(std::string(name) + " must not be NaN (use +-inf for no limit)");
-  return v;
+Eigen::Matrix<double, N, 1> limit_arg(const ArrayLike& x, const char* name) {
+  return broadcast_arg<N>(x, name, NonFinite::both_inf);
+}
+
+/// The saturation argument: one of the names of saturation_arg, as a str (not bytes).
+Saturation saturation_of(const py::object& obj) {
+  if (!py::isinstance<py::str>(obj))
+    fail("saturation must be 'scale', 'clip' or 'none' (a str), got " + type_name(obj));
+  return saturation_arg(obj.cast<std::string>());
+}
+
+/// The parameters of a thruster set, each checked and named (the constructor and unpickling).
+template <int N>
+ThrusterParameters<double, N> thruster_parameters(const ArrayLike& allocation,
+                                                  const ArrayLike& f_min, const ArrayLike& f_max,
+                                                  const py::object& saturation,
+                                                  const Real& time_constant) {
+  ThrusterParameters<double, N> p;
+  p.B = matrix_arg<6, N>(allocation, "allocation");
+  p.f_min = limit_arg<N>(f_min, "f_min");
+  p.f_max = limit_arg<N>(f_max, "f_max");
+  p.saturation = saturation_of(saturation);
+  p.time_constant = positive_arg(time_constant, "time_constant", /*allow_zero=*/true);
+  check_or_raise(p.check());
+  return p;
 }
 
 template <int N>
@@ -74,18 +78,13 @@ void def_thrusters(py::module_& m, const char* name) {
        "B^+ = B^T (B B^T)^-1 computed once, per-thruster limits enforced by clipping or by one\n"
        "scale factor (which keeps the wrench direction), optional first-order lag T f' = f_s - f.")
           .c_str())
-      .def(py::init([](const Array& allocation, const py::object& f_min, const py::object& f_max,
-                       const std::string& saturation, double time_constant) {
-             ThrusterParameters<double, N> p;
-             p.B = matrix_arg<6, N>(allocation, "allocation");
-             p.f_min = limit_arg<N>(f_min, "f_min");
-             p.f_max = limit_arg<N>(f_max, "f_max");
-             p.saturation = saturation_arg(saturation);
-             p.time_constant = scalar_arg(time_constant, "time_constant");
-             check_or_raise(p.check());
-             return T(p);
+      .def(py::init([](const ArrayLike& allocation, const ArrayLike& f_min,
+                       const ArrayLike& f_max, const py::object& saturation,
+                       const Real& time_constant) {
+             return T(thruster_parameters<N>(allocation, f_min, f_max, saturation, time_constant));
            }),
-           "allocation"_a, "f_min"_a = -INFINITY, "f_max"_a = INFINITY, "saturation"_a = "scale",
+           "allocation"_a, "f_min"_a = ArrayLike{py::float_(-INFINITY)},
+           "f_max"_a = ArrayLike{py::float_(INFINITY)}, "saturation"_a = py::str("scale"),
            "time_constant"_a = 0.0,
            ("Parameters\n----------\nallocation : array_like (6, " + n +
             ")\n    B: column i is (d_i, r_i x d_i), the wrench of a unit force of thruster i; "
@@ -113,34 +112,30 @@ void def_thrusters(py::module_& m, const char* name) {
       .def_property_readonly(
           "time_constant", [](const T& t) { return t.parameters().time_constant; }, "s.")
       .def(
-          "allocate", [](const T& t, const Array& u) { return t.allocate(vector_arg<6>(u, "u")); },
+          "allocate", [](const T& t, const ArrayLike& u) { return t.allocate(vector_arg<6>(u, "u")); },
           "u"_a, "The minimum-norm forces f = B^+ u (N,) with B f = u.")
       .def(
-          "wrench", [](const T& t, const Array& f) { return t.wrench(vector_arg<N>(f, "f")); },
+          "wrench", [](const T& t, const ArrayLike& f) { return t.wrench(vector_arg<N>(f, "f")); },
           "f"_a, "The body-frame wrench B f (6,).")
       .def(
           "saturate",
-          [](const T& t, const Array& f) {
+          [](const T& t, const ArrayLike& f) {
             bool limited = false;
             const VectorN out = t.saturate(vector_arg<N>(f, "f"), &limited);
             return py::make_tuple(out, limited);
           },
           "f"_a, "(f_s, limited): the forces within the limits, and whether any limit acted.")
-      .def(py::pickle(
+      .def(pickle_with_dict<T>(
+          "Thrusters", 
           [](const T& t) {
             return py::make_tuple(t.allocation(), t.parameters().f_min, t.parameters().f_max,
                                   saturation_name(t.parameters().saturation),
                                   t.parameters().time_constant);
           },
           [](const py::tuple& s) {
-            ThrusterParameters<double, N> p;
-            p.B = s[0].cast<Eigen::Matrix<double, 6, N>>();
-            p.f_min = s[1].cast<VectorN>();
-            p.f_max = s[2].cast<VectorN>();
-            p.saturation = saturation_arg(s[3].cast<std::string>());
-            p.time_constant = s[4].cast<double>();
-            check_or_raise(p.check());
-            return T(p);
+            state_size(s, 5, "Thrusters");
+            return T(thruster_parameters<N>(ArrayLike{s[0]}, ArrayLike{s[1]}, ArrayLike{s[2]},
+                                            s[3], Real{s[4]}));
           }));
 }
 

@@ -65,7 +65,24 @@ void bind_trajectories(py::module_& m) {
       .def_readonly("v", &Reference<double>::v, "v_d = R_d^T p_d', m/s (3,).")
       .def_readonly("w", &Reference<double>::w, "w_d with R_d' = R_d hat(w_d), rad/s (3,).")
       .def_readonly("v_dot", &Reference<double>::v_dot, "dv_d/dt, m/s^2 (3,).")
-      .def_readonly("w_dot", &Reference<double>::w_dot, "dw_d/dt, rad/s^2 (3,).");
+      .def_readonly("w_dot", &Reference<double>::w_dot, "dw_d/dt, rad/s^2 (3,).")
+      .def(pickle_with_dict<Reference<double>>(
+          "Reference", 
+          [](const Reference<double>& r) {
+            return py::make_tuple(r.R, r.p, r.v, r.w, r.v_dot, r.w_dot);
+          },
+          [](const py::tuple& s) {
+            state_size(s, 6, "Reference");
+            rotation_arg(ArrayLike{s[0]}, "R");  // checked, restored as stored
+            Reference<double> r;
+            r.R = matrix_arg<3, 3>(ArrayLike{s[0]}, "R");
+            r.p = vector_arg<3>(ArrayLike{s[1]}, "p");
+            r.v = vector_arg<3>(ArrayLike{s[2]}, "v");
+            r.w = vector_arg<3>(ArrayLike{s[3]}, "w");
+            r.v_dot = vector_arg<3>(ArrayLike{s[4]}, "v_dot");
+            r.w_dot = vector_arg<3>(ArrayLike{s[5]}, "w_dot");
+            return r;
+          }));
 
   py::class_<Trajectory<double>, PyTrajectory>(
       tm, "Trajectory",
@@ -101,7 +118,15 @@ void bind_trajectories(py::module_& m) {
            "the reference overflows.")
       .def_property_readonly("radius", &Helix<double>::radius)
       .def_property_readonly("rate", &Helix<double>::rate)
-      .def_property_readonly("climb", &Helix<double>::climb);
+      .def_property_readonly("climb", &Helix<double>::climb)
+      .def(pickle_with_dict<Helix<double>>(
+          "Helix", 
+          [](const Helix<double>& h) { return py::make_tuple(h.radius(), h.rate(), h.climb()); },
+          [](const py::tuple& s) {
+            state_size(s, 3, "Helix");
+            return Helix<double>(positive_arg(Real{s[0]}, "radius"), real_arg(Real{s[1]}, "rate"),
+                                 real_arg(Real{s[2]}, "climb"));
+          }));
 
   py::class_<PitchLoop<double>, Trajectory<double>>(
       tm, "PitchLoop",
@@ -118,7 +143,14 @@ void bind_trajectories(py::module_& m) {
            "that\n"
            "the reference overflows.")
       .def_property_readonly("rate", &PitchLoop<double>::rate)
-      .def_property_readonly("climb", &PitchLoop<double>::climb);
+      .def_property_readonly("climb", &PitchLoop<double>::climb)
+      .def(pickle_with_dict<PitchLoop<double>>(
+          "PitchLoop", 
+          [](const PitchLoop<double>& l) { return py::make_tuple(l.rate(), l.climb()); },
+          [](const py::tuple& s) {
+            state_size(s, 2, "PitchLoop");
+            return PitchLoop<double>(real_arg(Real{s[0]}, "rate"), real_arg(Real{s[1]}, "climb"));
+          }));
 }
 
 }  // namespace auvtrack::bindings

@@ -37,11 +37,7 @@ void bind_user_controllers(py::module_& m) {
             Eigen::Matrix<double, AUVTRACK_C_MAX_STATE, 1> x0 =
                 Eigen::Matrix<double, AUVTRACK_C_MAX_STATE, 1>::Zero();
             if (!initial_state.is_none()) {
-              const Array a = numeric_array(initial_state, "initial_state",
-                                            "(" + std::to_string(state_size) + ",)");
-              if (a.ndim() != 1 || a.shape(0) != state_size)
-                fail("initial_state must have shape (" + std::to_string(state_size) + ",), got " +
-                     shape_string(a));
+              const Array a = fixed_shape_array(initial_state, "initial_state", {state_size});
               require_finite(a, "initial_state");
               for (int i = 0; i < state_size; ++i) x0[i] = a.data()[i];
             }
@@ -76,6 +72,7 @@ void bind_user_controllers(py::module_& m) {
       .def(
           "reset",
           [](UserController& u) {
+            require_not_in_use(&u.controller, "reset");
             u.controller.reset();
             rethrow_controller_error(u.controller);
           },
@@ -90,7 +87,13 @@ void bind_user_controllers(py::module_& m) {
             const auto x = u.controller.internal_state();
             return Eigen::VectorXd(x.head(u.controller.state_size()));
           },
-          "The state buffer (state_size,).");
+          "The state buffer (state_size,).")
+      .def("__reduce_ex__", [](const UserController&, const py::object&) -> py::object {
+        throw py::type_error(
+            "cannot pickle a user controller's C++ handle (_UserController: a function address "
+            "and its state); pickle the auvtrack.controllers.Controller or CFunction object "
+            "instead");
+      });
   def_closed_loops<CController, UserController>(m, py::type::of<UserController>());
 }
 

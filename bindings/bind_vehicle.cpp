@@ -13,13 +13,35 @@ using namespace pybind11::literals;
 namespace {
 
 Matrix6<double> damping_matrix_arg(const ArrayLike& x) {
-  const Array a = numeric_array(x.obj, "D_linear", "(6,) (a diagonal) or (6, 6)");
-  if (a.ndim() == 1) {
-    const Vector6<double> d = vector_arg<6>(x, "D_linear");
-    return d.asDiagonal();
-  }
-  if (a.ndim() == 2) return matrix_arg<6, 6>(x, "D_linear");
-  fail("D_linear must have shape (6,) (a diagonal) or (6, 6), got " + shape_string(a));
+  const Array a = checked_array(x.obj, "D_linear", "(6,) (a diagonal) or (6, 6)",
+                                [](const py::array& r) {
+                                  return (r.ndim() == 1 && r.shape(0) == 6) ||
+                                         (r.ndim() == 2 && r.shape(0) == 6 && r.shape(1) == 6);
+                                });
+  require_finite(a, "D_linear");
+  if (a.ndim() == 1) return Eigen::Map<const Vector6<double>>(a.data()).asDiagonal();
+  return Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(a.data());
+}
+
+/// The vehicle of the constructor and of unpickling: every parameter checked and named.
+Vehicle<double> make_vehicle(const ArrayLike& M, const ArrayLike& D_linear,
+                             const ArrayLike& D_quadratic, const Real& W, const Real& B,
+                             const ArrayLike& r_g, const ArrayLike& r_b) {
+  VehicleParameters<double> p;
+  p.M = matrix_arg<6, 6>(M, "M");
+  p.D_linear = damping_matrix_arg(D_linear);
+  p.D_quadratic = vector_arg<6>(D_quadratic, "D_quadratic");
+  p.W = real_arg(W, "W");
+  p.B = real_arg(B, "B");
+  p.r_g = vector_arg<3>(r_g, "r_g");
+  p.r_b = vector_arg<3>(r_b, "r_b");
+  check_or_raise(p.check());
+  Vehicle<double> vehicle(p);
+  if (!vehicle.inverse_inertia().allFinite())
+    fail(
+        "M must be positive definite and invertible in float64, but its inverse overflows (M is "
+        "too close to singular)");
+  return vehicle;
 }
 
 }  // namespace
@@ -28,25 +50,7 @@ void bind_vehicle(py::module_& m) {
   py::class_<Vehicle<double>>(m, "Vehicle",
                               "The 6-DOF vehicle model of paper eq. (3):\n"
                               "M V' + C(V) V + D(V) V + G(R) + d = u (body frame, SI units).")
-      .def(py::init([](const ArrayLike& M, const ArrayLike& D_linear, const ArrayLike& D_quadratic,
-                       const Real& W, const Real& B, const ArrayLike& r_g, const ArrayLike& r_b) {
-             VehicleParameters<double> p;
-             p.M = matrix_arg<6, 6>(M, "M");
-             p.D_linear = damping_matrix_arg(D_linear);
-             p.D_quadratic = vector_arg<6>(D_quadratic, "D_quadratic");
-             p.W = real_arg(W, "W");
-             p.B = real_arg(B, "B");
-             p.r_g = vector_arg<3>(r_g, "r_g");
-             p.r_b = vector_arg<3>(r_b, "r_b");
-             check_or_raise(p.check());
-             Vehicle<double> vehicle(p);
-             if (!vehicle.inverse_inertia().allFinite())
-               fail(
-                   "M must be positive definite and invertible in float64, but its inverse "
-                   "overflows "
-                   "(M is too close to singular)");
-             return vehicle;
-           }),
+      .def(py::init(&make_vehicle),
            "M"_a, "D_linear"_a, "D_quadratic"_a, "W"_a, "B"_a, "r_g"_a, "r_b"_a,
            "Parameters\n----------\n"
            "M : array_like (6, 6)\n    Inertia including added mass, symmetric positive definite.\n"
@@ -77,6 +81,17 @@ void bind_vehicle(py::module_& m) {
       .def_property_readonly(
           "r_b", [](const Vehicle<double>& v) { return v.parameters().r_b; },
           "Centre of buoyancy (body frame), m.")
+      .def(pickle_with_dict<Vehicle<double>>(
+          "Vehicle", 
+          [](const Vehicle<double>& v) {
+            const VehicleParameters<double>& p = v.parameters();
+            return py::make_tuple(p.M, p.D_linear, p.D_quadratic, p.W, p.B, p.r_g, p.r_b);
+          },
+          [](const py::tuple& s) {
+            state_size(s, 7, "Vehicle");
+            return make_vehicle(ArrayLike{s[0]}, ArrayLike{s[1]}, ArrayLike{s[2]}, Real{s[3]},
+                                Real{s[4]}, ArrayLike{s[5]}, ArrayLike{s[6]});
+          }))
       .def(
           "coriolis",
           [](const Vehicle<double>& v, const ArrayLike& V) {
@@ -147,6 +162,19 @@ void bind_vehicle(py::module_& m) {
           "V", [](const State<double>& x) { return x.V; },
           [](State<double>& x, const ArrayLike& V) { x.V = vector_arg<6>(V, "V"); },
           "Body velocity (6,).")
+      .def(pickle_with_dict<State<double>>(
+          "State", [](const State<double>& x) { return py::make_tuple(x.R, x.p, x.V); },
+                      [](const py::tuple& s) {
+                        // R is restored as stored (it was projected when it was set), so that
+                        // a round trip is exact; it is checked to be a rotation all the same.
+                        state_size(s, 3, "State");
+                        State<double> x;
+                        x.R = matrix_arg<3, 3>(ArrayLike{s[0]}, "R");
+                        rotation_arg(ArrayLike{s[0]}, "R");
+                        x.p = vector_arg<3>(ArrayLike{s[1]}, "p");
+                        x.V = vector_arg<6>(ArrayLike{s[2]}, "V");
+                        return x;
+                      }))
       .def("__repr__", [](const State<double>& x) {
         std::ostringstream s;
         s << "State(p=[" << x.p.x() << ", " << x.p.y() << ", " << x.p.z() << "], |V|=" << x.V.norm()

@@ -21,6 +21,8 @@
 #include "auvtrack/scenario_loop.hpp"
 #include "auvtrack/simulate.hpp"
 #include "convert.hpp"
+#include "in_use.hpp"
+#include "interrupt.hpp"
 #include "recording.hpp"
 #include "scenario_recording.hpp"
 #include "user_callbacks.hpp"
@@ -90,16 +92,17 @@ inline void rethrow_trajectory_error(const AnyTrajectory& trajectory) {
     if (const auto* p = dynamic_cast<const PythonTrajectory*>(v->trajectory)) p->rethrow();
 }
 
-inline SimulationOptions<double> loop_options(double duration, double dt,
-                                              std::int64_t control_every,
-                                              std::int64_t record_every) {
+/// The options of a closed-loop call, every argument checked and named (duration >= 0, dt > 0,
+/// control_every and record_every integers >= 1). The step and memory limits are the Python
+/// layer's (auvtrack.simulate, which calls this with checked values).
+inline SimulationOptions<double> loop_options(const Real& duration, const Real& dt,
+                                              const Integer& control_every,
+                                              const Integer& record_every) {
   SimulationOptions<double> options;
   options.duration = positive_arg(duration, "duration", /*allow_zero=*/true);
   options.dt = positive_arg(dt, "dt");
-  if (control_every < 1) fail("control_every must be >= 1");
-  if (record_every < 1) fail("record_every must be >= 1");
-  options.control_every = control_every;
-  options.record_every = record_every;
+  options.control_every = integer_arg(control_every, "control_every", 1);
+  options.record_every = integer_arg(record_every, "record_every", 1);
   return options;
 }
 
@@ -183,34 +186,46 @@ void store_outcome(py::dict& d, const Outcome& out) {
   d["fault"] = describe(out.fault);
 }
 
-/// simulate() of one run; the controller is reset first.
+/// simulate() of one run; the controller is reset first. The run uses a copy of the controller
+/// (written back when the run ends, also when it is stopped) and marks the original in use
+/// (in_use.hpp), so another thread cannot change it mid-run. Stopped by Ctrl-C or `cancel`
+/// (interrupt.hpp): the pending KeyboardInterrupt or RunCancelled is raised.
 template <class C>
 py::dict run_simulate(const Vehicle<double>& vehicle, C& controller, const py::object& trajectory,
-                      const State<double>& initial, double duration, double dt,
-                      std::int64_t control_every, std::int64_t record_every,
-                      const std::vector<std::string>& record) {
+                      const State<double>& initial, const Real& duration, const Real& dt,
+                      const Integer& control_every, const Integer& record_every,
+                      const std::vector<std::string>& record, const py::object& cancel) {
   const SimulationOptions<double> options = loop_options(duration, dt, control_every, record_every);
   const AnyTrajectory traj = trajectory_arg(trajectory, "trajectory");
+  StopState stop_state;
+  RunStop stop(stop_state, cancel_arg(cancel), /*check_signals=*/true);
+  require_not_in_use(&controller, "simulate");
   Recording rec(/*runs=*/0, options.samples());
   const SampleWriter writer = rec.writer();
   const Extras<C> extras(record, options.samples(), used_internal_size(controller));
-  controller.reset();
-  rethrow_controller_error(controller);
+  const InUse in_use(&controller);
+  C run_controller = controller;
+  run_controller.reset();
+  rethrow_controller_error(run_controller);
   SimulationOutcome<double> out;
   {
     py::gil_scoped_release release;
     std::visit(
         [&](const auto& t) {
-          out = simulate(vehicle, controller, t, initial, options,
-                         [&](std::int64_t i, const Sample<double>& s) {
-                           writer(i, s);
-                           extras.write(i, controller);
-                         });
+          out = simulate(
+              vehicle, run_controller, t, initial, options,
+              [&](std::int64_t i, const Sample<double>& s) {
+                writer(i, s);
+                extras.write(i, run_controller);
+              },
+              stop);
         },
         traj);
   }
+  controller = run_controller;
   rethrow_trajectory_error(traj);
   rethrow_controller_error(controller);
+  stop_state.raise_if_stopped();
   py::dict d = rec.arrays();
   extras.store(d);
   store_outcome(d, out);
@@ -221,22 +236,27 @@ py::dict run_simulate(const Vehicle<double>& vehicle, C& controller, const py::o
 template <class C, int N>
 py::dict run_scenario_loop(const Vehicle<double>& vehicle, C& controller,
                            const py::object& trajectory, const Thrusters<double, N>& thrusters,
-                           const State<double>& initial, double duration, double dt,
-                           std::int64_t control_every, std::int64_t record_every,
-                           const CurrentParameters<double>& current,
+                           const State<double>& initial, const Real& duration,
+                           const Real& dt, const Integer& control_every,
+                           const Integer& record_every, const CurrentParameters<double>& current,
                            const WrenchDisturbanceParameters<double>& wrench,
-                           const SensorNoise<double>& noise, std::uint64_t seed,
-                           const std::vector<std::string>& record) {
+                           const SensorNoise<double>& noise, const Integer& seed,
+                           const std::vector<std::string>& record, const py::object& cancel) {
   const SimulationOptions<double> options = loop_options(duration, dt, control_every, record_every);
   ScenarioConditions<double> conditions{current, wrench, noise};
   check_or_raise(conditions.check());
   const AnyTrajectory traj = trajectory_arg(trajectory, "trajectory");
+  std::mt19937_64 gen(seed_arg(seed, "seed"));
+  StopState stop_state;
+  RunStop stop(stop_state, cancel_arg(cancel), /*check_signals=*/true);
+  require_not_in_use(&controller, "scenario run");
   ScenarioRecording<N> rec(options.samples());
   const ScenarioRecorder<N> recorder{rec.pointers()};
   const Extras<C> extras(record, options.samples(), used_internal_size(controller));
-  controller.reset();
-  rethrow_controller_error(controller);
-  std::mt19937_64 gen(seed);
+  const InUse in_use(&controller);
+  C run_controller = controller;
+  run_controller.reset();
+  rethrow_controller_error(run_controller);
   ScenarioOutcome<double> out;
   {
     py::gil_scoped_release release;
@@ -244,14 +264,18 @@ py::dict run_scenario_loop(const Vehicle<double>& vehicle, C& controller,
     // controller and thruster count): at() is a small part of a scenario step.
     const Trajectory<double>* base =
         std::visit([](const auto& t) -> const Trajectory<double>* { return t.trajectory; }, traj);
-    out = run_scenario(vehicle, controller, *base, thrusters, conditions, initial, options, gen,
-                       [&](std::int64_t i, const ScenarioSample<double, N>& s) {
-                         recorder(i, s);
-                         extras.write(i, controller);
-                       });
+    out = run_scenario(
+        vehicle, run_controller, *base, thrusters, conditions, initial, options, gen,
+        [&](std::int64_t i, const ScenarioSample<double, N>& s) {
+          recorder(i, s);
+          extras.write(i, run_controller);
+        },
+        stop);
   }
+  controller = run_controller;
   rethrow_trajectory_error(traj);
   rethrow_controller_error(controller);
+  stop_state.raise_if_stopped();
   py::dict d("t"_a = rec.t, "p"_a = rec.p, "R"_a = rec.R, "V"_a = rec.V,
              "measured_p"_a = rec.measured_p, "measured_V"_a = rec.measured_V, "p_d"_a = rec.p_d,
              "R_d"_a = rec.R_d, "u_command"_a = rec.u_command, "u_applied"_a = rec.u_applied,
@@ -272,7 +296,7 @@ py::dict run_scenario_loop(const Vehicle<double>& vehicle, C& controller,
 struct BatchJob {
   virtual ~BatchJob() = default;
   virtual SimulationOutcome<double> run(const SimulationOptions<double>& options,
-                                        const SampleWriter& writer) noexcept = 0;
+                                        const SampleWriter& writer, RunStop& stop) noexcept = 0;
   /// Raises what a Python controller or trajectory of this run raised (GIL held).
   virtual void rethrow() const = 0;
 };
@@ -282,11 +306,11 @@ struct alignas(64) BatchJobOf final : BatchJob {
   BatchJobOf(const Vehicle<double>& v, const C& c, AnyTrajectory t, const State<double>& x)
       : vehicle(v), controller(c), trajectory(std::move(t)), initial(x) {}
   SimulationOutcome<double> run(const SimulationOptions<double>& options,
-                                const SampleWriter& writer) noexcept override {
+                                const SampleWriter& writer, RunStop& stop) noexcept override {
     return std::visit(
         [&](const auto& t) {
           controller.reset();
-          return simulate(vehicle, controller, t, initial, options, writer);
+          return simulate(vehicle, controller, t, initial, options, writer, stop);
         },
         trajectory);
   }
@@ -327,34 +351,40 @@ void def_closed_loops(py::module_& m, const py::type& type) {
   m.def(
       "_simulate",
       [](const Vehicle<double>& vehicle, Bound& controller, const py::object& trajectory,
-         const State<double>& initial, double duration, double dt, std::int64_t control_every,
-         std::int64_t record_every, const std::vector<std::string>& record) {
+         const State<double>& initial, const Real& duration, const Real& dt,
+         const Integer& control_every, const Integer& record_every,
+         const std::vector<std::string>& record, const py::object& cancel) {
         C& c = controller_ref<C>(controller);
         return run_simulate(vehicle, c, trajectory, initial, duration, dt, control_every,
-                            record_every, record);
+                            record_every, record, cancel);
       },
       "vehicle"_a, "controller"_a, "trajectory"_a, "initial"_a, "duration"_a, "dt"_a,
-      "control_every"_a, "record_every"_a, "record"_a = std::vector<std::string>(),
-      "Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.");
+      "control_every"_a, "record_every"_a, "record"_a = std::vector<std::string>(), py::kw_only(),
+      "cancel"_a = py::none(),
+      "Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.\n"
+      "Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt; cancel (a CancelToken)\n"
+      "stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written\n"
+      "back at the end; the controller is refused to other callers (RuntimeError) meanwhile.");
   py::module_ sm = m.attr("scenario").cast<py::module_>();
   const auto def_n = [&](auto n) {
     constexpr int N = decltype(n)::value;
     sm.def(
         "_run_scenario",
         [](const Vehicle<double>& vehicle, Bound& controller, const py::object& trajectory,
-           const Thrusters<double, N>& thrusters, const State<double>& initial, double duration,
-           double dt, std::int64_t control_every, std::int64_t record_every,
-           const CurrentParameters<double>& current,
+           const Thrusters<double, N>& thrusters, const State<double>& initial,
+           const Real& duration, const Real& dt, const Integer& control_every,
+           const Integer& record_every, const CurrentParameters<double>& current,
            const WrenchDisturbanceParameters<double>& wrench, const SensorNoise<double>& noise,
-           std::uint64_t seed, const std::vector<std::string>& record) {
+           const Integer& seed, const std::vector<std::string>& record,
+           const py::object& cancel) {
           C& c = controller_ref<C>(controller);
           return run_scenario_loop<C, N>(vehicle, c, trajectory, thrusters, initial, duration, dt,
                                          control_every, record_every, current, wrench, noise, seed,
-                                         record);
+                                         record, cancel);
         },
         "vehicle"_a, "controller"_a, "trajectory"_a, "thrusters"_a, "initial"_a, "duration"_a,
         "dt"_a, "control_every"_a, "record_every"_a, "current"_a, "wrench"_a, "noise"_a, "seed"_a,
-        "record"_a = std::vector<std::string>(),
+        "record"_a = std::vector<std::string>(), py::kw_only(), "cancel"_a = py::none(),
         "Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the "
         "result.");
   };

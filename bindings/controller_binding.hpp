@@ -9,7 +9,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cstring>
+#include <new>
 #include <string>
+#include <type_traits>
 
 #include "closed_loop.hpp"
 #include "controller_params.hpp"
@@ -23,6 +26,7 @@ using namespace pybind11::literals;
 template <class Controller>
 Vector6<double> checked_step(Controller& c, const Real& t, const State<double>& state,
                              const Reference<double>& ref, const Real& dt) {
+  require_not_in_use(&c, "step");
   const Vector6<double> u = c.step(real_arg(t, "t"), state, ref, positive_arg(dt, "dt"));
   rethrow_controller_error(c);
   if (c.fault() != Fault::none)
@@ -66,6 +70,47 @@ template <std::size_t N>
                        "after feedforward by keyword only)");
 }
 
+/// The pickled state of a registered controller: (key, version, size, bytes), the bytes being
+/// the whole C++ object (gains and every part of the internal state, so that a controller
+/// pickled mid-run continues bit for bit). The controllers are heap- and pointer-free value
+/// types (the firmware contract of controller.hpp), so their bytes are their value; a pickle is
+/// read back only by the same auvtrack version built for the same platform (checked).
+template <class Entry, class C>
+py::tuple controller_state(const C& c) {
+  static_assert(!std::is_polymorphic_v<C>, "a controller's bytes must not hold a vtable pointer");
+  return py::make_tuple(py::str(Entry::key), py::str(AUVTRACK_VERSION_INFO),
+                        py::int_(sizeof(C)),
+                        py::bytes(reinterpret_cast<const char*>(&c), sizeof(C)));
+}
+
+/// The controller of a state made by controller_state, checked: the key, version and size must
+/// match, the gains must pass their check() and the internal state must be finite.
+template <class Entry, class C>
+C controller_from_state(const py::tuple& s) {
+  state_size(s, 4, Entry::name);
+  const auto text = [](const py::handle& h) {
+    return py::isinstance<py::str>(h) ? h.cast<std::string>() : std::string("?");
+  };
+  if (text(s[0]) != Entry::key || text(s[1]) != AUVTRACK_VERSION_INFO ||
+      !py::isinstance<py::int_>(s[2]) || s[2].cast<std::size_t>() != sizeof(C) ||
+      !py::isinstance<py::bytes>(s[3]))
+    fail(std::string("cannot unpickle ") + Entry::name + ": the pickle was made by another " +
+         "controller, auvtrack version or platform (" + text(s[0]) + ", auvtrack " + text(s[1]) +
+         "); this is " + Entry::key + ", auvtrack " + AUVTRACK_VERSION_INFO);
+  const std::string bytes = s[3].cast<std::string>();
+  if (bytes.size() != sizeof(C))
+    fail(std::string("cannot unpickle ") + Entry::name + ": its state has " +
+         std::to_string(bytes.size()) + " bytes, expected " + std::to_string(sizeof(C)));
+  alignas(C) unsigned char storage[sizeof(C)];
+  std::memcpy(storage, bytes.data(), sizeof(C));
+  C c = *std::launder(reinterpret_cast<const C*>(storage));
+  if (const char* e = c.gains().check())
+    fail(std::string("cannot unpickle ") + Entry::name + ": its gains are invalid: " + e);
+  if (!internal_state_finite(c))
+    fail(std::string("cannot unpickle ") + Entry::name + ": its internal state is not finite");
+  return c;
+}
+
 /// Binds registered controller Entry into the modules: auvtrack._core.controllers.<name>, and
 /// its closed loops.
 template <class Entry>
@@ -80,7 +125,18 @@ void bind_registered_controller(py::module_& m) {
           }),
           "Any other call: raises ValueError naming the unknown gain and listing the allowed.");
   cls.def("step", &checked_step<C>, "t"_a, "state"_a, "reference"_a, "dt"_a, kStepDoc)
-      .def("reset", &C::reset, P::reset_doc)
+      .def(
+          "reset",
+          [](C& c) {
+            require_not_in_use(&c, "reset");
+            c.reset();
+          },
+          P::reset_doc)
+      .def(pickle_with_dict<C>(
+          Entry::name, &controller_state<Entry, C>,
+          [](const py::tuple& s) {
+            return controller_from_state<Entry, C>(s);
+          }))
       .def_property_readonly(
           "fault", [](const C& c) { return std::string(describe(c.fault())); },
           "The fault of the last step ('none' when it succeeded).")

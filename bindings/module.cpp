@@ -6,6 +6,7 @@
 namespace py = pybind11;
 
 namespace auvtrack::bindings {
+void bind_interrupt(py::module_& m);
 void bind_so3(py::module_& m);
 void bind_vehicle(py::module_& m);
 void bind_trajectories(py::module_& m);
@@ -26,6 +27,7 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "auvtrack's compiled core: SO(3), vehicle dynamics, RK4, trajectories, controllers.";
   m.attr("__version__") = AUVTRACK_VERSION_INFO;
   using namespace auvtrack::bindings;
+  bind_interrupt(m);
   bind_so3(m);
   bind_vehicle(m);
   bind_trajectories(m);

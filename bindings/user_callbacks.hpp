@@ -103,16 +103,16 @@ inline std::int32_t python_step(const double* in, double* /*state*/, double* u,
     }
     for (int i = 0; i < 6; ++i) x.V[i] = in[13 + i];
     const py::object r = box->step(in[0], x, ref, in[43]);
-    const py::array a = py::array::ensure(r);
-    if (!a || a.ndim() != 1 || a.shape(0) != 6 ||
-        (a.dtype().kind() != 'f' && a.dtype().kind() != 'i')) {
+    Array v;
+    try {
+      v = fixed_shape_array(r, "u", {6});  // checked before any copy, errors propagated
+    } catch (const py::value_error& e) {
       store_error(box->error, type_name(box->obj) +
                                   ".step(t, state, reference, dt) must return an array of 6 "
                                   "real numbers (the body-frame force and torque), got " +
-                                  type_name(r));
+                                  type_name(r) + " (" + e.what() + ")");
       return static_cast<std::int32_t>(Fault::callback_error);
     }
-    const Array v = Array::ensure(a);
     for (int i = 0; i < 6; ++i) u[i] = v.data()[i];
     return 0;
   } catch (...) {

@@ -1,0 +1,280 @@
+"""Interruptible runs (issue 12, item 2): Ctrl-C stops a long simulate, simulate_batch or
+scenario run within 0.5 s and raises KeyboardInterrupt; a CancelToken cancelled from another
+thread stops a run with RunCancelled; a run not interrupted gives exactly what it gave before.
+
+The SIGINT tests run the long run in a child interpreter, send SIGINT 1 s after the run has
+started, and measure in the child (CLOCK_MONOTONIC is shared by the two processes) the time from
+the signal to the KeyboardInterrupt.
+"""
+
+import contextlib
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+
+import auvtrack
+import numpy as np
+import pytest
+from auvtrack import _core
+from auvtrack._core import trajectories as tr
+
+# 10**8 integration steps with almost nothing recorded: minutes when not interrupted.
+LONG = dict(duration=1e5, dt=1e-3, record_every=10**7)
+
+CHILD = textwrap.dedent(
+    """
+    import sys, time
+    import numpy as np
+    import auvtrack
+    from auvtrack import _core
+    from auvtrack._core import thrusters as th, trajectories as tr
+    vehicle = auvtrack.Vehicle.odin()
+    controller = auvtrack.controllers.HierarchicalAdaptive()
+    kind = sys.argv[1]
+    LONG = dict(duration=1e5, dt=1e-3, record_every=10**7)
+    print("start", flush=True)
+    try:
+        if kind == "simulate":
+            auvtrack.simulate(vehicle, controller, tr.Helix(), **LONG)
+        elif kind == "batch":
+            auvtrack.simulate_batch(vehicle, controller, [tr.Helix()] * 4, threads=2, **LONG)
+        elif kind == "scenario":
+            auvtrack.simulate(vehicle, controller, tr.Helix(), thrusters=th.Thrusters6(np.eye(6)),
+                              **LONG)
+        elif kind == "python_controller":
+            class P(auvtrack.controllers.Controller):
+                def step(self, t, state, reference, dt):
+                    return np.zeros(6)
+            auvtrack.simulate(vehicle, P(), tr.Helix(), **LONG)
+    except KeyboardInterrupt:
+        print("interrupted", time.monotonic(), flush=True)
+    else:
+        print("finished", flush=True)
+    """
+)
+
+
+def _interrupt(kind):
+    """Starts the child, sends SIGINT 1 s after it starts its run; returns (outcome, latency)."""
+    child = subprocess.Popen(
+        [sys.executable, "-c", CHILD, kind],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert child.stdout.readline().strip() == "start"
+        time.sleep(1.0)
+        sent = time.monotonic()
+        child.send_signal(signal.SIGINT)
+        out, err = child.communicate(timeout=60)
+    finally:
+        if child.poll() is None:
+            child.kill()
+    words = out.split()
+    assert words and words[0] == "interrupted", out + err
+    return float(words[1]) - sent
+
+
+@pytest.mark.skipif(os.name != "posix", reason="SIGINT to a child process")
+@pytest.mark.parametrize("kind", ["simulate", "batch", "scenario", "python_controller"])
+def test_ctrl_c_raises_keyboard_interrupt_within_half_a_second(kind):
+    latency = _interrupt(kind)
+    print(f"{kind}: KeyboardInterrupt {latency * 1e3:.1f} ms after SIGINT")
+    assert 0.0 <= latency < 0.5
+
+
+def _cancel_after(token, seconds):
+    timer = threading.Timer(seconds, token.cancel)
+    timer.start()
+    return timer
+
+
+def test_cancel_token_is_thread_safe_and_read_only():
+    token = _core.CancelToken()
+    assert token.cancelled is False
+    with pytest.raises(AttributeError):
+        token.cancelled = True
+    threads = [threading.Thread(target=token.cancel) for _ in range(8)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert token.cancelled is True
+    assert issubclass(_core.RunCancelled, RuntimeError)
+
+
+def _inputs():
+    return (
+        auvtrack.Vehicle.odin(),
+        auvtrack.controllers.HierarchicalAdaptive(),
+        tr.Helix(),
+        _core.State(),
+    )
+
+
+def test_cancel_stops_simulate_with_run_cancelled():
+    vehicle, controller, trajectory, x = _inputs()
+    token = _core.CancelToken()
+    timer = _cancel_after(token, 0.3)
+    start = time.monotonic()
+    with pytest.raises(_core.RunCancelled, match="cancelled"):
+        _core._simulate(vehicle, controller, trajectory, x, 1e5, 1e-3, 1, 10**7, cancel=token)
+    assert time.monotonic() - start < 5.0
+    timer.join()
+
+
+def test_cancel_stops_a_batch_with_run_cancelled():
+    vehicle, controller, trajectory, x = _inputs()
+    token = _core.CancelToken()
+    timer = _cancel_after(token, 0.3)
+    start = time.monotonic()
+    with pytest.raises(_core.RunCancelled):
+        _core._simulate_batch(
+            [vehicle] * 3,
+            [controller] * 3,
+            [trajectory] * 3,
+            [x] * 3,
+            1e5,
+            1e-3,
+            1,
+            10**7,
+            2,
+            cancel=token,
+        )
+    assert time.monotonic() - start < 5.0
+    timer.join()
+
+
+def test_cancel_stops_a_scenario_run_with_run_cancelled():
+    from auvtrack._core import scenario as sc
+    from auvtrack._core import thrusters as th
+
+    vehicle, controller, trajectory, x = _inputs()
+    token = _core.CancelToken()
+    token.cancel()  # already cancelled: stops at the first poll
+    with pytest.raises(_core.RunCancelled):
+        sc._run_scenario(
+            vehicle,
+            controller,
+            trajectory,
+            th.Thrusters6(np.eye(6)),
+            x,
+            1e5,
+            1e-3,
+            1,
+            10**7,
+            sc.Current(),
+            sc.WrenchDisturbance(),
+            sc.SensorNoise(),
+            0,
+            cancel=token,
+        )
+
+
+def test_cancel_from_a_python_thread_running_the_simulation():
+    # Not the main thread: signals are not polled there, the token still is.
+    vehicle, controller, trajectory, x = _inputs()
+    token = _core.CancelToken()
+    caught = []
+
+    def run():
+        try:
+            _core._simulate(vehicle, controller, trajectory, x, 1e5, 1e-3, 1, 10**7, cancel=token)
+        except _core.RunCancelled as e:
+            caught.append(e)
+
+    worker = threading.Thread(target=run)
+    worker.start()
+    time.sleep(0.3)
+    token.cancel()
+    worker.join(timeout=5.0)
+    assert not worker.is_alive()
+    assert len(caught) == 1
+
+
+def test_an_uncancelled_token_changes_nothing():
+    vehicle, controller, trajectory, x = _inputs()
+    plain = _core._simulate(vehicle, controller, trajectory, x, 5.0, 1e-3, 1, 1)
+    with_token = _core._simulate(
+        vehicle, controller, trajectory, x, 5.0, 1e-3, 1, 1, cancel=_core.CancelToken()
+    )
+    for key in ("t", "p", "R", "V", "u", "position_error"):
+        np.testing.assert_array_equal(plain[key], with_token[key])
+    a = auvtrack.simulate_batch(vehicle, controller, [trajectory] * 3, 2.0, threads=2)
+    b = auvtrack.simulate_batch(vehicle, controller, [trajectory] * 3, 2.0, threads=1)
+    np.testing.assert_array_equal(a.p, b.p)
+    np.testing.assert_array_equal(a.u, b.u)
+    for i in range(3):
+        one = auvtrack.simulate(vehicle, controller, trajectory, 2.0)
+        np.testing.assert_array_equal(a.p[i], one.p)
+
+
+# Thread safety (issue 12, item 6): a run uses a copy of the controller (written back at the
+# end), and while it runs the controller refuses step() and reset() from anyone else.
+
+
+def test_controller_in_use_by_a_run_refuses_step_and_reset_from_another_thread():
+    vehicle, controller, trajectory, x = _inputs()
+    token = _core.CancelToken()
+    errors = []
+
+    def run():
+        with contextlib.suppress(_core.RunCancelled):
+            _core._simulate(vehicle, controller, trajectory, x, 1e5, 1e-3, 1, 10**7, cancel=token)
+
+    worker = threading.Thread(target=run)
+    worker.start()
+    time.sleep(0.3)
+    ref = trajectory.at(0.0)
+    for call in (controller.reset, lambda: controller.step(0.0, x, ref, 0.01)):
+        try:
+            call()
+        except RuntimeError as e:
+            errors.append(str(e))
+    token.cancel()
+    worker.join(timeout=5.0)
+    assert len(errors) == 2
+    assert all("in use by a running simulation" in e for e in errors)
+    # once the run has ended the controller works again
+    controller.reset()
+    controller.step(0.0, x, ref, 0.01)
+
+
+def test_changes_from_another_thread_cannot_change_the_result():
+    # Another thread hammering reset() during the run (refused) leaves the run exactly as an
+    # undisturbed one.
+    vehicle, controller, trajectory, x = _inputs()
+    expected = _core._simulate(vehicle, controller, trajectory, x, 20.0, 1e-3, 1, 1)
+    stop = threading.Event()
+    refused = []
+
+    def hammer():
+        while not stop.is_set():
+            try:
+                controller.reset()
+            except RuntimeError:
+                refused.append(1)
+
+    other = threading.Thread(target=hammer)
+    other.start()
+    try:
+        got = _core._simulate(vehicle, controller, trajectory, x, 20.0, 1e-3, 1, 1)
+    finally:
+        stop.set()
+        other.join()
+    for key in ("p", "R", "V", "u"):
+        np.testing.assert_array_equal(got[key], expected[key])
+
+
+def test_the_run_writes_the_final_controller_state_back():
+    vehicle, controller, trajectory, x = _inputs()
+    before = np.array(controller.internal_state)
+    raw = _core._simulate(vehicle, controller, trajectory, x, 2.0, 1e-3, 1, 1, record=["internal"])
+    after = np.array(controller.internal_state)
+    assert not np.array_equal(before, after)  # the adaptive gains moved during the run
+    np.testing.assert_allclose(after, raw["internal"][raw["samples"] - 1], rtol=1e-3, atol=1e-6)
