@@ -76,8 +76,8 @@ void run_jobs(std::size_t runs, std::size_t workers, StopState& stop_state,
   std::condition_variable done;
   RunStop worker_stop(stop_state, token, /*check_signals=*/false);
   const auto work = [&](RunStop stop) noexcept {
-    for (std::size_t i; !stop_state.abort.load() &&
-                        (i = next.fetch_add(1, std::memory_order_relaxed)) < runs;)
+    for (std::size_t i;
+         !stop_state.abort.load() && (i = next.fetch_add(1, std::memory_order_relaxed)) < runs;)
       run_one(i, stop);
   };
   const auto worker = [&]() noexcept {

@@ -27,11 +27,12 @@ std::unique_ptr<T> make_sampled(const ArrayLike& times, const ArrayLike& positio
                                 const OptionalArrayLike& start_velocity,
                                 const OptionalArrayLike& end_velocity) {
   const std::string most = std::to_string(kMaxSampledTrajectorySamples);
-  const Array t = checked_array(times.obj, "times", "(n,) with 2 <= n <= " + most,
-                                [](const py::array& a) {
-                                  return a.ndim() == 1 && a.shape(0) >= 2 &&
-                                         a.shape(0) <= kMaxSampledTrajectorySamples;
-                                });
+  const Array t = checked_array(
+      times.obj, "times",
+      "(n,) with 2 <= n <= " + most + " (at most " + most + " samples are supported)",
+      [](const py::array& a) {
+        return a.ndim() == 1 && a.shape(0) >= 2 && a.shape(0) <= kMaxSampledTrajectorySamples;
+      });
   const py::ssize_t n = t.shape(0);
   const Array p = fixed_shape_array(positions.obj, "positions", {n, 3});
   const Array q = fixed_shape_array(quaternions.obj, "quaternions", {n, 4});
@@ -58,9 +59,8 @@ void bind_sampled_trajectory(py::module_& m) {
       "in the normalised quaternion components (C2, O(h^4)), with analytic body-frame velocities\n"
       "and accelerations; holds the end poses outside [t_0, t_{n-1}]. At most 1024 samples\n"
       "(docs/controllers-baselines.md).")
-      .def(py::init(&make_sampled),
-           "times"_a, "positions"_a, "quaternions"_a, "start_velocity"_a = py::none(),
-           "end_velocity"_a = py::none(),
+      .def(py::init(&make_sampled), "times"_a, "positions"_a, "quaternions"_a,
+           "start_velocity"_a = py::none(), "end_velocity"_a = py::none(),
            "Parameters\n----------\ntimes : (n,)\n    s, strictly increasing, n >= 2.\n"
            "positions : (n, 3)\n    World (NED) positions, m.\nquaternions : (n, 4)\n"
            "    Body -> world attitudes, x-y-z-w, unit to 1e-6 (q and -q are the same sample).\n"
@@ -74,7 +74,7 @@ void bind_sampled_trajectory(py::module_& m) {
           },
           "t"_a, "The reference at time t.")
       .def(pickle_with_dict<T>(
-          "SampledTrajectory", 
+          "SampledTrajectory",
           [](const T& traj) {
             const int n = traj.size();
             Eigen::VectorXd t(n);

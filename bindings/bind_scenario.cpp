@@ -18,7 +18,20 @@ using namespace pybind11::literals;
 
 namespace {
 
-Vector6<double> vec6(const ArrayLike& x, const char* name) { return broadcast_arg<6>(x, name); }
+/// A sensor-noise standard deviation: a real number, finite and >= 0, named in the error.
+double noise_arg(const Real& x, const char* name) {
+  const double v = real_arg(x, name);
+  if (!(v >= 0.0))
+    fail(std::string(name) +
+         " must be >= 0 (sensor noise standard deviations must be finite "
+         "and >= 0), got " +
+         number_string(v));
+  return v;
+}
+
+Vector6<double> vec6(const ArrayLike& x, const char* name) {
+  return broadcast_arg<6>(x, name);
+}
 
 }  // namespace
 
@@ -43,7 +56,8 @@ void bind_scenario(py::module_& m) {
              check_or_raise(c.check());
              return c;
            }),
-           "mean"_a = ArrayLike{py::make_tuple(0.0, 0.0, 0.0)}, "sigma"_a = ArrayLike{py::float_(0.0)}, "time_constant"_a = 0.0,
+           "mean"_a = ArrayLike{py::make_tuple(0.0, 0.0, 0.0)},
+           "sigma"_a = ArrayLike{py::float_(0.0)}, "time_constant"_a = 0.0,
            "Parameters\n----------\nmean : (3,)\n    World-frame current, m/s.\nsigma : float or "
            "(3,)\n"
            "    Stationary standard deviation per axis, m/s, >= 0.\ntime_constant : float\n"
@@ -52,8 +66,7 @@ void bind_scenario(py::module_& m) {
       .def_readonly("sigma", &CP::sigma)
       .def_readonly("time_constant", &CP::time_constant)
       .def(pickle_with_dict<CP>(
-          "Current", 
-          [](const CP& c) { return py::make_tuple(c.mean, c.sigma, c.time_constant); },
+          "Current", [](const CP& c) { return py::make_tuple(c.mean, c.sigma, c.time_constant); },
           [](const py::tuple& s) {
             state_size(s, 3, "Current");
             CP c;
@@ -70,8 +83,9 @@ void bind_scenario(py::module_& m) {
       "The disturbance wrench d of eq. (3) (M V' + C V + D V + G + d = u), body frame, per\n"
       "component: d_i(t) = constant_i + amplitude_i sin(frequency_i t + phase_i) + x_i(t), x a\n"
       "zero-mean Gauss-Markov process (sigma_i, time_constant).")
-      .def(py::init([](const ArrayLike& constant, const ArrayLike& amplitude, const ArrayLike& frequency,
-                       const ArrayLike& phase, const ArrayLike& sigma, const Real& time_constant) {
+      .def(py::init([](const ArrayLike& constant, const ArrayLike& amplitude,
+                       const ArrayLike& frequency, const ArrayLike& phase, const ArrayLike& sigma,
+                       const Real& time_constant) {
              WP w;
              w.constant = vec6(constant, "constant");
              w.amplitude = vec6(amplitude, "amplitude");
@@ -100,7 +114,7 @@ void bind_scenario(py::module_& m) {
           [](const WP& w, const Real& t) { return w.deterministic(real_arg(t, "t")); }, "t"_a,
           "constant + amplitude sin(frequency t + phase) (6,).")
       .def(pickle_with_dict<WP>(
-          "WrenchDisturbance", 
+          "WrenchDisturbance",
           [](const WP& w) {
             return py::make_tuple(w.constant, w.amplitude, w.frequency, w.phase, w.sigma,
                                   w.time_constant);
@@ -125,9 +139,9 @@ void bind_scenario(py::module_& m) {
       "w + n_w (standard deviations in m, rad, m/s, rad/s).")
       .def(py::init([](const Real& position, const Real& attitude, const Real& linear_velocity,
                        const Real& angular_velocity) {
-             SN n{positive_arg(position, "position", true), positive_arg(attitude, "attitude", true),
-                  positive_arg(linear_velocity, "linear_velocity", true),
-                  positive_arg(angular_velocity, "angular_velocity", true)};
+             SN n{noise_arg(position, "position"), noise_arg(attitude, "attitude"),
+                  noise_arg(linear_velocity, "linear_velocity"),
+                  noise_arg(angular_velocity, "angular_velocity")};
              check_or_raise(n.check());
              return n;
            }),
@@ -138,16 +152,15 @@ void bind_scenario(py::module_& m) {
       .def_readonly("linear_velocity", &SN::linear_velocity)
       .def_readonly("angular_velocity", &SN::angular_velocity)
       .def(pickle_with_dict<SN>(
-          "SensorNoise", 
+          "SensorNoise",
           [](const SN& n) {
             return py::make_tuple(n.position, n.attitude, n.linear_velocity, n.angular_velocity);
           },
           [](const py::tuple& s) {
             state_size(s, 4, "SensorNoise");
-            SN n{positive_arg(Real{s[0]}, "position", true),
-                 positive_arg(Real{s[1]}, "attitude", true),
-                 positive_arg(Real{s[2]}, "linear_velocity", true),
-                 positive_arg(Real{s[3]}, "angular_velocity", true)};
+            SN n{noise_arg(Real{s[0]}, "position"), noise_arg(Real{s[1]}, "attitude"),
+                 noise_arg(Real{s[2]}, "linear_velocity"),
+                 noise_arg(Real{s[3]}, "angular_velocity")};
             check_or_raise(n.check());
             return n;
           }));
@@ -178,7 +191,7 @@ void bind_scenario(py::module_& m) {
       .def_readonly("weight", &PS::weight)
       .def_readonly("buoyancy", &PS::buoyancy)
       .def(pickle_with_dict<PS>(
-          "ParameterScaling", 
+          "ParameterScaling",
           [](const PS& p) {
             return py::make_tuple(p.inertia, p.damping_linear, p.damping_quadratic, p.weight,
                                   p.buoyancy);

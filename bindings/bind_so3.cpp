@@ -148,14 +148,14 @@ void bind_so3(py::module_& m) {
                     "Position of the body origin in the world frame, m, (3,).")
       .def(pickle_with_dict<Pose<double>>(
           "Pose", [](const Pose<double>& g) { return py::make_tuple(g.R, g.p); },
-                      [](const py::tuple& s) {
-                        state_size(s, 2, "Pose");
-                        rotation_arg(ArrayLike{s[0]}, "R");  // checked, restored as stored
-                        Pose<double> g;
-                        g.R = matrix_arg<3, 3>(ArrayLike{s[0]}, "R");
-                        g.p = vector_arg<3>(ArrayLike{s[1]}, "p");
-                        return g;
-                      }))
+          [](const py::tuple& s) {
+            state_size(s, 2, "Pose");
+            rotation_arg(ArrayLike{s[0]}, "R");  // checked, restored as stored
+            Pose<double> g;
+            g.R = matrix_arg<3, 3>(ArrayLike{s[0]}, "R");
+            g.p = vector_arg<3>(ArrayLike{s[1]}, "p");
+            return g;
+          }))
       .def("compose", &checked_compose, "other"_a, "self * other = (R1 R2, R1 p2 + p1).")
       .def("__matmul__", &checked_compose, "other"_a)
       .def("inverse", &Pose<double>::inverse, "The inverse pose (R^T, -R^T p).")

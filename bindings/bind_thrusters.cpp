@@ -78,9 +78,8 @@ void def_thrusters(py::module_& m, const char* name) {
        "B^+ = B^T (B B^T)^-1 computed once, per-thruster limits enforced by clipping or by one\n"
        "scale factor (which keeps the wrench direction), optional first-order lag T f' = f_s - f.")
           .c_str())
-      .def(py::init([](const ArrayLike& allocation, const ArrayLike& f_min,
-                       const ArrayLike& f_max, const py::object& saturation,
-                       const Real& time_constant) {
+      .def(py::init([](const ArrayLike& allocation, const ArrayLike& f_min, const ArrayLike& f_max,
+                       const py::object& saturation, const Real& time_constant) {
              return T(thruster_parameters<N>(allocation, f_min, f_max, saturation, time_constant));
            }),
            "allocation"_a, "f_min"_a = ArrayLike{py::float_(-INFINITY)},
@@ -112,8 +111,9 @@ void def_thrusters(py::module_& m, const char* name) {
       .def_property_readonly(
           "time_constant", [](const T& t) { return t.parameters().time_constant; }, "s.")
       .def(
-          "allocate", [](const T& t, const ArrayLike& u) { return t.allocate(vector_arg<6>(u, "u")); },
-          "u"_a, "The minimum-norm forces f = B^+ u (N,) with B f = u.")
+          "allocate",
+          [](const T& t, const ArrayLike& u) { return t.allocate(vector_arg<6>(u, "u")); }, "u"_a,
+          "The minimum-norm forces f = B^+ u (N,) with B f = u.")
       .def(
           "wrench", [](const T& t, const ArrayLike& f) { return t.wrench(vector_arg<N>(f, "f")); },
           "f"_a, "The body-frame wrench B f (6,).")
@@ -126,7 +126,7 @@ void def_thrusters(py::module_& m, const char* name) {
           },
           "f"_a, "(f_s, limited): the forces within the limits, and whether any limit acted.")
       .def(pickle_with_dict<T>(
-          "Thrusters", 
+          "Thrusters",
           [](const T& t) {
             return py::make_tuple(t.allocation(), t.parameters().f_min, t.parameters().f_max,
                                   saturation_name(t.parameters().saturation),
@@ -134,8 +134,8 @@ void def_thrusters(py::module_& m, const char* name) {
           },
           [](const py::tuple& s) {
             state_size(s, 5, "Thrusters");
-            return T(thruster_parameters<N>(ArrayLike{s[0]}, ArrayLike{s[1]}, ArrayLike{s[2]},
-                                            s[3], Real{s[4]}));
+            return T(thruster_parameters<N>(ArrayLike{s[0]}, ArrayLike{s[1]}, ArrayLike{s[2]}, s[3],
+                                            Real{s[4]}));
           }));
 }
 

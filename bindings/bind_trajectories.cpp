@@ -67,7 +67,7 @@ void bind_trajectories(py::module_& m) {
       .def_readonly("v_dot", &Reference<double>::v_dot, "dv_d/dt, m/s^2 (3,).")
       .def_readonly("w_dot", &Reference<double>::w_dot, "dw_d/dt, rad/s^2 (3,).")
       .def(pickle_with_dict<Reference<double>>(
-          "Reference", 
+          "Reference",
           [](const Reference<double>& r) {
             return py::make_tuple(r.R, r.p, r.v, r.w, r.v_dot, r.w_dot);
           },
@@ -90,6 +90,14 @@ void bind_trajectories(py::module_& m) {
       "call super().__init__() in your __init__. Simulations with a Python trajectory call back\n"
       "into Python at every step (slower than the built-in C++ trajectories).")
       .def(py::init<>())
+      // A Python subclass pickles with its instance attributes (the base holds no C++ state);
+      // its at() is its own, found again on the restored object.
+      .def(pickle_with_dict<Trajectory<double>>(
+          "Trajectory", [](const Trajectory<double>&) { return py::tuple(); },
+          [](const py::tuple& s) {
+            state_size(s, 0, "Trajectory");
+            return PyTrajectory();
+          }))
       .def("at", &checked_at<Trajectory<double>>, "t"_a,
            "The reference at time t (s), finite. Raises ValueError for a non-finite t or "
            "reference.");
@@ -120,7 +128,7 @@ void bind_trajectories(py::module_& m) {
       .def_property_readonly("rate", &Helix<double>::rate)
       .def_property_readonly("climb", &Helix<double>::climb)
       .def(pickle_with_dict<Helix<double>>(
-          "Helix", 
+          "Helix",
           [](const Helix<double>& h) { return py::make_tuple(h.radius(), h.rate(), h.climb()); },
           [](const py::tuple& s) {
             state_size(s, 3, "Helix");
@@ -145,7 +153,7 @@ void bind_trajectories(py::module_& m) {
       .def_property_readonly("rate", &PitchLoop<double>::rate)
       .def_property_readonly("climb", &PitchLoop<double>::climb)
       .def(pickle_with_dict<PitchLoop<double>>(
-          "PitchLoop", 
+          "PitchLoop",
           [](const PitchLoop<double>& l) { return py::make_tuple(l.rate(), l.climb()); },
           [](const py::tuple& s) {
             state_size(s, 2, "PitchLoop");

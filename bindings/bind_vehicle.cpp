@@ -2,6 +2,8 @@
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 
+#include <stdexcept>
+
 #include "auvtrack/rk4.hpp"
 #include "auvtrack/vehicle.hpp"
 #include "convert.hpp"
@@ -13,11 +15,11 @@ using namespace pybind11::literals;
 namespace {
 
 Matrix6<double> damping_matrix_arg(const ArrayLike& x) {
-  const Array a = checked_array(x.obj, "D_linear", "(6,) (a diagonal) or (6, 6)",
-                                [](const py::array& r) {
-                                  return (r.ndim() == 1 && r.shape(0) == 6) ||
-                                         (r.ndim() == 2 && r.shape(0) == 6 && r.shape(1) == 6);
-                                });
+  const Array a =
+      checked_array(x.obj, "D_linear", "(6,) (a diagonal) or (6, 6)", [](const py::array& r) {
+        return (r.ndim() == 1 && r.shape(0) == 6) ||
+               (r.ndim() == 2 && r.shape(0) == 6 && r.shape(1) == 6);
+      });
   require_finite(a, "D_linear");
   if (a.ndim() == 1) return Eigen::Map<const Vector6<double>>(a.data()).asDiagonal();
   return Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(a.data());
@@ -50,18 +52,33 @@ void bind_vehicle(py::module_& m) {
   py::class_<Vehicle<double>>(m, "Vehicle",
                               "The 6-DOF vehicle model of paper eq. (3):\n"
                               "M V' + C(V) V + D(V) V + G(R) + d = u (body frame, SI units).")
-      .def(py::init(&make_vehicle),
-           "M"_a, "D_linear"_a, "D_quadratic"_a, "W"_a, "B"_a, "r_g"_a, "r_b"_a,
-           "Parameters\n----------\n"
-           "M : array_like (6, 6)\n    Inertia including added mass, symmetric positive definite.\n"
-           "D_linear : array_like (6,) or (6, 6)\n    Linear damping (a diagonal or a full "
-           "dissipative matrix).\n"
-           "D_quadratic : array_like (6,)\n    Quadratic damping coefficients, >= 0.\n"
-           "W, B : float\n    Weight and buoyancy, N, >= 0.\n"
-           "r_g, r_b : array_like (3,)\n    Centres of gravity and buoyancy in the body frame, "
-           "m.\n\n"
-           "Raises\n------\nValueError\n    When a value is not finite, has the wrong shape, M is "
-           "not SPD or the damping is negative.")
+      // A second __init__ on a constructed Vehicle is refused: pybind11 would build a new C++
+      // object and leave the old one in use, so a Python subclass's attributes (the name) would
+      // change and the model (M, ...) would not.
+      .def(
+          "__init__",
+          [](py::detail::value_and_holder& v_h, const ArrayLike& M, const ArrayLike& D_linear,
+             const ArrayLike& D_quadratic, const Real& W, const Real& B, const ArrayLike& r_g,
+             const ArrayLike& r_b) {
+            if (v_h.holder_constructed())
+              throw std::runtime_error(
+                  "Vehicle.__init__ was called on a Vehicle that is already initialised; its "
+                  "parameters cannot be replaced in place: make a new Vehicle");
+            v_h.value_ptr() =
+                new Vehicle<double>(make_vehicle(M, D_linear, D_quadratic, W, B, r_g, r_b));
+          },
+          py::detail::is_new_style_constructor(), "M"_a, "D_linear"_a, "D_quadratic"_a, "W"_a,
+          "B"_a, "r_g"_a, "r_b"_a,
+          "Parameters\n----------\n"
+          "M : array_like (6, 6)\n    Inertia including added mass, symmetric positive definite.\n"
+          "D_linear : array_like (6,) or (6, 6)\n    Linear damping (a diagonal or a full "
+          "dissipative matrix).\n"
+          "D_quadratic : array_like (6,)\n    Quadratic damping coefficients, >= 0.\n"
+          "W, B : float\n    Weight and buoyancy, N, >= 0.\n"
+          "r_g, r_b : array_like (3,)\n    Centres of gravity and buoyancy in the body frame, "
+          "m.\n\n"
+          "Raises\n------\nValueError\n    When a value is not finite, has the wrong shape, M is "
+          "not SPD or the damping is negative.")
       .def_property_readonly(
           "M", [](const Vehicle<double>& v) { return v.parameters().M; },
           "Inertia matrix M (6, 6).")
@@ -82,7 +99,7 @@ void bind_vehicle(py::module_& m) {
           "r_b", [](const Vehicle<double>& v) { return v.parameters().r_b; },
           "Centre of buoyancy (body frame), m.")
       .def(pickle_with_dict<Vehicle<double>>(
-          "Vehicle", 
+          "Vehicle",
           [](const Vehicle<double>& v) {
             const VehicleParameters<double>& p = v.parameters();
             return py::make_tuple(p.M, p.D_linear, p.D_quadratic, p.W, p.B, p.r_g, p.r_b);
@@ -164,17 +181,17 @@ void bind_vehicle(py::module_& m) {
           "Body velocity (6,).")
       .def(pickle_with_dict<State<double>>(
           "State", [](const State<double>& x) { return py::make_tuple(x.R, x.p, x.V); },
-                      [](const py::tuple& s) {
-                        // R is restored as stored (it was projected when it was set), so that
-                        // a round trip is exact; it is checked to be a rotation all the same.
-                        state_size(s, 3, "State");
-                        State<double> x;
-                        x.R = matrix_arg<3, 3>(ArrayLike{s[0]}, "R");
-                        rotation_arg(ArrayLike{s[0]}, "R");
-                        x.p = vector_arg<3>(ArrayLike{s[1]}, "p");
-                        x.V = vector_arg<6>(ArrayLike{s[2]}, "V");
-                        return x;
-                      }))
+          [](const py::tuple& s) {
+            // R is restored as stored (it was projected when it was set), so that
+            // a round trip is exact; it is checked to be a rotation all the same.
+            state_size(s, 3, "State");
+            State<double> x;
+            x.R = matrix_arg<3, 3>(ArrayLike{s[0]}, "R");
+            rotation_arg(ArrayLike{s[0]}, "R");
+            x.p = vector_arg<3>(ArrayLike{s[1]}, "p");
+            x.V = vector_arg<6>(ArrayLike{s[2]}, "V");
+            return x;
+          }))
       .def("__repr__", [](const State<double>& x) {
         std::ostringstream s;
         s << "State(p=[" << x.p.x() << ", " << x.p.y() << ", " << x.p.z() << "], |V|=" << x.V.norm()

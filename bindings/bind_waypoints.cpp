@@ -22,11 +22,12 @@ using W = Waypoints<double, kMaxWaypoints>;
 W make_waypoints(const ArrayLike& times, const ArrayLike& positions,
                  const OptionalArrayLike& rotations) {
   const std::string most = std::to_string(kMaxWaypoints);
-  const Array t = checked_array(times.obj, "times", "(n,) with 1 <= n <= " + most,
-                                [](const py::array& a) {
-                                  return a.ndim() == 1 && a.shape(0) >= 1 &&
-                                         a.shape(0) <= kMaxWaypoints;
-                                });
+  const Array t = checked_array(
+      times.obj, "times",
+      "(n,) with 1 <= n <= " + most + " (at most " + most + " waypoints are supported)",
+      [](const py::array& a) {
+        return a.ndim() == 1 && a.shape(0) >= 1 && a.shape(0) <= kMaxWaypoints;
+      });
   const py::ssize_t n = t.shape(0);
   const Array p = fixed_shape_array(positions.obj, "positions", {n, 3});
   require_finite(t, "times");
@@ -64,8 +65,8 @@ void bind_waypoints(py::module_& m) {
       "every\n"
       "waypoint (C2), holds the first pose before t_0 and the last after t_{n-1}. At most 64 "
       "waypoints.")
-      .def(py::init(&make_waypoints),
-          "times"_a, "positions"_a, "rotations"_a = py::none(),
+      .def(
+          py::init(&make_waypoints), "times"_a, "positions"_a, "rotations"_a = py::none(),
           "Parameters\n----------\ntimes : (n,)\n    s, strictly increasing, 1 <= n <= 64.\n"
           "positions : (n, 3)\n    World (NED) positions, m.\nrotations : (n, 3, 3), optional\n"
           "    Body -> world rotations (identity if omitted).\n\nRaises\n------\nValueError\n"
@@ -97,9 +98,10 @@ void bind_waypoints(py::module_& m) {
           "i"_a, "Rotation of waypoint i (3, 3).")
       .def("__len__", &W::size)
       .def(pickle_with_dict<W>(
-          "Waypoints", 
+          "Waypoints",
           [](const W& w) {
-            py::array_t<double> R({static_cast<py::ssize_t>(w.size()), py::ssize_t(3), py::ssize_t(3)});
+            py::array_t<double> R(
+                {static_cast<py::ssize_t>(w.size()), py::ssize_t(3), py::ssize_t(3)});
             for (int i = 0; i < w.size(); ++i)
               for (int r = 0; r < 3; ++r)
                 for (int c = 0; c < 3; ++c) R.mutable_at(i, r, c) = w.rotation(i)(r, c);

@@ -236,9 +236,9 @@ py::dict run_simulate(const Vehicle<double>& vehicle, C& controller, const py::o
 template <class C, int N>
 py::dict run_scenario_loop(const Vehicle<double>& vehicle, C& controller,
                            const py::object& trajectory, const Thrusters<double, N>& thrusters,
-                           const State<double>& initial, const Real& duration,
-                           const Real& dt, const Integer& control_every,
-                           const Integer& record_every, const CurrentParameters<double>& current,
+                           const State<double>& initial, const Real& duration, const Real& dt,
+                           const Integer& control_every, const Integer& record_every,
+                           const CurrentParameters<double>& current,
                            const WrenchDisturbanceParameters<double>& wrench,
                            const SensorNoise<double>& noise, const Integer& seed,
                            const std::vector<std::string>& record, const py::object& cancel) {
@@ -375,8 +375,7 @@ void def_closed_loops(py::module_& m, const py::type& type) {
            const Real& duration, const Real& dt, const Integer& control_every,
            const Integer& record_every, const CurrentParameters<double>& current,
            const WrenchDisturbanceParameters<double>& wrench, const SensorNoise<double>& noise,
-           const Integer& seed, const std::vector<std::string>& record,
-           const py::object& cancel) {
+           const Integer& seed, const std::vector<std::string>& record, const py::object& cancel) {
           C& c = controller_ref<C>(controller);
           return run_scenario_loop<C, N>(vehicle, c, trajectory, thrusters, initial, duration, dt,
                                          control_every, record_every, current, wrench, noise, seed,

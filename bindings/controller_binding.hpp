@@ -78,8 +78,7 @@ template <std::size_t N>
 template <class Entry, class C>
 py::tuple controller_state(const C& c) {
   static_assert(!std::is_polymorphic_v<C>, "a controller's bytes must not hold a vtable pointer");
-  return py::make_tuple(py::str(Entry::key), py::str(AUVTRACK_VERSION_INFO),
-                        py::int_(sizeof(C)),
+  return py::make_tuple(py::str(Entry::key), py::str(AUVTRACK_VERSION_INFO), py::int_(sizeof(C)),
                         py::bytes(reinterpret_cast<const char*>(&c), sizeof(C)));
 }
 
@@ -134,9 +133,7 @@ void bind_registered_controller(py::module_& m) {
           P::reset_doc)
       .def(pickle_with_dict<C>(
           Entry::name, &controller_state<Entry, C>,
-          [](const py::tuple& s) {
-            return controller_from_state<Entry, C>(s);
-          }))
+          [](const py::tuple& s) { return controller_from_state<Entry, C>(s); }))
       .def_property_readonly(
           "fault", [](const C& c) { return std::string(describe(c.fault())); },
           "The fault of the last step ('none' when it succeeded).")

@@ -152,10 +152,10 @@ inline std::string number_string(double x) {
 /// unchanged. Never returns: a failed conversion's null result is never used.
 [[noreturn]] inline void conversion_failed(const char* name, const std::string& expected) {
   if (PyErr_ExceptionMatches(PyExc_ValueError) || PyErr_ExceptionMatches(PyExc_TypeError) ||
-      PyErr_ExceptionMatches(PyExc_OverflowError) ||
-      PyErr_ExceptionMatches(PyExc_RecursionError)) {
-    py::raise_from(PyExc_ValueError, (std::string(name) + " must be an array of real numbers "
-                                                          "with shape " +
+      PyErr_ExceptionMatches(PyExc_OverflowError) || PyErr_ExceptionMatches(PyExc_RecursionError)) {
+    py::raise_from(PyExc_ValueError, (std::string(name) +
+                                      " must be an array of real numbers "
+                                      "with shape " +
                                       expected + ", but numpy cannot convert it to one")
                                          .c_str());
   }
@@ -172,8 +172,8 @@ inline py::array as_numpy(const py::object& obj, const char* name, const std::st
   PyObject* o = obj.ptr();
   if (PyBool_Check(o) || PyUnicode_Check(o) || PyBytes_Check(o) || PyByteArray_Check(o) ||
       PyComplex_Check(o))
-    fail(std::string(name) + " must be an array of real numbers with shape " + expected +
-         ", got " + type_name(obj) + " " + std::string(py::repr(obj)).substr(0, 40));
+    fail(std::string(name) + " must be an array of real numbers with shape " + expected + ", got " +
+         type_name(obj) + " " + std::string(py::repr(obj)).substr(0, 40));
   if (py::isinstance<py::array>(obj)) return py::reinterpret_borrow<py::array>(obj);
   PyObject* raw = py::detail::npy_api::get().PyArray_FromAny_(
       o, nullptr, 0, 0, py::detail::npy_api::NPY_ARRAY_ENSUREARRAY_, nullptr);
@@ -470,8 +470,8 @@ auto pickle_with_dict(const char* cls, Get get, Set set) {
         if (py::hasattr(self, "__dict__")) d = self.attr("__dict__");
         return py::make_tuple(get(self.cast<const T&>()), d);
       },
-      [set, cls](const py::tuple& s)
-          -> std::pair<decltype(set(std::declval<py::tuple>())), py::dict> {
+      [set,
+       cls](const py::tuple& s) -> std::pair<decltype(set(std::declval<py::tuple>())), py::dict> {
         state_size(s, 2, cls);
         if (!py::isinstance<py::tuple>(s[0]) || !(s[1].is_none() || py::isinstance<py::dict>(s[1])))
           fail(std::string("cannot unpickle ") + cls + ": its state is not (tuple, dict or None)");

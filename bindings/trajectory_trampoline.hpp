@@ -17,15 +17,15 @@ class PyTrajectory : public Trajectory<double> {
   /// not a Reference raises ValueError naming the class.
   Reference<double> at(double t) const override {
     py::gil_scoped_acquire gil;
-    const py::function override = py::get_override(static_cast<const Trajectory<double>*>(this), "at");
+    const py::function override =
+        py::get_override(static_cast<const Trajectory<double>*>(this), "at");
     if (!override)
       fail(
           "trajectory: auvtrack.trajectories.Trajectory.at(t) is not overridden; a subclass of "
           "Trajectory must define at(self, t) -> Reference (and call super().__init__())");
     const py::object r = override(t);
     if (!py::isinstance<Reference<double>>(r))
-      fail("trajectory.at(t) must return an auvtrack.trajectories.Reference, got " +
-           type_name(r));
+      fail("trajectory.at(t) must return an auvtrack.trajectories.Reference, got " + type_name(r));
     return r.cast<Reference<double>>();
   }
 };

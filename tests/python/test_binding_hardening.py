@@ -299,3 +299,15 @@ def test_low_level_loop_integers_are_checked():
         _core._simulate(v, c, tr.Helix(), x, 1.0, 0.01, 1, 1, cancel=True)
     raw = _core._simulate(v, c, tr.Helix(), x, 1.0, 0.01, np.int64(1), np.int32(10))
     assert raw["samples"] == 11
+
+
+def test_a_second_vehicle_init_is_refused_and_changes_nothing():
+    v = auvtrack.Vehicle.odin()
+    M, name = np.array(v.M), v.name
+    args = (2 * M, v.D_linear, v.D_quadratic, v.W, v.B, v.r_g, v.r_b)
+    with pytest.raises(RuntimeError, match="already initialised"):
+        _core.Vehicle.__init__(v, *args)
+    with pytest.raises(RuntimeError, match="already initialised"):
+        v.__init__(*args, name="other")
+    np.testing.assert_array_equal(v.M, M)
+    assert v.name == name  # refused before the Python subclass changed anything

@@ -255,3 +255,22 @@ def test_user_controller_handle_refuses_to_pickle_clearly():
         pytest.skip("no native handle")
     with pytest.raises(TypeError, match="cannot pickle a user controller's C\\+\\+ handle"):
         pickle.dumps(handle)
+
+
+class LineTrajectory(tr.Trajectory):
+    """A trajectory defined in Python: pickles with its attributes, its at() its own."""
+
+    def __init__(self, speed):
+        super().__init__()
+        self.speed = speed
+
+    def at(self, t):
+        return tr.Reference(np.eye(3), [self.speed * t, 0.0, 0.0], v=[self.speed, 0.0, 0.0])
+
+
+def test_python_trajectory_subclass_round_trips():
+    line = LineTrajectory(0.5)
+    for other in _round_trips(line):
+        assert type(other) is LineTrajectory and other.speed == 0.5
+        np.testing.assert_array_equal(other.at(2.0).p, [1.0, 0.0, 0.0])
+        np.testing.assert_array_equal(tr.Trajectory.at(other, 2.0).p, [1.0, 0.0, 0.0])
