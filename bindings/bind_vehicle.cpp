@@ -2,8 +2,6 @@
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 
-#include <stdexcept>
-
 #include "auvtrack/rk4.hpp"
 #include "auvtrack/vehicle.hpp"
 #include "convert.hpp"
@@ -52,33 +50,18 @@ void bind_vehicle(py::module_& m) {
   py::class_<Vehicle<double>>(m, "Vehicle",
                               "The 6-DOF vehicle model of paper eq. (3):\n"
                               "M V' + C(V) V + D(V) V + G(R) + d = u (body frame, SI units).")
-      // A second __init__ on a constructed Vehicle is refused: pybind11 would build a new C++
-      // object and leave the old one in use, so a Python subclass's attributes (the name) would
-      // change and the model (M, ...) would not.
-      .def(
-          "__init__",
-          [](py::detail::value_and_holder& v_h, const ArrayLike& M, const ArrayLike& D_linear,
-             const ArrayLike& D_quadratic, const Real& W, const Real& B, const ArrayLike& r_g,
-             const ArrayLike& r_b) {
-            if (v_h.holder_constructed())
-              throw std::runtime_error(
-                  "Vehicle.__init__ was called on a Vehicle that is already initialised; its "
-                  "parameters cannot be replaced in place: make a new Vehicle");
-            v_h.value_ptr() =
-                new Vehicle<double>(make_vehicle(M, D_linear, D_quadratic, W, B, r_g, r_b));
-          },
-          py::detail::is_new_style_constructor(), "M"_a, "D_linear"_a, "D_quadratic"_a, "W"_a,
-          "B"_a, "r_g"_a, "r_b"_a,
-          "Parameters\n----------\n"
-          "M : array_like (6, 6)\n    Inertia including added mass, symmetric positive definite.\n"
-          "D_linear : array_like (6,) or (6, 6)\n    Linear damping (a diagonal or a full "
-          "dissipative matrix).\n"
-          "D_quadratic : array_like (6,)\n    Quadratic damping coefficients, >= 0.\n"
-          "W, B : float\n    Weight and buoyancy, N, >= 0.\n"
-          "r_g, r_b : array_like (3,)\n    Centres of gravity and buoyancy in the body frame, "
-          "m.\n\n"
-          "Raises\n------\nValueError\n    When a value is not finite, has the wrong shape, M is "
-          "not SPD or the damping is negative.")
+      .def(py::init(&make_vehicle), "M"_a, "D_linear"_a, "D_quadratic"_a, "W"_a, "B"_a, "r_g"_a,
+           "r_b"_a,
+           "Parameters\n----------\n"
+           "M : array_like (6, 6)\n    Inertia including added mass, symmetric positive definite.\n"
+           "D_linear : array_like (6,) or (6, 6)\n    Linear damping (a diagonal or a full "
+           "dissipative matrix).\n"
+           "D_quadratic : array_like (6,)\n    Quadratic damping coefficients, >= 0.\n"
+           "W, B : float\n    Weight and buoyancy, N, >= 0.\n"
+           "r_g, r_b : array_like (3,)\n    Centres of gravity and buoyancy in the body frame, "
+           "m.\n\n"
+           "Raises\n------\nValueError\n    When a value is not finite, has the wrong shape, M is "
+           "not SPD or the damping is negative.")
       .def_property_readonly(
           "M", [](const Vehicle<double>& v) { return v.parameters().M; },
           "Inertia matrix M (6, 6).")

@@ -301,13 +301,12 @@ def test_low_level_loop_integers_are_checked():
     assert raw["samples"] == 11
 
 
-def test_a_second_vehicle_init_is_refused_and_changes_nothing():
-    v = auvtrack.Vehicle.odin()
-    M, name = np.array(v.M), v.name
-    args = (2 * M, v.D_linear, v.D_quadratic, v.W, v.B, v.r_g, v.r_b)
-    with pytest.raises(RuntimeError, match="already initialised"):
-        _core.Vehicle.__init__(v, *args)
-    with pytest.raises(RuntimeError, match="already initialised"):
-        v.__init__(*args, name="other")
-    np.testing.assert_array_equal(v.M, M)
-    assert v.name == name  # refused before the Python subclass changed anything
+def test_a_second_init_never_changes_the_cpp_object():
+    # pybind11 ignores a second __init__ of a bound object, so the model a simulation reads can
+    # never change under it (auvtrack.Vehicle's Python attributes are the Python layer's).
+    base = _core.Vehicle(np.eye(6) * 100, np.ones(6), np.ones(6), 10.0, 10.0, [0, 0, 0.1], [0] * 3)
+    _core.Vehicle.__init__(base, np.eye(6) * 7, np.ones(6), np.ones(6), 1.0, 1.0, [0] * 3, [0] * 3)
+    np.testing.assert_array_equal(base.M, np.eye(6) * 100)
+    helix = tr.Helix(radius=2.0)
+    tr.Helix.__init__(helix, radius=5.0)
+    assert helix.radius == 2.0

@@ -11,11 +11,36 @@ from . import trajectories
 from . import controllers
 from . import thrusters
 from . import scenario
-__all__: list[str] = ['Pose', 'State', 'Vehicle', 'VirtualVelocity', 'VirtualVelocityOutput', 'controllers', 'rk4_step', 'scenario', 'so3', 'thrusters', 'trajectories']
+__all__: list[str] = ['CancelToken', 'Pose', 'RunCancelled', 'State', 'Vehicle', 'VirtualVelocity', 'VirtualVelocityOutput', 'controllers', 'rk4_step', 'scenario', 'so3', 'thrusters', 'trajectories']
+class CancelToken:
+    """
+    A thread-safe cancellation flag. Pass it as cancel= to a run; cancel() (from any thread)
+    stops the run at its next poll (every 64 integration steps) and the run raises
+    RunCancelled. A token stays cancelled: use a new one for the next run.
+    """
+    def __init__(self) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def cancel(self) -> None:
+        """
+        Asks every run given this token to stop (thread-safe, idempotent).
+        """
+    @property
+    def cancelled(self) -> bool:
+        """
+        Whether cancel() has been called.
+        """
+class RunCancelled(RuntimeError):
+    """
+    Raised by a run stopped because its CancelToken was cancelled (a RuntimeError).
+    """
 class Pose:
     """
     A rigid-body pose (R, p) in SE(3): x_world = R x_body + p.
     """
+    def __getstate__(self) -> tuple:
+        ...
     def __init__(self, R: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> None:
         """
         Parameters
@@ -28,6 +53,8 @@ class Pose:
     def __matmul__(self, other: Pose) -> Pose:
         ...
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def act(self, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
@@ -56,6 +83,8 @@ class Vehicle:
     The 6-DOF vehicle model of paper eq. (3):
     M V' + C(V) V + D(V) V + G(R) + d = u (body frame, SI units).
     """
+    def __getstate__(self) -> tuple:
+        ...
     def __init__(self, M: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], D_linear: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], D_quadratic: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], W: typing.SupportsFloat | typing.SupportsIndex, B: typing.SupportsFloat | typing.SupportsIndex, r_g: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], r_b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
         """
         Parameters
@@ -76,6 +105,8 @@ class Vehicle:
         ValueError
             When a value is not finite, has the wrong shape, M is not SPD or the damping is negative.
         """
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     def acceleration(self, R: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], V: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
         """
         V' = M^-1 (u - C(V) V - D(V) V - G(R) - d), paper eq. (3).
@@ -143,6 +174,8 @@ class State:
     """
     Vehicle state: pose (R, p) and body velocity V = (v, w).
     """
+    def __getstate__(self) -> tuple:
+        ...
     def __init__(self, R: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, V: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> None:
         """
         Parameters
@@ -156,6 +189,8 @@ class State:
             Body velocity (v, w), m/s and rad/s (zero if omitted).
         """
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     @property
     def R(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
@@ -237,44 +272,68 @@ class VirtualVelocity:
     def k2(self) -> float:
         ...
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers.HierarchicalAdaptive, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers.HierarchicalAdaptive, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
+    Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt; cancel (a CancelToken)
+    stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written
+    back at the end; the controller is refused to other callers (RuntimeError) meanwhile.
     """
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers.HierarchicalRise, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers.HierarchicalRise, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
+    Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt; cancel (a CancelToken)
+    stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written
+    back at the end; the controller is refused to other callers (RuntimeError) meanwhile.
     """
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers.EulerAdaptive, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers.EulerAdaptive, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
+    Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt; cancel (a CancelToken)
+    stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written
+    back at the end; the controller is refused to other callers (RuntimeError) meanwhile.
     """
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers.EulerRise, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers.EulerRise, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
+    Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt; cancel (a CancelToken)
+    stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written
+    back at the end; the controller is refused to other callers (RuntimeError) meanwhile.
     """
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers.PidSE3, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers.PidSE3, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
+    Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt; cancel (a CancelToken)
+    stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written
+    back at the end; the controller is refused to other callers (RuntimeError) meanwhile.
     """
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers.ComputedTorqueSE3, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers.ComputedTorqueSE3, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
+    Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt; cancel (a CancelToken)
+    stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written
+    back at the end; the controller is refused to other callers (RuntimeError) meanwhile.
     """
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers._UserController, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers._UserController, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
+    Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt; cancel (a CancelToken)
+    stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written
+    back at the end; the controller is refused to other callers (RuntimeError) meanwhile.
     """
-def _simulate_batch(vehicles: list, controllers: list, trajectories: list, initials: list, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, threads: typing.SupportsInt | typing.SupportsIndex) -> dict:
+def _simulate_batch(vehicles: list, controllers: list, trajectories: list, initials: list, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, threads: typing.SupportsIndex, *, cancel: typing.Any = None) -> dict:
     """
     Low-level batch of independent closed-loop runs on C++ threads (GIL released); use
-    auvtrack.simulate_batch, which validates, broadcasts and wraps the result.
+    auvtrack.simulate_batch, which validates, broadcasts and wraps the result. The calling
+    thread waits in 10 ms slices: Ctrl-C stops every run and raises KeyboardInterrupt,
+    cancel (a CancelToken) stops them and raises RunCancelled. Each run uses its own copy
+    of its controller.
     """
 def rk4_step(vehicle: Vehicle, state: State, u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], dt: typing.SupportsFloat | typing.SupportsIndex, d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> State:
     """

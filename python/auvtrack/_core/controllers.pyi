@@ -15,6 +15,8 @@ class HierarchicalAdaptive:
     """
     GAINS: typing.ClassVar[tuple] = ('k1', 'k2', 'f', 'delta', 'theta0', 'feedforward', 'leakage', 'theta_max')
     KEY: typing.ClassVar[str] = '1+'
+    def __getstate__(self) -> tuple:
+        ...
     @typing.overload
     def __init__(self, k1: typing.SupportsFloat | typing.SupportsIndex = 4.0, k2: typing.SupportsFloat | typing.SupportsIndex = 1.4142135623730951, f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 1.0, delta: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.1, theta0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, feedforward: str = 'paper', *, leakage: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, theta_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ...) -> None:
         """
@@ -39,6 +41,8 @@ class HierarchicalAdaptive:
         """
         Any other call: raises ValueError naming the unknown gain and listing the allowed.
         """
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     def reset(self) -> None:
         """
         Restores theta to theta0.
@@ -124,6 +128,8 @@ class HierarchicalRise:
     """
     GAINS: typing.ClassVar[tuple] = ('k1', 'k2', 'k', 'beta0', 'feedforward')
     KEY: typing.ClassVar[str] = '2+'
+    def __getstate__(self) -> tuple:
+        ...
     @typing.overload
     def __init__(self, k1: typing.SupportsFloat | typing.SupportsIndex = 1.0, k2: typing.SupportsFloat | typing.SupportsIndex = 0.7071067811865476, k: typing.SupportsFloat | typing.SupportsIndex = 200.0, beta0: typing.SupportsFloat | typing.SupportsIndex = 20.0, feedforward: str = 'paper') -> None:
         """
@@ -142,6 +148,8 @@ class HierarchicalRise:
         """
         Any other call: raises ValueError naming the unknown gain and listing the allowed.
         """
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     def reset(self) -> None:
         """
         Clears the integrals; the next step captures e(0) again.
@@ -229,6 +237,8 @@ class EulerAdaptive:
     """
     GAINS: typing.ClassVar[tuple] = ('sigma', 'f', 'delta', 'theta0', 'leakage', 'theta_max', 'regressors')
     KEY: typing.ClassVar[str] = '1'
+    def __getstate__(self) -> tuple:
+        ...
     @typing.overload
     def __init__(self, sigma: typing.SupportsFloat | typing.SupportsIndex = 1.0, f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 1.0, delta: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.1, theta0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, *, leakage: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, theta_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ..., regressors: typing.SupportsInt | typing.SupportsIndex = 4) -> None:
         """
@@ -255,6 +265,8 @@ class EulerAdaptive:
         """
         Any other call: raises ValueError naming the unknown gain and listing the allowed.
         """
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     def reset(self) -> None:
         """
         Restores theta to theta0.
@@ -339,6 +351,8 @@ class EulerRise:
     """
     GAINS: typing.ClassVar[tuple] = ('alpha1', 'alpha2', 'ks', 'beta')
     KEY: typing.ClassVar[str] = '2'
+    def __getstate__(self) -> tuple:
+        ...
     @typing.overload
     def __init__(self, alpha1: typing.SupportsFloat | typing.SupportsIndex = 1.0, alpha2: typing.SupportsFloat | typing.SupportsIndex = 1.0, ks: typing.SupportsFloat | typing.SupportsIndex = 200.0, beta: typing.SupportsFloat | typing.SupportsIndex = 20.0) -> None:
         """
@@ -356,6 +370,8 @@ class EulerRise:
         """
         Any other call: raises ValueError naming the unknown gain and listing the allowed.
         """
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     def reset(self) -> None:
         """
         Clears the integral; the next step captures e2(0) again.
@@ -426,6 +442,8 @@ class PidSE3:
     """
     GAINS: typing.ClassVar[tuple] = ('kp', 'ki', 'kd', 'integral_limit', 'output_limit')
     KEY: typing.ClassVar[str] = 'pid'
+    def __getstate__(self) -> tuple:
+        ...
     @typing.overload
     def __init__(self, kp: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ..., ki: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ..., kd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ..., integral_limit: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ..., output_limit: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ...) -> None:
         """
@@ -440,6 +458,8 @@ class PidSE3:
         """
         Any other call: raises ValueError naming the unknown gain and listing the allowed.
         """
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     def reset(self) -> None:
         """
         Zeroes the integral.
@@ -517,6 +537,8 @@ class ComputedTorqueSE3:
     """
     GAINS: typing.ClassVar[tuple] = ('k1', 'k2', 'k', 'feedforward', 'vehicle', 'model_scaling')
     KEY: typing.ClassVar[str] = 'computed_torque'
+    def __getstate__(self) -> tuple:
+        ...
     @typing.overload
     def __init__(self, k1: typing.SupportsFloat | typing.SupportsIndex = 4.0, k2: typing.SupportsFloat | typing.SupportsIndex = 1.4142135623730951, k: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 200.0, feedforward: str = 'paper', vehicle: typing.Any = None, model_scaling: typing.Any = None) -> None:
         """
@@ -537,6 +559,8 @@ class ComputedTorqueSE3:
         """
         Any other call: raises ValueError naming the unknown gain and listing the allowed.
         """
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     def reset(self) -> None:
         """
         Clears the diagnostics (the law has no state).
@@ -609,6 +633,8 @@ class _UserController:
         """
         A Python controller: obj.step(t, state, reference, dt) -> u, obj.reset().
         """
+    def __reduce_ex__(self, arg0: typing.Any) -> typing.Any:
+        ...
     def reset(self) -> None:
         """
         Restores the initial state (and calls the Python controller's reset()).

@@ -17,7 +17,9 @@ class Current:
     correlation time time_constant. It enters the plant through the relative velocity
     nu_r = V - (R^T v_c, 0) (Fossen's model for an irrotational current).
     """
-    def __init__(self, mean: typing.Any = (0.0, 0.0, 0.0), sigma: typing.Any = 0.0, time_constant: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+    def __getstate__(self) -> tuple:
+        ...
+    def __init__(self, mean: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = (0.0, 0.0, 0.0), sigma: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, time_constant: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         """
         Parameters
         ----------
@@ -28,6 +30,8 @@ class Current:
         time_constant : float
             Correlation time, s, > 0 when sigma > 0.
         """
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     @property
     def mean(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         ...
@@ -43,7 +47,9 @@ class WrenchDisturbance:
     component: d_i(t) = constant_i + amplitude_i sin(frequency_i t + phase_i) + x_i(t), x a
     zero-mean Gauss-Markov process (sigma_i, time_constant).
     """
-    def __init__(self, constant: typing.Any = 0.0, amplitude: typing.Any = 0.0, frequency: typing.Any = 0.0, phase: typing.Any = 0.0, sigma: typing.Any = 0.0, time_constant: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+    def __getstate__(self) -> tuple:
+        ...
+    def __init__(self, constant: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, amplitude: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, frequency: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, phase: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, sigma: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 0.0, time_constant: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         """
         Parameters (each a float or (6,); N for forces, N m for torques)
         ----------
@@ -53,6 +59,8 @@ class WrenchDisturbance:
         time_constant : float
             s, > 0 when sigma > 0.
         """
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     def deterministic(self, t: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
         """
         constant + amplitude sin(frequency t + phase) (6,).
@@ -80,7 +88,11 @@ class SensorNoise:
     White Gaussian noise on what the controller measures: p + n_p, R exp(n_R), v + n_v,
     w + n_w (standard deviations in m, rad, m/s, rad/s).
     """
+    def __getstate__(self) -> tuple:
+        ...
     def __init__(self, position: typing.SupportsFloat | typing.SupportsIndex = 0.0, attitude: typing.SupportsFloat | typing.SupportsIndex = 0.0, linear_velocity: typing.SupportsFloat | typing.SupportsIndex = 0.0, angular_velocity: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     @property
     def angular_velocity(self) -> float:
@@ -100,7 +112,11 @@ class ParameterScaling:
     diagonal entries are multiplied by the factors; D_q' = factor .* D_q; W' = weight W,
     B' = buoyancy B. All factors > 0.
     """
-    def __init__(self, inertia: typing.Any = 1.0, damping_linear: typing.Any = 1.0, damping_quadratic: typing.Any = 1.0, weight: typing.SupportsFloat | typing.SupportsIndex = 1.0, buoyancy: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
+    def __getstate__(self) -> tuple:
+        ...
+    def __init__(self, inertia: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 1.0, damping_linear: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 1.0, damping_quadratic: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = 1.0, weight: typing.SupportsFloat | typing.SupportsIndex = 1.0, buoyancy: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def apply(self, vehicle: auvtrack._core.Vehicle) -> auvtrack._core.Vehicle:
         """
@@ -122,72 +138,72 @@ class ParameterScaling:
     def weight(self) -> float:
         ...
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.HierarchicalAdaptive, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.HierarchicalAdaptive, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.HierarchicalAdaptive, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.HierarchicalAdaptive, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.HierarchicalRise, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.HierarchicalRise, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.HierarchicalRise, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.HierarchicalRise, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.EulerAdaptive, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.EulerAdaptive, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.EulerAdaptive, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.EulerAdaptive, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.EulerRise, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.EulerRise, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.EulerRise, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.EulerRise, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.PidSE3, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.PidSE3, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.PidSE3, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.PidSE3, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.ComputedTorqueSE3, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.ComputedTorqueSE3, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.ComputedTorqueSE3, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers.ComputedTorqueSE3, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers._UserController, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers._UserController, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters6, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
 @typing.overload
-def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers._UserController, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsInt | typing.SupportsIndex, record_every: typing.SupportsInt | typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsInt | typing.SupportsIndex, record: collections.abc.Sequence[str] = []) -> dict:
+def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.controllers._UserController, trajectory: typing.Any, thrusters: auvtrack._core.thrusters.Thrusters8, initial: auvtrack._core.State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, current: Current, wrench: WrenchDisturbance, noise: SensorNoise, seed: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """

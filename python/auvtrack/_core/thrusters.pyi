@@ -12,9 +12,9 @@ class Thrusters6:
     B^+ = B^T (B B^T)^-1 computed once, per-thruster limits enforced by clipping or by one
     scale factor (which keeps the wrench direction), optional first-order lag T f' = f_s - f.
     """
-    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 6]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"], str, float]:
+    def __getstate__(self) -> tuple:
         ...
-    def __init__(self, allocation: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], f_min: typing.Any = ..., f_max: typing.Any = ..., saturation: str = 'scale', time_constant: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+    def __init__(self, allocation: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], f_min: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ..., f_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ..., saturation: typing.Any = 'scale', time_constant: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         """
         Parameters
         ----------
@@ -84,9 +84,9 @@ class Thrusters8:
     B^+ = B^T (B B^T)^-1 computed once, per-thruster limits enforced by clipping or by one
     scale factor (which keeps the wrench direction), optional first-order lag T f' = f_s - f.
     """
-    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 8]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[8, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[8, 1]"], str, float]:
+    def __getstate__(self) -> tuple:
         ...
-    def __init__(self, allocation: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], f_min: typing.Any = ..., f_max: typing.Any = ..., saturation: str = 'scale', time_constant: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+    def __init__(self, allocation: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], f_min: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ..., f_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = ..., saturation: typing.Any = 'scale', time_constant: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         """
         Parameters
         ----------

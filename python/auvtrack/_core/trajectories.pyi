@@ -13,6 +13,8 @@ class Reference:
     R, p: desired pose; v = R^T p', w with R' = R hat(w) (desired body frame);
     v_dot, w_dot: their time derivatives.
     """
+    def __getstate__(self) -> tuple:
+        ...
     def __init__(self, R: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, w: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, v_dot: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, w_dot: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> None:
         """
         Parameters
@@ -30,6 +32,8 @@ class Reference:
             When a value is not finite, has the wrong shape or dtype, or R is not a rotation
             (within auvtrack.so3.ROTATION_TOLERANCE, R is projected onto SO(3)).
         """
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     @property
     def R(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
         """
@@ -66,7 +70,11 @@ class Trajectory:
     call super().__init__() in your __init__. Simulations with a Python trajectory call back
     into Python at every step (slower than the built-in C++ trajectories).
     """
+    def __getstate__(self) -> tuple:
+        ...
     def __init__(self) -> None:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> Reference:
         """
@@ -87,6 +95,8 @@ class Helix(Trajectory):
     The paper's first trajectory (eq. 48): R_d = R_z(-rate t),
     p_d = (radius sin(rate t), radius cos(rate t), climb t).
     """
+    def __getstate__(self) -> tuple:
+        ...
     def __init__(self, radius: typing.SupportsFloat | typing.SupportsIndex = 2.0, rate: typing.SupportsFloat | typing.SupportsIndex = 0.1, climb: typing.SupportsFloat | typing.SupportsIndex = 0.05) -> None:
         """
         Parameters
@@ -98,6 +108,8 @@ class Helix(Trajectory):
         climb : float
             m/s (positive is down, NED).
         """
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     def at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> Reference:
         """
         The reference at time t (s). Raises ValueError for a non-finite t, or a t so large that
@@ -117,6 +129,8 @@ class PitchLoop(Trajectory):
     The paper's second trajectory (eq. 49): R_d = R_y(-rate t), p_d = (0, 0, climb t).
     The pitch passes -90 deg at t = pi / (2 rate) (5 pi s by default).
     """
+    def __getstate__(self) -> tuple:
+        ...
     def __init__(self, rate: typing.SupportsFloat | typing.SupportsIndex = 0.1, climb: typing.SupportsFloat | typing.SupportsIndex = 0.05) -> None:
         """
         Parameters
@@ -126,6 +140,8 @@ class PitchLoop(Trajectory):
         climb : float
             m/s (positive is down, NED).
         """
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     def at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> Reference:
         """
         The reference at time t (s). Raises ValueError for a non-finite t, or a t so large that
@@ -144,7 +160,9 @@ class Waypoints(Trajectory):
     with analytic body-frame velocities and accelerations. The reference comes to rest at every
     waypoint (C2), holds the first pose before t_0 and the last after t_{n-1}. At most 64 waypoints.
     """
-    def __init__(self, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rotations: typing.Any = None) -> None:
+    def __getstate__(self) -> tuple:
+        ...
+    def __init__(self, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rotations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> None:
         """
         Parameters
         ----------
@@ -162,11 +180,13 @@ class Waypoints(Trajectory):
         """
     def __len__(self) -> int:
         ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     def at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> Reference:
         """
-        The reference at time t (s).
+        The reference at time t (s); t must be finite (ValueError naming t otherwise).
         """
-    def rotation(self, i: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    def rotation(self, i: typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
         """
         Rotation of waypoint i (3, 3).
         """
@@ -187,6 +207,8 @@ class SampledTrajectory(Trajectory):
     and accelerations; holds the end poses outside [t_0, t_{n-1}]. At most 1024 samples
     (docs/controllers-baselines.md).
     """
+    def __getstate__(self) -> tuple:
+        ...
     def __init__(self, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], quaternions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], start_velocity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, end_velocity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> None:
         """
         Parameters
@@ -200,6 +222,8 @@ class SampledTrajectory(Trajectory):
         start_velocity, end_velocity : (6,), optional
             Body velocities (v, w) that clamp the splines at the ends (zero if omitted).
         """
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     def at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> Reference:
         """
         The reference at time t.
