@@ -130,6 +130,10 @@ py::dict run_batch(const py::list& vehicles, const py::list& controllers,
                    const Real& dt, const Integer& control_every, const Integer& record_every,
                    const Integer& threads, const py::object& cancel) {
   const SimulationOptions<double> options = loop_options(duration, dt, control_every, record_every);
+  // An int below 1 keeps the wording of the earlier check ("threads must be >= 1").
+  if (PyLong_Check(threads.obj.ptr()) && !PyBool_Check(threads.obj.ptr()) &&
+      threads.obj.cast<py::int_>() < py::int_(1))
+    fail("threads must be >= 1, got " + std::string(py::str(threads.obj)).substr(0, 40));
   const std::int64_t thread_count = integer_arg(threads, "threads", 1, 4096);
   const std::shared_ptr<CancelToken> token = cancel_arg(cancel);
   const std::size_t runs = vehicles.size();

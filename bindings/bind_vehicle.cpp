@@ -13,14 +13,14 @@ using namespace pybind11::literals;
 namespace {
 
 Matrix6<double> damping_matrix_arg(const ArrayLike& x) {
-  const Array a =
-      checked_array(x.obj, "D_linear", "(6,) (a diagonal) or (6, 6)", [](const py::array& r) {
-        return (r.ndim() == 1 && r.shape(0) == 6) ||
-               (r.ndim() == 2 && r.shape(0) == 6 && r.shape(1) == 6);
-      });
-  require_finite(a, "D_linear");
-  if (a.ndim() == 1) return Eigen::Map<const Vector6<double>>(a.data()).asDiagonal();
-  return Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(a.data());
+  // The dtype first, then the shape by the number of axes (as before: a 2-d array is held to
+  // (6, 6), a 1-d one to (6,)), and only then the float64 copy.
+  const char* both = "(6,) (a diagonal) or (6, 6)";
+  const py::array raw = as_numpy(x.obj, "D_linear", both);
+  require_real_dtype(raw, "D_linear");
+  if (raw.ndim() == 1) return vector_arg<6>(ArrayLike{raw}, "D_linear").asDiagonal();
+  if (raw.ndim() == 2) return matrix_arg<6, 6>(ArrayLike{raw}, "D_linear");
+  fail(std::string("D_linear must have shape ") + both + ", got " + shape_string(raw));
 }
 
 /// The vehicle of the constructor and of unpickling: every parameter checked and named.

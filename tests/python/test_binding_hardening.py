@@ -293,8 +293,11 @@ def test_low_level_loop_integers_are_checked():
         _core._simulate(v, c, tr.Helix(), x, 1.0, 0.01, np.bool_(True), 1)
     with pytest.raises(ValueError, match="duration must be a real number"):
         _core._simulate(v, c, tr.Helix(), x, True, 0.01, 1, 1)
-    with pytest.raises(ValueError, match="threads must be an integer"):
+    with pytest.raises(ValueError, match="threads must be >= 1"):
         _core._simulate_batch([v], [c], [tr.Helix()], [x], 1.0, 0.01, 1, 1, 0)
+    for bad in (True, 2.0, "2"):
+        with pytest.raises(ValueError, match="threads must be an integer"):
+            _core._simulate_batch([v], [c], [tr.Helix()], [x], 1.0, 0.01, 1, 1, bad)
     with pytest.raises(ValueError, match="cancel must be an auvtrack._core.CancelToken"):
         _core._simulate(v, c, tr.Helix(), x, 1.0, 0.01, 1, 1, cancel=True)
     raw = _core._simulate(v, c, tr.Helix(), x, 1.0, 0.01, np.int64(1), np.int32(10))
