@@ -4,7 +4,7 @@
 // function, so that
 //   valgrind --tool=callgrind --toggle-collect='*measured*' ./profile_closed_loop 1+ 20000
 // counts exactly those steps; bench/run_bench.py divides by `steps` for instructions per step.
-// Usage: profile_closed_loop {1+|2+|1|2|vv|rk4|simulate} steps
+// Usage: profile_closed_loop {1+|2+|1|2|vv|rk4|simulate|simulate2+|simulate2+full} steps
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +21,19 @@ VehicleParameters<double> odin() {
   p.D_linear.diagonal() << 35, 35, 35, 20, 20, 20;
   p.D_quadratic << 77, 77, 77, 5, 5, 5;
   p.W = p.B = 1226.25;
+  return p;
+}
+
+/// The ODIN surrogate with off-diagonal added mass and damping and r_g != r_b (the full-M vehicle
+/// of bench/bench_peers.py): none of vehicle.hpp's shortcuts applies.
+VehicleParameters<double> full_m() {
+  VehicleParameters<double> p = odin();
+  p.M(0, 4) = p.M(4, 0) = 2.0;
+  p.M(1, 3) = p.M(3, 1) = -2.0;
+  p.M(0, 1) = p.M(1, 0) = 3.0;
+  p.D_linear(0, 4) = p.D_linear(4, 0) = 1.0;
+  p.D_linear(2, 5) = p.D_linear(5, 2) = 0.5;
+  p.r_g << 0, 0, 0.02;
   return p;
 }
 
@@ -46,8 +59,9 @@ __attribute__((noinline)) double measured_closed_loop(std::int64_t steps) {
 }
 
 template <class Controller>
-__attribute__((noinline)) double measured_simulate(std::int64_t steps) {
-  const Vehicle<double> vehicle(odin());
+__attribute__((noinline)) double measured_simulate(std::int64_t steps,
+                                                   const VehicleParameters<double>& parameters) {
+  const Vehicle<double> vehicle(parameters);
   const Helix<double> helix;
   Controller controller;
   SimulationOptions<double> options;
@@ -90,7 +104,8 @@ __attribute__((noinline)) double measured_rk4(std::int64_t steps) {
 int main(int argc, char** argv) {
   using namespace auvtrack;
   if (argc != 3) {
-    std::fprintf(stderr, "usage: %s {1+|2+|1|2|vv|rk4|simulate} steps\n", argv[0]);
+    std::fprintf(stderr, "usage: %s {1+|2+|1|2|vv|rk4|simulate|simulate2+|simulate2+full} steps\n",
+                 argv[0]);
     return 2;
   }
   const char* what = argv[1];
@@ -109,7 +124,11 @@ int main(int argc, char** argv) {
   else if (!std::strcmp(what, "rk4"))
     r = measured_rk4(steps);
   else if (!std::strcmp(what, "simulate"))
-    r = measured_simulate<HierarchicalAdaptive<double>>(steps);
+    r = measured_simulate<HierarchicalAdaptive<double>>(steps, odin());
+  else if (!std::strcmp(what, "simulate2+"))
+    r = measured_simulate<HierarchicalRise<double>>(steps, odin());
+  else if (!std::strcmp(what, "simulate2+full"))
+    r = measured_simulate<HierarchicalRise<double>>(steps, full_m());
   else {
     std::fprintf(stderr, "unknown: %s\n", what);
     return 2;
