@@ -67,8 +67,12 @@ class HierarchicalRise {
         fault_, t, state, ref, dt,
         [&]() noexcept {
           StepProposal<S, Next> out;
-          last_ = kinematics_.evaluate(state, ref);
-          const Vector6<S> e = last_.V_r - state.V;
+          // eqs. (28), (29) use V_r only: V_r' and the angle are formed on request, from the
+          // step's inputs kept here (virtual_velocity()).
+          last_state_ = state;
+          last_ref_ = ref;
+          stepped_ = true;
+          const Vector6<S> e = kinematics_.velocity(state, ref) - state.V;
           const Vector6<S> sgn_e = detail::sgn<S>(e);
           const bool first = !initialized_;
           const Vector6<S> e0 = first ? e : e0_;
@@ -108,8 +112,12 @@ class HierarchicalRise {
     x << e0_, integral_, sign_integral_, beta_;
     return x;
   }
-  /// The kinematic level's output at the last successful step.
-  [[nodiscard]] const VirtualVelocityOutput<S>& virtual_velocity() const noexcept { return last_; }
+  /// The kinematic level's output (V_r, V_r', errors) at the inputs of the last step that got
+  /// past the input checks (zero before the first). Evaluated on each call, since step() itself
+  /// needs only V_r; equal to what step() saw, bit for bit (VirtualVelocity::velocity()).
+  [[nodiscard]] VirtualVelocityOutput<S> virtual_velocity() const noexcept {
+    return stepped_ ? kinematics_.evaluate(last_state_, last_ref_) : VirtualVelocityOutput<S>();
+  }
   /// The fault of the last step.
   [[nodiscard]] Fault fault() const noexcept { return fault_; }
 
@@ -128,7 +136,9 @@ class HierarchicalRise {
   Vector6<S> e0_, integral_;
   S sign_integral_ = S(0), beta_ = S(0);
   bool initialized_ = false;
-  VirtualVelocityOutput<S> last_;
+  bool stepped_ = false;  ///< whether last_state_ and last_ref_ hold a step's inputs
+  State<S> last_state_;
+  Reference<S> last_ref_;
   Fault fault_ = Fault::none;
 };
 

@@ -99,58 +99,86 @@ class VirtualVelocity {
   /// sign of q_v (the turning direction) is arbitrary: the usual almost-global caveat.
   [[nodiscard]] VirtualVelocityOutput<S> evaluate(const State<S>& state,
                                                   const Reference<S>& ref) const noexcept {
+    const Terms t = terms(state, ref);
     const Matrix3<S>& R = state.R;
     const Vector3<S> v = state.V.template head<3>();
     const Vector3<S> w = state.V.template tail<3>();
-    const Matrix3<S> Rt = R.transpose();
-    const Matrix3<S> RtRd = Rt * ref.R;
     VirtualVelocityOutput<S> out;
+    out.V_r = t.V_r;
 
-    // eq. (12): v_r = R^T R_d v_d - k1 R^T e_p g(|e_p|)
-    const Vector3<S> e_p = state.p - ref.p;
-    S n = e_p.norm();
-    // Beyond ~1e154 m (1.8e19 m in float) the squared norm overflows; the scaled norm does not.
-    if (!std::isfinite(n)) n = e_p.stableNorm();
-    const S em = std::expm1(-n);  // shared by g and its slope
-    const S g = detail::saturation_ratio(n, em);
-    const Vector3<S> v_r = RtRd * ref.v - k1_ * g * (Rt * e_p);
     // e_p' = R v - R_d v_d;  d/dt (e_p g) = g e_p' + e_hat (e_hat . e_p') n g'(n)
     const Vector3<S> e_p_dot = R * v - ref.R * ref.v;
-    Vector3<S> d_ep_g = g * e_p_dot;
-    if (n > S(0)) {
-      const Vector3<S> e_hat = e_p / n;
-      d_ep_g += (e_hat.dot(e_p_dot) * detail::saturation_ratio_slope(n, em)) * e_hat;
+    Vector3<S> d_ep_g = t.g * e_p_dot;
+    if (t.n > S(0)) {
+      const Vector3<S> e_hat = t.e_p / t.n;
+      d_ep_g += (e_hat.dot(e_p_dot) * detail::saturation_ratio_slope(t.n, t.em)) * e_hat;
     }
     // d/dt R^T x = -w x (R^T x) + R^T x'
     const Vector3<S> world_rate = ref.R * (ref.w.cross(ref.v) + ref.v_dot) - k1_ * d_ep_g;
-    const Vector3<S> v_r_dot = -w.cross(v_r) + Rt * world_rate;
+    const Vector3<S> v_r = t.V_r.template head<3>();
+    const Vector3<S> v_r_dot = -w.cross(v_r) + t.Rt * world_rate;
 
-    // eq. (13), sign-corrected, via the quaternion of E = R_d^T R.
-    const Matrix3<S> E = RtRd.transpose();
-    // Shepperd's method on the rotation E gives |q| = 1 to rounding, so (unlike so3::quaternion)
-    // it is not renormalised: that would put a square root and a division on the critical path.
-    Eigen::Quaternion<S> q(E);
-    if (q.w() < S(0)) q.coeffs() = -q.coeffs();
-    const Vector3<S> qv = q.vec();
-    const S root8 = S(2) * std::sqrt(S(2));
-    const Vector3<S> rho = root8 * qv;  // vee(E - E^T) / sqrt(1 + cos dtheta)
-    // E' = E s(w_rel), w_rel = w - E^T w_d, so q_v' = (q_w w_rel + q_v x w_rel) / 2.
-    const Vector3<S> w_rel = w - E.transpose() * ref.w;
-    const Vector3<S> rho_dot = (root8 * S(0.5)) * (q.w() * w_rel + qv.cross(w_rel));
-    Vector3<S> w_ff = ref.w, w_ff_dot = ref.w_dot;
-    if (feedforward_ == Feedforward::transported) {
-      w_ff = RtRd * ref.w;
-      w_ff_dot = -w.cross(w_ff) + RtRd * ref.w_dot;
-    }
-    // Fixed-size halves (a comma initializer of vectors would go through dynamic blocks).
-    out.V_r.template head<3>() = v_r;
-    out.V_r.template tail<3>() = -S(2) * k2_ * rho + w_ff;
+    // eq. (13)'s derivative: E' = E s(w_rel), w_rel = w - E^T w_d, so
+    // q_v' = (q_w w_rel + q_v x w_rel) / 2.
+    const Vector3<S> qv = t.q.vec();
+    const Vector3<S> w_rel = w - t.E.transpose() * ref.w;
+    const Vector3<S> rho_dot = (kRoot8 * S(0.5)) * (t.q.w() * w_rel + qv.cross(w_rel));
+    Vector3<S> w_ff_dot = ref.w_dot;
+    if (feedforward_ == Feedforward::transported) w_ff_dot = -w.cross(t.w_ff) + t.RtRd * ref.w_dot;
     out.V_r_dot.template head<3>() = v_r_dot;
     out.V_r_dot.template tail<3>() = -S(2) * k2_ * rho_dot + w_ff_dot;
-    out.position_error = n;
-    out.rotation_error =
-        so3::angle<S>(E);  // = 2 atan2(|q_v|, q_w), off the quaternion's critical path
+    out.position_error = t.n;
+    out.rotation_error = so3::angle<S>(t.E);  // = 2 atan2(|q_v|, q_w)
     return out;
+  }
+
+  /// V_r alone: the V_r of evaluate(), bit for bit (the same code computes it), without V_r',
+  /// the position error's unit vector or the rotation angle's atan2. For laws that use only
+  /// V_r, like Controller 2+ (eqs. 28, 29), which would otherwise pay for what they discard.
+  [[nodiscard]] Vector6<S> velocity(const State<S>& state, const Reference<S>& ref) const noexcept {
+    return terms(state, ref).V_r;
+  }
+
+ private:
+  /// 2 sqrt(2): vee(E - E^T) / sqrt(1 + cos dtheta) = 2 sqrt(2) q_v.
+  static constexpr S kRoot8 = S(2.8284271247461900976);
+
+  /// What eqs. (12) and (13) compute on the way to V_r, kept for V_r'.
+  struct Terms {
+    Matrix3<S> Rt, RtRd, E;
+    Vector3<S> e_p, w_ff;
+    S n, em, g;
+    Eigen::Quaternion<S> q;
+    Vector6<S> V_r;
+  };
+
+  /// V_r (eqs. 12, 13) and its intermediate terms.
+  [[nodiscard]] EIGEN_ALWAYS_INLINE Terms terms(const State<S>& state,
+                                                const Reference<S>& ref) const noexcept {
+    Terms t;
+    t.Rt = state.R.transpose();
+    t.RtRd = t.Rt * ref.R;
+    // eq. (12): v_r = R^T R_d v_d - k1 R^T e_p g(|e_p|)
+    t.e_p = state.p - ref.p;
+    t.n = t.e_p.norm();
+    // Beyond ~1e154 m (1.8e19 m in float) the squared norm overflows; the scaled norm does not.
+    if (!std::isfinite(t.n)) t.n = t.e_p.stableNorm();
+    t.em = std::expm1(-t.n);  // shared by g and its slope
+    t.g = detail::saturation_ratio(t.n, t.em);
+    const Vector3<S> v_r = t.RtRd * ref.v - k1_ * t.g * (t.Rt * t.e_p);
+
+    // eq. (13), sign-corrected, via the quaternion of E = R_d^T R.
+    t.E = t.RtRd.transpose();
+    // Shepperd's method on the rotation E gives |q| = 1 to rounding, so (unlike so3::quaternion)
+    // it is not renormalised: that would put a square root and a division on the critical path.
+    t.q = Eigen::Quaternion<S>(t.E);
+    if (t.q.w() < S(0)) t.q.coeffs() = -t.q.coeffs();
+    const Vector3<S> rho = kRoot8 * t.q.vec();  // vee(E - E^T) / sqrt(1 + cos dtheta)
+    t.w_ff = feedforward_ == Feedforward::transported ? Vector3<S>(t.RtRd * ref.w) : ref.w;
+    // Fixed-size halves (a comma initializer of vectors would go through dynamic blocks).
+    t.V_r.template head<3>() = v_r;
+    t.V_r.template tail<3>() = -S(2) * k2_ * rho + t.w_ff;
+    return t;
   }
 
  private:
