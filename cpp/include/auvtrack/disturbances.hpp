@@ -14,7 +14,8 @@
 /// UniformRandomBitGenerator, e.g. std::mt19937_64, whose output the C++ standard fixes), and
 /// the normal variates are produced here by Box-Muller rather than std::normal_distribution,
 /// whose algorithm differs between standard libraries: the same seed gives the same run on
-/// every platform. Nothing here allocates or throws in a step.
+/// every platform. Both variates of each Box-Muller pair are used (standard_normal_vector). Nothing
+/// here allocates or throws in a step.
 
 #include <cmath>
 #include <cstdint>
@@ -45,11 +46,31 @@ template <class Gen>
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.14159265358979323846 * u2);
 }
 
-/// A vector of independent standard normal variates, drawn in index order.
+/// Both variates of one Box-Muller transform, r cos(2 pi u2) and r sin(2 pi u2) with
+/// r = sqrt(-2 log u1): independent standard normals from two uniform draws, one log, one sqrt
+/// and one sincos (the first equals standard_normal() on the same draws).
+template <class Gen>
+inline void standard_normal_pair(Gen& gen, double& n0, double& n1) noexcept {
+  const double u1 = uniform_open0(gen), u2 = uniform_open0(gen);
+  const double r = std::sqrt(-2.0 * std::log(u1)), a = 2.0 * 3.14159265358979323846 * u2;
+  n0 = r * std::cos(a);
+  n1 = r * std::sin(a);
+}
+
+/// A vector of independent standard normal variates in index order, two per Box-Muller
+/// transform (standard_normal_pair: entries 2j and 2j + 1 share one; an odd Dim discards the
+/// last pair's second). Using both variates of a pair (issue 16) halves the uniform draws and
+/// the transcendental calls of a noisy run; it also means that a seed gives a different random
+/// stream from earlier versions, which used one variate per pair.
 template <typename S, int Dim, class Gen>
 [[nodiscard]] inline Eigen::Matrix<S, Dim, 1> standard_normal_vector(Gen& gen) noexcept {
   Eigen::Matrix<S, Dim, 1> n;
-  for (int i = 0; i < Dim; ++i) n[i] = static_cast<S>(standard_normal(gen));
+  for (int i = 0; i < Dim; i += 2) {
+    double n0, n1;
+    standard_normal_pair(gen, n0, n1);
+    n[i] = static_cast<S>(n0);
+    if (i + 1 < Dim) n[i + 1] = static_cast<S>(n1);
+  }
   return n;
 }
 
@@ -68,7 +89,11 @@ class GaussMarkov {
   GaussMarkov() noexcept = default;
   /// mean and sigma (>= 0) per component; T > 0 in s (ignored when sigma = 0 and x_0 = mean).
   GaussMarkov(const Vector& mean, const Vector& sigma, S time_constant) noexcept
-      : mean_(mean), sigma_(sigma), T_(time_constant), x_(mean) {}
+      : mean_(mean),
+        sigma_(sigma),
+        T_(time_constant),
+        x_(mean),
+        random_((sigma.array() > S(0)).any()) {}
 
   /// nullptr when valid, otherwise what is wrong.
   [[nodiscard]] const char* check() const noexcept {
@@ -86,18 +111,22 @@ class GaussMarkov {
   void reset() noexcept { x_ = mean_; }
 
   /// Whether the process is random (some sigma > 0).
-  [[nodiscard]] bool random() const noexcept { return (sigma_.array() > S(0)).any(); }
+  [[nodiscard]] bool random() const noexcept { return random_; }
 
   /// Advances by h seconds. Draws Dim normals from gen when random(), none otherwise.
+  /// a = exp(-h / T) and sqrt(1 - a^2) are formed when h differs from the previous call's h and
+  /// kept otherwise: a closed loop steps with one h, so they cost one exp per run, not per step
+  /// (the same numbers as forming them every time).
   template <class Gen>
   void step(S h, Gen& gen) noexcept {
     if (!(T_ > S(0))) return;  // no dynamics configured: stays where it is
-    const S a = std::exp(-h / T_);
-    x_ = mean_ + a * (x_ - mean_);
-    if (random()) {
-      const S b = std::sqrt(std::fmax(S(0), S(1) - a * a));
-      x_ += b * sigma_.cwiseProduct(detail::standard_normal_vector<S, Dim>(gen));
+    if (!(h == h_)) {
+      h_ = h;
+      a_ = std::exp(-h / T_);
+      b_ = std::sqrt(std::fmax(S(0), S(1) - a_ * a_));
     }
+    x_ = mean_ + a_ * (x_ - mean_);
+    if (random_) x_ += b_ * sigma_.cwiseProduct(detail::standard_normal_vector<S, Dim>(gen));
   }
 
   /// The current value.
@@ -110,6 +139,9 @@ class GaussMarkov {
   Vector mean_ = Vector::Zero(), sigma_ = Vector::Zero();
   S T_ = S(0);
   Vector x_ = Vector::Zero();
+  bool random_ = false;  ///< some sigma > 0 (sigma is fixed at construction)
+  // The step's coefficients for the last h (h_ is NaN until the first step: never equal).
+  S h_ = std::numeric_limits<S>::quiet_NaN(), a_ = S(0), b_ = S(0);
 };
 
 /// An ocean current: velocity of the water in the world (NED) frame, m/s. Constant when
@@ -195,16 +227,18 @@ struct SensorNoise {
     return position > S(0) || attitude > S(0) || linear_velocity > S(0) || angular_velocity > S(0);
   }
 
-  /// The measured state. Draws 12 normals (position, attitude, v, w, in that order) when any()
-  /// and none otherwise, so a noise-free run consumes no random numbers.
+  /// The measured state. Draws 12 normals (position, attitude, v, w, in that order; six
+  /// Box-Muller pairs) when any() and none otherwise, so a noise-free run consumes no random
+  /// numbers.
   template <class Gen>
   [[nodiscard]] State<S> measure(const State<S>& x, Gen& gen) const noexcept {
     if (!any()) return x;
+    const Eigen::Matrix<S, 12, 1> n = detail::standard_normal_vector<S, 12>(gen);
     State<S> m = x;
-    m.p += position * detail::standard_normal_vector<S, 3>(gen);
-    m.R = x.R * so3::exp<S>(Vector3<S>(attitude * detail::standard_normal_vector<S, 3>(gen)));
-    m.V.template head<3>() += linear_velocity * detail::standard_normal_vector<S, 3>(gen);
-    m.V.template tail<3>() += angular_velocity * detail::standard_normal_vector<S, 3>(gen);
+    m.p += position * n.template segment<3>(0);
+    m.R = x.R * so3::exp<S>(Vector3<S>(attitude * n.template segment<3>(3)));
+    m.V.template head<3>() += linear_velocity * n.template segment<3>(6);
+    m.V.template tail<3>() += angular_velocity * n.template segment<3>(9);
     return m;
   }
 };
