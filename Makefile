@@ -152,15 +152,20 @@ identify: install
 
 # Benchmarks (figures only; tests never assert timings): builds the Google Benchmark executables
 # in Release, runs them, callgrind instruction counts and bench/bench_python.py, and writes
-# bench/RESULTS.md. `make bench BENCH_FLAGS=--quick` is a short smoke run.
+# bench/RESULTS.md; then bench/bench_peers.py (Numba and JAX beside simulate and simulate_batch,
+# with requirements-bench.txt installed) adds its Peers section to it.
+# `make bench BENCH_FLAGS=--quick` is a short smoke run (PEERS_FLAGS for bench_peers.py).
 BENCH_BUILD := build/bench
 BENCH_FLAGS ?=
+PEERS_FLAGS ?=
 .PHONY: bench
 bench: system-deps install
 	$(call apt_install,valgrind)
+	$(PIP) install $(PIP_FLAGS) -r requirements-bench.txt
 	cmake -S . -B $(BENCH_BUILD) -G "Unix Makefiles" -DCMAKE_BUILD_TYPE=Release -DAUVTRACK_BUILD_BENCH=ON -DAUVTRACK_BUILD_TESTS=OFF -DAUVTRACK_BUILD_PYTHON=OFF
 	cmake --build $(BENCH_BUILD) -j $(JOBS)
 	$(PY) bench/run_bench.py --build $(BENCH_BUILD) --out bench/RESULTS.md $(BENCH_FLAGS)
+	$(PY) bench/bench_peers.py --out bench/RESULTS.md $(PEERS_FLAGS)
 
 # Processor in the loop (docs/embedded.md): the Cortex-M4F image on qemu-system-arm -M
 # netduinoplus2 flies the simulated vehicle over the emulated UART (tests/python/test_pil.py,

@@ -39,6 +39,8 @@ PROFILES = {
     "vv": "kinematic level (with the helix reference)",
     "rk4": "rk4_step on a State",
     "simulate": "simulate() step, Controller 1+, with a recorder",
+    "simulate2+": "simulate() step, Controller 2+, ODIN, with a recorder",
+    "simulate2+full": "simulate() step, Controller 2+, full-M vehicle, with a recorder",
 }
 
 # Instructions per step of profile_closed_loop before the optimisation (main at 15e2eca), measured
@@ -51,6 +53,19 @@ IR_BEFORE = {
     "vv": 1434,
     "rk4": 2372,
     "simulate": 4697,
+}
+
+# The same counts at the start of issue 16 (main at c642ebd), the baseline of its changes.
+IR_ISSUE16 = {
+    "1+": 3163,
+    "2+": 3278,
+    "1": 4463,
+    "2": 4596,
+    "vv": 1112,
+    "rk4": 1438,
+    "simulate": 3448,
+    "simulate2+": 3563,
+    "simulate2+full": 4567,
 }
 
 
@@ -243,15 +258,18 @@ def write_results(path: Path, meta: dict, cpp: dict, ir: dict, py: dict) -> None
         "",
         "## Instructions per step (callgrind; stable where timings are not)",
         "",
-        "| what | before (main 15e2eca) | now | change |",
-        "| --- | --- | --- | --- |",
+        "| what | before (main 15e2eca) | issue 16 start (c642ebd) | now | change since c642ebd |",
+        "| --- | --- | --- | --- | --- |",
     ]
     for what, label in PROFILES.items():
         now = ir.get(what)
-        before = IR_BEFORE[what]
         if now is None:
             continue
-        lines.append(f"| {label} | {before} | {now:.0f} | {100 * (now / before - 1):+.0f}% |")
+        before = IR_BEFORE.get(what, "-")
+        start = IR_ISSUE16[what]
+        lines.append(
+            f"| {label} | {before} | {start} | {now:.0f} | {100 * (now / start - 1):+.0f}% |"
+        )
     lines += [
         "",
         "## Python (bench/bench_python.py)",
