@@ -126,6 +126,30 @@ def run_batch(vehicle, p0, V0):
     )
 
 
+def scenario(noisy: bool):
+    """The same closed loop as a scenario (ODIN, 2+, helix): plain, or with a random current
+    (Gauss-Markov, sigma 0.03 m/s, T = 30 s) and sensor noise on every measured quantity."""
+    from auvtrack import scenario as sc_mod
+
+    data = {
+        "vehicle": {"builtin": "odin"},
+        "trajectory": {"type": "helix"},
+        "controller": {"type": "2+"},
+        "initial": {"position": [5.0, 0.0, 0.0]},
+        "simulation": {"duration": DURATION, "dt": DT, "record_every": STEPS, "seed": 7},
+    }
+    if noisy:
+        data["current"] = {"mean": [0.2, 0.05, 0.0], "sigma": 0.03, "time_constant": 30.0}
+        data["noise"] = {
+            "position": 0.01,
+            "attitude": 0.002,
+            "linear_velocity": 0.005,
+            "angular_velocity": 0.001,
+        }
+    built = sc_mod.from_mapping(data)
+    return lambda: sc_mod.run(built)
+
+
 def bench_vehicle(vehicle, diagonal_ok: bool, rounds: int, runs: int) -> dict:
     """Agreement, then the interleaved rounds, for one vehicle."""
     arrays = peer_loops.vehicle_arrays(vehicle)
@@ -172,6 +196,15 @@ def bench_vehicle(vehicle, diagonal_ok: bool, rounds: int, runs: int) -> dict:
         cases[f"JAX jit + vmap over {runs} runs, per run-step"] = (
             lambda: [np.asarray(x) for x in jax_fn(p0, V0)],
             steps_batch,
+        )
+    if diagonal_ok:  # the scenario rows use the built-in ODIN
+        cases["scenario loop, no disturbances, record_every = 25 000"] = (
+            scenario(False),
+            steps_single,
+        )
+        cases["scenario loop, random current + sensor noise, record_every = 25 000"] = (
+            scenario(True),
+            steps_single,
         )
     times: dict[str, list[float]] = {name: [] for name in cases}
     load_start = load()
@@ -229,6 +262,18 @@ def targets(result: dict) -> list[tuple[str, str, str]]:
                 f"{result['vehicle']}: simulate <= 1.0x the Numba diagonal loop",
                 f"{r:.2f}x",
                 "met" if r <= 1.0 else f"**missed** by {r:.2f}x",
+            )
+        )
+    noisy = "scenario loop, random current + sensor noise, record_every = 25 000"
+    if noisy in result["times"]:
+        plain = "auvtrack.simulate, record_every = 25 000"
+        r = paired(result, noisy, plain)
+        out.append(
+            (
+                f"{result['vehicle']}: scenario with noise and current <= 1.5x the plain loop "
+                "(simulate, same recording)",
+                f"{r:.2f}x",
+                "met" if r <= 1.5 else f"**missed** by {r / 1.5:.2f}x",
             )
         )
     batch = next((k for k in result["times"] if k.startswith("auvtrack.simulate_batch")), None)
