@@ -111,8 +111,8 @@ def check_agreement(vehicle, general, diagonal, par_g, par_d, jax_fn, p0, V0) ->
     return {k: float(v) for k, v in diffs.items()}
 
 
-def run_batch(vehicle, p0, V0):
-    """simulate_batch over the perturbed starts, 1 thread, first and last samples only."""
+def run_batch(vehicle, p0, V0, threads: int = 1):
+    """simulate_batch over the perturbed starts, first and last samples only."""
     initial = [State(R=np.eye(3), p=p, V=v) for p, v in zip(p0, V0)]
     return simulate_batch(
         vehicle,
@@ -122,7 +122,7 @@ def run_batch(vehicle, p0, V0):
         dt=DT,
         initial=initial,
         record_every=STEPS,
-        threads=1,
+        threads=threads,
     )
 
 
@@ -190,6 +190,10 @@ def bench_vehicle(vehicle, diagonal_ok: bool, rounds: int, runs: int) -> dict:
         )
     cases[f"auvtrack.simulate_batch, {runs} runs, 1 thread, per run-step"] = (
         lambda: run_batch(vehicle, p0, V0),
+        steps_batch,
+    )
+    cases[f"auvtrack.simulate_batch, {runs} runs, 2 threads, per run-step"] = (
+        lambda: run_batch(vehicle, p0, V0, threads=2),
         steps_batch,
     )
     if jax_fn is not None:
@@ -276,6 +280,16 @@ def targets(result: dict) -> list[tuple[str, str, str]]:
                 "met" if r <= 1.5 else f"**missed** by {r / 1.5:.2f}x",
             )
         )
+    two = next((k for k in result["times"] if "2 threads" in k), None)
+    if two:
+        mps = 1e3 / statistics.median(result["times"][two])
+        out.append(
+            (
+                f"{result['vehicle']}: >= 20 M closed-loop steps/s on 2 cores (batch)",
+                f"{mps:.1f} M steps/s (scalar batch, 2 threads, loaded machine)",
+                "met" if mps >= 20 else f"**missed** by {20 / mps:.1f}x (no SIMD lanes yet)",
+            )
+        )
     batch = next((k for k in result["times"] if k.startswith("auvtrack.simulate_batch")), None)
     jaxk = next((k for k in result["times"] if k.startswith("JAX")), None)
     if batch and jaxk:
@@ -322,6 +336,12 @@ def markdown(results: list[dict]) -> str:
     for res in results:
         for t, m, v in targets(res):
             lines.append(f"| {t} | {m} | {v} |")
+    lines += [
+        "| SIMD lanes: per core >= 4x the scalar batch on ODIN, >= 3x on a full-M vehicle | "
+        "not measured | **not built** (issue 16, item 2: no lane-batch scalar yet) |",
+        "| Monte-Carlo study >= 80 % of the batch's raw throughput, figures off | not measured "
+        "| **not measured** |",
+    ]
     lines += ["", END]
     return "\n".join(lines) + "\n"
 
