@@ -178,8 +178,12 @@ def bench_vehicle(vehicle, diagonal_ok: bool, rounds: int, runs: int) -> dict:
             ),
             steps_single,
         ),
+        # A fresh output array per call, as simulate() returns fresh arrays (reusing one warm
+        # buffer would spare the peer the page faults of a new 7.8 MB array).
         "Numba @njit, general 6x6 model, recording": (
-            lambda: general(par_g, start_p, zero6, STEPS, DT, rec),
+            lambda: general(
+                par_g, start_p, zero6, STEPS, DT, np.empty((STEPS + 1, peer_loops.RECORD_WIDTH))
+            ),
             steps_single,
         ),
     }
@@ -315,6 +319,11 @@ def markdown(results: list[dict]) -> str:
         "`auvtrack.simulate` in the same round. The peers' results are checked against "
         "auvtrack's before timing (largest absolute differences below). Command: "
         "`.venv/bin/python bench/bench_peers.py`.",
+        "",
+        f"Taken {time.strftime('%Y-%m-%dT%H:%M:%S%z')}. With a load average above 1 (given per "
+        "table) other processes share the 2 cores: absolute figures are inflated and the "
+        "paired ratios scatter by tens of percent between runs; rerun when `uptime` shows a "
+        "load well below 1.",
         "",
     ]
     for res in results:
