@@ -7,14 +7,24 @@ with the Euler-angle baselines (Controllers 1 and 2) for comparison. The numeric
 """
 
 from . import controllers, so3, trajectories
-from ._core import Pose, State, VirtualVelocity, __version__, rk4_step
+from ._core import (
+    CancelToken,
+    Pose,
+    RunCancelled,
+    State,
+    VirtualVelocity,
+    __version__,
+    rk4_step,
+)
 from .batch import BatchResult, simulate_batch
 from .simulation import SimulationResult, simulate
 from .vehicles import Vehicle
 
 __all__ = [
     "BatchResult",
+    "CancelToken",
     "Pose",
+    "RunCancelled",
     "SimulationResult",
     "State",
     "Vehicle",

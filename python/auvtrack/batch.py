@@ -171,7 +171,7 @@ def simulate_batch(
         One dict of constructor keyword arguments per run: run i uses ``controller(**gains[i])``.
     threads : int, optional
         Number of threads, >= 1 (the number of CPUs, at most the number of runs, if omitted).
-    cancel : auvtrack._core.CancelToken, optional
+    cancel : auvtrack.CancelToken, optional
         A token another thread may ``cancel()`` to stop every run (``RunCancelled`` is raised);
         Ctrl-C stops the batch without one.
 

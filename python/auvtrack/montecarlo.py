@@ -542,7 +542,7 @@ def run_one(spec: RunSpec, cancel: Optional[Any] = None) -> dict[str, Any]:
     Parameters
     ----------
     spec : RunSpec
-    cancel : auvtrack._core.CancelToken, optional
+    cancel : auvtrack.CancelToken, optional
         Passed to the C++ loop, which stops when it is cancelled.
 
     Returns
@@ -869,10 +869,9 @@ def run(
     own_threads = executor is None
     own = executor is None or client is not None
     pool = cf.ThreadPoolExecutor(max_workers=workers) if executor is None else executor
-    # The default executor's runs share a token: on Ctrl-C it stops the runs in flight (a core
-    # without tokens runs them to their end). Other executors get the spec alone (picklable).
-    token_type = getattr(_core, "CancelToken", None)
-    token = token_type() if own_threads and token_type is not None else None
+    # The default executor's runs share a token: on Ctrl-C it stops the runs in flight. Other
+    # executors get the spec alone (picklable; a process or a cluster cannot share the token).
+    token = _core.CancelToken() if own_threads else None
     bar = None
     callback = progress if callable(progress) else None
     if progress is True:

@@ -332,7 +332,7 @@ def run(
     record : tuple of str
         Optional recordings, as for ``auvtrack.simulate``: "virtual_velocity" (V_r, V_r_dot)
         and "internal" (the controller's internal state).
-    cancel : auvtrack._core.CancelToken, optional
+    cancel : auvtrack.CancelToken, optional
         A token another thread may ``cancel()`` to stop the run (``RunCancelled`` is raised);
         Ctrl-C stops a run without one.
     controller : Controller, optional

@@ -179,24 +179,18 @@ def check_recording(steps: int, record_every: int, runs: int, what: str, per_sam
 
 
 def cancel_kwargs(cancel: Any, name: str = "cancel") -> dict[str, Any]:
-    """``{"cancel": cancel}`` for the core's run functions, or ``{}`` when ``cancel`` is None.
-
-    Passing nothing when there is no token keeps the Python layer working with a compiled module
-    that predates cancellation tokens.
+    """``{"cancel": cancel}`` for the core's run functions, checked; ``{}`` when it is None.
 
     Raises
     ------
     ValueError
-        ``cancel`` is neither None nor an ``auvtrack._core.CancelToken``.
+        ``cancel`` is neither None nor an ``auvtrack.CancelToken``.
     """
     if cancel is None:
         return {}
-    token_type = getattr(_core, "CancelToken", None)
-    if token_type is None:
-        raise ValueError(f"{name}: this build of auvtrack's core has no CancelToken")
-    if not isinstance(cancel, token_type):
+    if not isinstance(cancel, _core.CancelToken):
         raise ValueError(
-            f"{name} must be an auvtrack._core.CancelToken or None, got {type(cancel).__name__}"
+            f"{name} must be an auvtrack.CancelToken or None, got {type(cancel).__name__}"
         )
     return {"cancel": cancel}
 
@@ -267,7 +261,7 @@ def simulate(
     record : tuple of str
         Optional recordings: "virtual_velocity" (V_r, V_r' of 1+ and 2+) and "internal" (the
         controller's internal state); see SimulationResult.
-    cancel : auvtrack._core.CancelToken, optional
+    cancel : auvtrack.CancelToken, optional
         A token another thread may ``cancel()`` to stop the run (the C++ loop polls it); the run
         then raises ``auvtrack._core.RunCancelled``. Ctrl-C stops a run without one.
 
