@@ -493,9 +493,12 @@ def _montecarlo(args: argparse.Namespace) -> int:
 
 
 def _animate(args: argparse.Namespace) -> int:
-    from . import animate
+    from . import animate, safe_io
 
     try:
+        # Before any drawing: '' , a directory or a missing folder is refused. An existing file
+        # named by --out is replaced, atomically (a failed encoding leaves it as it was).
+        safe_io.check_output_file(args.out, what="--out")
         path = animate.animate_file(
             args.result,
             args.out,

@@ -110,3 +110,10 @@ def test_mp4_by_ffmpeg(tmp_path):
     with open(path, "rb") as f:
         head = f.read(12)
     assert head[4:8] == b"ftyp"
+
+
+def test_cli_animate_checks_out_before_drawing(tmp_path, capsys):
+    # A directory, '' or a missing folder as --out is refused before the result is even read.
+    for bad in (str(tmp_path), "", str(tmp_path / "missing" / "run.gif")):
+        assert cli.main(["animate", str(tmp_path / "nope.npz"), "--out", bad]) == 2
+        assert "--out" in capsys.readouterr().err

@@ -24,7 +24,13 @@ import numpy as np
 import pytest
 from auvtrack import metrics, montecarlo, scenario
 
-REPO = Path(__file__).resolve().parents[2]
+
+def _child_env() -> dict:
+    # The child imports the auvtrack this test imported (an installed package or the sources).
+    import auvtrack
+
+    return dict(os.environ, PYTHONPATH=str(Path(auvtrack.__file__).resolve().parents[1]))
+
 
 STUDY = """
 name = "resilience"
@@ -199,7 +205,7 @@ def _interrupt_child(tmp_path, text, runs, wait_for):
     path = tmp_path / "study.toml"
     path.write_text(text)
     out = tmp_path / "out"
-    env = dict(os.environ, PYTHONPATH=str(REPO / "python"))
+    env = _child_env()
     with subprocess.Popen(
         [sys.executable, "-c", _CHILD, str(path), str(out), str(runs)],
         stdout=subprocess.PIPE,
@@ -247,7 +253,7 @@ def test_cli_montecarlo_ctrl_c_writes_a_partial_study(tmp_path):
     path = tmp_path / "study.toml"
     path.write_text(STUDY)
     out = tmp_path / "out"
-    env = dict(os.environ, PYTHONPATH=str(REPO / "python"))
+    env = _child_env()
     with subprocess.Popen(
         [sys.executable, "-m", "auvtrack", "montecarlo", str(path), "--runs", "3000"]
         + ["--workers", "2", "--out", str(out), "--no-plots"],

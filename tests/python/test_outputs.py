@@ -195,3 +195,23 @@ def test_montecarlo_beyond_the_memory_is_refused_before_out_is_created(tmp_path,
     out = tmp_path / "never"
     assert cli.main(["montecarlo", str(path), "--out", str(out), "--quiet"]) == 2
     assert not out.exists()
+
+
+def test_pil_out_is_checked_before_the_image_is_built(tmp_path, monkeypatch, capsys):
+    from auvtrack import pil
+
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "pil.npz").write_bytes(b"precious")
+    before = _snapshot(out)
+
+    def no_run(*args, **kwargs):
+        raise AssertionError("ran although --out was refused")
+
+    monkeypatch.setattr(pil, "run_pil", no_run)
+    assert cli.main(["pil", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "--out" in err and "not empty" in err and "--force" in err
+    assert _snapshot(out) == before
+    assert cli.main(["pil", "--out", ""]) == 2
+    assert "empty path" in capsys.readouterr().err
