@@ -9,8 +9,19 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(PY) -m pip
-APT_PACKAGES := g++ cmake make git python3-venv libeigen3-dev libgtest-dev libbenchmark-dev clang-format
+APT_PACKAGES := g++ cmake make git python3-venv libeigen3-dev libgtest-dev libbenchmark-dev clang-format ccache
 JOBS ?= 2
+# Every CMake build (the C++ tests, the sanitizers, the wheels, pip's builds of the package) goes
+# through ccache when it is installed (CMake >= 3.17 reads the launcher from the environment).
+# Within one `make test` no two builds share a compilation (each has its own flags or Python),
+# so a cold cache gains nothing; a second run on the same machine (CI's next run, a developer's
+# next `make test`) takes its unchanged objects from ~/.cache/ccache. CCACHE_BASEDIR and
+# CCACHE_NOHASHDIR make hits possible between clones in different directories.
+ifneq ($(shell command -v ccache 2>/dev/null),)
+export CMAKE_CXX_COMPILER_LAUNCHER ?= ccache
+export CCACHE_BASEDIR ?= $(CURDIR)
+export CCACHE_NOHASHDIR ?= 1
+endif
 CPP_BUILD := build/cpp
 PIP_FLAGS := --disable-pip-version-check -q --no-input
 # The project's own builds (tests, CI) treat warnings as errors; a user's `pip install .` does not.
@@ -22,10 +33,12 @@ reproduce: install
 	$(VENV)/bin/auvtrack reproduce --out results
 
 # The full suite, as CI runs it. The firmware example is built once, by test-embedded, and the
-# Python tests of it run against that build (AUVTRACK_FIRMWARE_BUILD).
+# Python tests of it run against that build (AUVTRACK_FIRMWARE_BUILD). The package is installed
+# once (the stamp $(VENV)/.installed): test-python, test-pil and docs reuse that install.
 test: lint tidy test-cpp test-sanitizers test-embedded
 	$(MAKE) test-python FIRMWARE_BUILD=$(CURDIR)/$(EMBEDDED_BUILD) PYTEST_MARKS="not pil"
 	$(MAKE) test-pil
+	$(MAKE) test-sanitizers-python
 	$(MAKE) test-pythons
 
 # Installs those of the Debian packages $(1) that are missing (apt-get -y, as root).
@@ -49,11 +62,17 @@ $(VENV)/.deps: requirements-dev.txt
 
 venv: $(VENV)/.deps
 
-# A regular (non-editable) install of the package into .venv; replaces an editable one.
-install: system-deps venv
+# A regular (non-editable) install of the package into .venv; replaces an editable one. It is
+# redone only when a file the package is built from (the tracked files below) is newer than the
+# last install, so that the targets that need it (test-python, test-pil, docs, ...) do not each
+# rebuild and reinstall it within one `make test`.
+PACKAGE_SOURCES = $(shell git ls-files bindings cpp python scenarios cmake CMakeLists.txt pyproject.toml 2>/dev/null)
+install: system-deps $(VENV)/.installed
+$(VENV)/.installed: $(VENV)/.deps $(PACKAGE_SOURCES)
 	$(PIP) install $(PIP_FLAGS) --no-build-isolation --no-deps \
 	  -Ccmake.define.AUVTRACK_WERROR=ON .
 	rm -f $(VENV)/.editable
+	touch $@
 
 test-cpp: system-deps
 	cmake -S . -B $(CPP_BUILD) -G "Unix Makefiles" $(CMAKE_DEV_FLAGS) -DAUVTRACK_BUILD_TESTS=ON -DAUVTRACK_BUILD_PYTHON=OFF
@@ -96,6 +115,7 @@ dev: system-deps venv $(VENV)/.editable
 $(VENV)/.editable:
 	$(PIP) install $(PIP_FLAGS) --no-build-isolation --no-deps -e . \
 	  -Ceditable.rebuild=true -Ceditable.verbose=false -Cbuild-dir=build/editable -Ccmake.define.AUVTRACK_WERROR=ON
+	rm -f $(VENV)/.installed
 	touch $@
 
 check: dev
@@ -130,6 +150,19 @@ test-embedded: system-deps
 .PHONY: test-sanitizers
 test-sanitizers: system-deps
 	JOBS=$(JOBS) bash tools/run_sanitizers.sh
+
+# The bindings under ASan + UBSan: the extension built with the sanitizers (build/asan-python),
+# the fast Python tests run against it with the runtimes preloaded, then PY_FUZZ_SECONDS (60) of
+# the Python-level fuzzer (tests/fuzz/fuzz_python.py) under them; tools/run_sanitizers_python.sh
+# says which tests and why. `make fuzz-python` is the fuzzer alone against the regular install
+# (about 70 cases a second instead of about 15).
+PY_FUZZ_SECONDS ?= 60
+.PHONY: test-sanitizers-python fuzz-python
+test-sanitizers-python: system-deps venv
+	JOBS=$(JOBS) PY_FUZZ_SECONDS=$(PY_FUZZ_SECONDS) bash tools/run_sanitizers_python.sh
+
+fuzz-python: install
+	$(PY) tests/fuzz/fuzz_python.py --seconds $(PY_FUZZ_SECONDS) --out build/fuzz-python
 
 # Regenerates the checked-in type stub of the compiled module (tests/python/test_stubs.py checks it).
 stubs: install

@@ -54,12 +54,18 @@ fi
 if [ -z "${CXX_SAN:-}" ]; then
   if command -v clang++ >/dev/null 2>&1; then CXX_SAN=clang++; else CXX_SAN=c++; fi
 fi
-LAUNCHER=
+# Compilations go through ccache when it is installed (the Makefile's CMAKE_CXX_COMPILER_LAUNCHER;
+# hits come from an earlier run on the same machine, not from within one run).
+CCACHE=
+if [ -n "${CMAKE_CXX_COMPILER_LAUNCHER:-}" ] && command -v "$CMAKE_CXX_COMPILER_LAUNCHER" >/dev/null; then
+  CCACHE=$CMAKE_CXX_COMPILER_LAUNCHER
+fi
+LAUNCHER=$CCACHE
 if "$CXX_SAN" --version | grep -qi clang; then
   DEBUG_INFO=-gline-tables-only
   mkdir -p build
   LAUNCHER=$PWD/build/asan-launcher.sh
-  printf '#!/bin/sh\nexec "$@" -Wno-gnu-zero-variadic-macro-arguments\n' >"$LAUNCHER"
+  printf '#!/bin/sh\nexec %s "$@" -Wno-gnu-zero-variadic-macro-arguments\n' "$CCACHE" >"$LAUNCHER"
   chmod +x "$LAUNCHER"
 else
   DEBUG_INFO=-g1
@@ -103,14 +109,14 @@ CXXFLAGS_FUZZ="-std=c++17 -O1 -g1 -Wall -Wextra -Wpedantic -Werror -Icpp/include
 if have_libfuzzer; then
   echo "libFuzzer: $(clang++ --version | head -n1)"
   # shellcheck disable=SC2086
-  clang++ $CXXFLAGS_FUZZ -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
+  $CCACHE clang++ $CXXFLAGS_FUZZ -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
     tests/fuzz/fuzz_controllers.cpp -o "$FUZZ_BUILD/fuzz_controllers"
   (cd "$FUZZ_BUILD" && ./fuzz_controllers -max_total_time="$FUZZ_SECONDS" -seed="$FUZZ_SEED" \
     -max_len=4096 -print_final_stats=1 corpus)
 else
   echo "libFuzzer not available: seeded stand-alone driver ($(c++ --version | head -n1))"
   # shellcheck disable=SC2086
-  c++ $CXXFLAGS_FUZZ -Wno-array-bounds $SANITIZE tests/fuzz/fuzz_controllers.cpp tests/fuzz/standalone_main.cpp \
+  $CCACHE c++ $CXXFLAGS_FUZZ -Wno-array-bounds $SANITIZE tests/fuzz/fuzz_controllers.cpp tests/fuzz/standalone_main.cpp \
     -o "$FUZZ_BUILD/fuzz_standalone"
   (cd "$FUZZ_BUILD" && ./fuzz_standalone -max_total_time="$FUZZ_SECONDS" -seed="$FUZZ_SEED")
 fi

@@ -7,8 +7,22 @@
 # test suite (pytest -m "not slow and not embedded"; the full suite runs on the main Python in
 # `make test-python`). A summary table is printed at the end; any failure fails the script.
 #
+# What it costs, and what keeps it down (make test's time budget, CONTRIBUTING.md):
+#   - The wheels are built with -O1 (WHEEL_OPT, CMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG"): they
+#     test the Python layer, the bindings and the ABI on each Python, not speed, and -O1 builds
+#     the Eigen-heavy binding units in about half the time of -O3. The results are the same:
+#     the tests compare with tolerances of 1e-9, far above what a different optimisation level
+#     changes. The wheel of the project's own .venv Python is built with the same settings as
+#     `make install` (-O3) instead, so that its build directory (build/<wheel tag>) is reused
+#     as it is rather than rebuilt.
+#   - The venv with the newest numpy is made once (the wheel, numpy, pytest, hypothesis and the
+#     package's dependencies); the one with the oldest numpy is a copy of it in which only numpy
+#     is replaced.
+#   - With JOBS >= 2 the two test runs of a Python (oldest and newest numpy) run side by side.
+#
 # Usage: tools/test_pythons.sh [VERSION ...]     (default: 3.9 3.10 3.11 3.12 3.13)
-# Environment: PYENV_VERSIONS (default ~/.pyenv/versions), JOBS (default 2).
+# Environment: PYENV_VERSIONS (default ~/.pyenv/versions), JOBS (default 2), WHEEL_OPT (default
+# -O1; -O3 builds the wheels as a release does).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -53,22 +67,44 @@ for version in "${versions[@]}"; do
     "$builder/bin/python" -m pip install "${pip_flags[@]}" "scikit-build-core>=0.10" pybind11==3.1.0 ninja
   fi
   rm -f "$work/wheels"/auvtrack-*-cp${version/./}-*.whl
-  # The same CMake options as `make install`, so that the main Python's build directory
-  # (build/<wheel tag>) is reused incrementally rather than rebuilt.
+  opt_settings=()
+  if [ "$builder" != .venv ]; then
+    opt_settings=(--config-settings="cmake.define.CMAKE_CXX_FLAGS_RELEASE=${WHEEL_OPT:--O1} -DNDEBUG")
+  fi
+  # Otherwise the same CMake options as `make install`, so that the main Python's build
+  # directory (build/<wheel tag>) is reused incrementally rather than rebuilt.
   CMAKE_BUILD_PARALLEL_LEVEL=${JOBS:-2} "$builder/bin/python" -m pip wheel "${pip_flags[@]}" \
-    --no-build-isolation --no-deps --config-settings=cmake.define.AUVTRACK_WERROR=ON -w "$work/wheels" .
+    --no-build-isolation --no-deps --config-settings=cmake.define.AUVTRACK_WERROR=ON \
+    ${opt_settings[@]+"${opt_settings[@]}"} -w "$work/wheels" .
   wheel=$(ls "$work/wheels"/auvtrack-*-cp${version/./}-*.whl)
-  for which in oldest newest; do
-    if [ "$which" = oldest ]; then spec="numpy==$(oldest_numpy "$version")"; else spec=numpy; fi
-    env="$work/py$version-numpy-$which"
-    rm -rf "$env"
-    "$python" -m venv "$env"
-    "$env/bin/python" -m pip install "${pip_flags[@]}" "$wheel" "$spec" pytest hypothesis
+  newest="$work/py$version-numpy-newest"
+  oldest="$work/py$version-numpy-oldest"
+  rm -rf "$newest" "$oldest"
+  "$python" -m venv "$newest"
+  "$newest/bin/python" -m pip install "${pip_flags[@]}" "$wheel" numpy pytest hypothesis
+  # A copy of the venv (its scripts are not used: everything runs as bin/python -m ...), with
+  # numpy replaced by the oldest supported one.
+  cp -a "$newest" "$oldest"
+  sed -i "s|$newest|$oldest|g" "$oldest/pyvenv.cfg"
+  "$oldest/bin/python" -m pip install "${pip_flags[@]}" "numpy==$(oldest_numpy "$version")"
+  # Run from an empty directory so that the installed package, not python/, is imported.
+  run_suite() {
+    (cd "$1" && "$1/bin/python" -m pytest -q -p no:cacheprovider -c "$root/pyproject.toml" \
+      --rootdir "$root" -m "not slow and not embedded" "$root/tests/python") >"$1/pytest.log" 2>&1
+    echo $? >"$1/pytest.status"
+  }
+  if [ "${JOBS:-2}" -ge 2 ]; then
+    run_suite "$oldest" &
+    run_suite "$newest"
+    wait
+  else
+    run_suite "$oldest"
+    run_suite "$newest"
+  fi
+  for env in "$oldest" "$newest"; do
     numpy=$("$env/bin/python" -c 'import numpy; print(numpy.__version__)')
-    # Run from an empty directory so that the installed package, not python/, is imported.
     log="$env/pytest.log"
-    if (cd "$env" && "$env/bin/python" -m pytest -q -p no:cacheprovider -c "$root/pyproject.toml" \
-          --rootdir "$root" -m "not slow and not embedded" "$root/tests/python") >"$log" 2>&1; then
+    if [ "$(cat "$env/pytest.status")" = 0 ]; then
       result=$(tail -n 1 "$log" | sed 's/^=* *//; s/ *=*$//')
     else
       result="FAILED: $(tail -n 1 "$log" | sed 's/^=* *//; s/ *=*$//') (see $log)"
