@@ -8,9 +8,11 @@
 # `make test-python`). A summary table is printed at the end; any failure fails the script.
 #
 # What it costs, and what keeps it down (make test's time budget, CONTRIBUTING.md):
-#   - The wheels are built with -O1 (WHEEL_OPT, CMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG"): they
-#     test the Python layer, the bindings and the ABI on each Python, not speed, and -O1 builds
-#     the Eigen-heavy binding units in about half the time of -O3. The results are the same:
+#   - The wheels are built with -O1 and without link-time optimisation (WHEEL_OPT,
+#     CMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG", CMAKE_INTERPROCEDURAL_OPTIMIZATION=OFF, which
+#     stops pybind11's -flto): they test the Python layer, the bindings and the ABI on each
+#     Python, not speed, and build in a fraction of the time of -O3 with LTO (the figures are
+#     in CONTRIBUTING.md). The results are the same:
 #     the tests compare with tolerances of 1e-9, far above what a different optimisation level
 #     changes. The wheel of the project's own .venv Python is built with the same settings as
 #     `make install` (-O3) instead, so that its build directory (build/<wheel tag>) is reused
@@ -22,7 +24,7 @@
 #
 # Usage: tools/test_pythons.sh [VERSION ...]     (default: 3.9 3.10 3.11 3.12 3.13)
 # Environment: PYENV_VERSIONS (default ~/.pyenv/versions), JOBS (default 2), WHEEL_OPT (default
-# -O1; -O3 builds the wheels as a release does).
+# -O1) and WHEEL_LTO (default OFF): WHEEL_OPT=-O3 WHEEL_LTO=ON builds the wheels as a release.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -69,7 +71,8 @@ for version in "${versions[@]}"; do
   rm -f "$work/wheels"/auvtrack-*-cp${version/./}-*.whl
   opt_settings=()
   if [ "$builder" != .venv ]; then
-    opt_settings=(--config-settings="cmake.define.CMAKE_CXX_FLAGS_RELEASE=${WHEEL_OPT:--O1} -DNDEBUG")
+    opt_settings=(--config-settings="cmake.define.CMAKE_CXX_FLAGS_RELEASE=${WHEEL_OPT:--O1} -DNDEBUG"
+      --config-settings=cmake.define.CMAKE_INTERPROCEDURAL_OPTIMIZATION="${WHEEL_LTO:-OFF}")
   fi
   # Otherwise the same CMake options as `make install`, so that the main Python's build
   # directory (build/<wheel tag>) is reused incrementally rather than rebuilt.

@@ -475,7 +475,25 @@ def _params(obj: Any, drop_self: bool) -> list:
 
 
 def discover(auvtrack: Any) -> list:
-    """Every public function, class (constructor, methods, setters) and the CLI, sorted by name."""
+    """Every public function, class (constructor, methods, setters) and the CLI, sorted by name.
+
+    With ``AUVTRACK_FUZZ_TARGETS=FILE.py`` in the environment, the public functions of that file
+    instead (the fuzzer's own test, tests/fuzz/test_fuzz_python.py, gives it targets that crash,
+    hang or raise, to check that each is reported).
+    """
+    override = os.environ.get("AUVTRACK_FUZZ_TARGETS")
+    if override:
+        import importlib.util
+
+        spec = importlib.util.spec_from_file_location("fuzz_targets", override)
+        assert spec is not None and spec.loader is not None
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
+        return [
+            Target(f"fuzz_targets.{n}", "function", f, _params(f, False))
+            for n, f in sorted(vars(mod).items())
+            if inspect.isfunction(f) and not n.startswith("_") and f.__module__ == "fuzz_targets"
+        ]
     modules = {"auvtrack": auvtrack}
     for info in pkgutil.walk_packages(auvtrack.__path__, "auvtrack."):
         short = info.name.rsplit(".", 1)[-1]
@@ -679,12 +697,16 @@ def worker(seed: int, start: int, stop: int, report: Any) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
-    import auvtrack
     import numpy as np
 
+    if os.environ.get("AUVTRACK_FUZZ_TARGETS"):  # the fuzzer's own test: no package needed
+        auvtrack, cli_options = None, {}
+    else:
+        import auvtrack
+
+        cli_options = cli_parser_options(auvtrack)
     targets = discover(auvtrack)
     by_name = {t.name: t for t in targets}
-    cli_options = cli_parser_options(auvtrack)
     signal.signal(signal.SIGINT, _on_sigint)
     home = Path(tempfile.mkdtemp(prefix="auvtrack-fuzz-"))
     os.chdir(home)

@@ -1,0 +1,42 @@
+"""The Python-level fuzzer reports what it must and nothing else (tests/fuzz/fuzz_python.py).
+
+Run by tools/run_sanitizers_python.sh before the fuzzing itself; on its own:
+``.venv/bin/python -m pytest tests/fuzz/test_fuzz_python.py``.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+
+
+def test_fuzzer_reports_crashes_hangs_and_undocumented_exceptions_only(tmp_path):
+    # Seven targets, each called exactly once (cases 0-6 go round the sorted list); a short
+    # timeout so that the two long ones are interrupted after 1 s.
+    env = dict(os.environ, AUVTRACK_FUZZ_TARGETS=str(HERE / "selftest_targets.py"))
+    env.pop("LD_PRELOAD", None)
+    out = tmp_path / "findings"
+    proc = subprocess.run(
+        [sys.executable, str(HERE / "fuzz_python.py"), "--cases", "7", "--seconds", "120"]
+        + ["--timeout", "1", "--grace", "2", "--out", str(out)],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    report = proc.stdout
+    assert proc.returncode == 1, report + proc.stderr
+    assert "7 cases" in report, report
+    assert "findings: 3 (3 distinct)" in report, report
+    assert "RuntimeError: fuzz_targets.raises_runtime_error" in report
+    assert "crash: fuzz_targets.segfaults" in report
+    assert "hang: fuzz_targets.ignores_ctrl_c" in report
+    assert "interrupted" in report  # long_but_interruptible: KeyboardInterrupt within the grace
+    files = sorted(p.name for p in out.iterdir())
+    assert len(files) == 3, files
+    crash = next(p for p in out.iterdir() if "crash" in p.read_text().splitlines()[0])
+    assert "replay: python tests/fuzz/fuzz_python.py --replay 1:" in crash.read_text()
