@@ -86,10 +86,11 @@ for version in "${versions[@]}"; do
   "$python" -m venv "$newest"
   "$newest/bin/python" -m pip install "${pip_flags[@]}" "$wheel" numpy pytest hypothesis
   # A copy of the venv (its scripts are not used: everything runs as bin/python -m ...), with
-  # numpy replaced by the oldest supported one.
+  # numpy replaced by the oldest supported one; the wheel is named again so that pip re-resolves
+  # its dependencies (matplotlib) against that numpy, as a fresh venv would.
   cp -a "$newest" "$oldest"
   sed -i "s|$newest|$oldest|g" "$oldest/pyvenv.cfg"
-  "$oldest/bin/python" -m pip install "${pip_flags[@]}" "numpy==$(oldest_numpy "$version")"
+  "$oldest/bin/python" -m pip install "${pip_flags[@]}" "$wheel" "numpy==$(oldest_numpy "$version")"
   # Run from an empty directory so that the installed package, not python/, is imported.
   run_suite() {
     (cd "$1" && "$1/bin/python" -m pytest -q -p no:cacheprovider -c "$root/pyproject.toml" \
