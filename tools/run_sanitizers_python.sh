@@ -12,8 +12,10 @@
 #      libasan.so and libubsan.so) and PYTHONMALLOC=malloc, so that every Python object lives in
 #      ASan's heap and an overflow from the bindings into one is caught. Leak checking is off
 #      (detect_leaks=0): CPython keeps interned objects and its arenas until exit, which would
-#      be reported as leaks on every run. Any ASan or UBSan report aborts the process, which
-#      fails the run.
+#      be reported as leaks on every run. allocator_may_return_null=1: an impossible allocation
+#      (8 TB for a broadcast view) returns NULL as glibc's malloc does, so that the code under
+#      test behaves as it does without ASan (MemoryError, or a crash if it uses the NULL).
+#      Any ASan or UBSan report aborts the process, which fails the run.
 #      The tests run are the fast suite, -m "not slow and not embedded" (the embedded and pil
 #      marks build or run the firmware, which has no bindings in it; the slow ones are long
 #      runs and wide studies, 5-20 times slower under ASan, that call the same bindings as the
@@ -21,7 +23,17 @@
 #        - test_stubs.py (runs pybind11-stubgen and compares text: no binding behaviour),
 #        - test_docs.py, test_readme.py and test_examples.py (documents and example scripts
 #          compared with their text and figures; the bindings they call are called by the
-#          unit tests too).
+#          unit tests too),
+#        - test_against_reference.py and test_baselines_reference.py (the C++ against the
+#          pure-NumPy reference: nearly all their time is NumPy arithmetic in the reference,
+#          which under ASan's malloc took over 2 minutes for 5 % of the suite; their calls into
+#          the bindings are the ones test_closed_loop.py and test_robustness.py make),
+#        - test_figures.py and test_animate.py (matplotlib rendering), test_identify.py (scipy
+#          optimisation over many short runs), test_montecarlo_scale.py (a Dask cluster of
+#          processes): minutes of uninstrumented library code each under ASan.
+#      What remains is every test of argument handling (test_robustness.py's table of over a
+#      thousand bad arguments), the scenario, thruster, waypoint, vehicle, batch, Monte-Carlo,
+#      metrics, user-controller and safe_io tests.
 #   3. Runs the Python-level fuzzer tests/fuzz/fuzz_python.py under the same sanitizers for
 #      PY_FUZZ_SECONDS (default 60): arbitrary objects into every public callable of auvtrack
 #      and auvtrack._core and into the command line; it fails on a crash, an ASan/UBSan report,
@@ -69,7 +81,7 @@ libubsan=$("$CXX_SAN" -print-file-name=libubsan.so)
 export AUVTRACK_ASAN_PRELOAD="$libasan $libubsan"
 export PYTHONPATH="$SITE${PYTHONPATH:+:$PYTHONPATH}"
 export PYTHONMALLOC=malloc
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1:detect_stack_use_after_return=1:strict_string_checks=1:handle_segv=1:allow_user_segv_handler=1}
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:allocator_may_return_null=1:abort_on_error=1:detect_stack_use_after_return=1:strict_string_checks=1:handle_segv=1:allow_user_segv_handler=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 # The sanitized module must be the one imported: a check that fails if PYTHONPATH lost.
 LD_PRELOAD="$AUVTRACK_ASAN_PRELOAD" "$PY" -c "import auvtrack._core as c, sys; f = c.__file__; \
@@ -82,6 +94,9 @@ LD_PRELOAD="$AUVTRACK_ASAN_PRELOAD" "$PY" -m pytest -q -p no:cacheprovider \
   -m "not slow and not embedded and not pil" \
   --ignore=tests/python/test_stubs.py --ignore=tests/python/test_docs.py \
   --ignore=tests/python/test_readme.py --ignore=tests/python/test_examples.py \
+  --ignore=tests/python/test_against_reference.py --ignore=tests/python/test_baselines_reference.py \
+  --ignore=tests/python/test_figures.py --ignore=tests/python/test_animate.py \
+  --ignore=tests/python/test_identify.py --ignore=tests/python/test_montecarlo_scale.py \
   ${PYTEST_ARGS:-} tests/python || pytest_status=$?
 
 echo "== 3/3: the Python-level fuzzer for ${PY_FUZZ_SECONDS} s under the sanitizers"
