@@ -4,8 +4,8 @@ Every public callable of ``auvtrack`` (its modules found with ``pkgutil``) and o
 ``auvtrack._core`` (its submodules), every public method and settable property of their classes,
 and the command line ``auvtrack.cli.main(argv)`` are discovered by introspection, so that a new
 function is fuzzed without an edit here. Case ``i`` of a run with seed ``s`` calls target
-``i mod N`` (N targets, sorted by name) with arguments drawn from ``random.Random(f"{s}:{i}")``:
-the numbers and arrays a caller may mean (the shapes the numpydoc ``Parameters`` section names,
+``i mod N`` (N targets sorted by name, then the CLI once more for every ten of them) with
+arguments drawn from ``random.Random(f"{s}:{i}")``: the numbers and arrays a caller may mean (the shapes the numpydoc ``Parameters`` section names,
 instances of the package's own classes) mixed with hostile ones (NaN, +-Inf, huge and negative
 numbers, complex, bool, str, bytes, None, nested and ragged lists, numpy arrays of every dtype
 and of many shapes including 0-d, read-only, non-contiguous, byte-swapped and broadcast views
@@ -707,6 +707,8 @@ def worker(seed: int, start: int, stop: int, report: Any) -> None:
         cli_options = cli_parser_options(auvtrack)
     targets = discover(auvtrack)
     by_name = {t.name: t for t in targets}
+    # The command line is one target but a whole program: it gets about a tenth of the cases.
+    targets += [t for t in targets if t.kind == "cli"] * (len(targets) // 10)
     signal.signal(signal.SIGINT, _on_sigint)
     home = Path(tempfile.mkdtemp(prefix="auvtrack-fuzz-"))
     os.chdir(home)
