@@ -5,15 +5,15 @@ Every public callable of ``auvtrack`` (its modules found with ``pkgutil``) and o
 and the command line ``auvtrack.cli.main(argv)`` are discovered by introspection, so that a new
 function is fuzzed without an edit here. Case ``i`` of a run with seed ``s`` calls target
 ``i mod N`` (N targets sorted by name, then the CLI once more for every ten of them) with
-arguments drawn from ``random.Random(f"{s}:{i}")``: the numbers and arrays a caller may mean (the shapes the numpydoc ``Parameters`` section names,
-instances of the package's own classes) mixed with hostile ones (NaN, +-Inf, huge and negative
-numbers, complex, bool, str, bytes, None, nested and ragged lists, numpy arrays of every dtype
-and of many shapes including 0-d, read-only, non-contiguous, byte-swapped and broadcast views
-such as ``np.broadcast_to(0.0, (10**12,))``, and objects whose ``__float__``, ``__index__``,
-``__len__`` or ``__array__`` raise). Half of the cases run with warnings turned into errors, as
-pytest's ``filterwarnings = error`` does. CLI cases build argument lists from the parser's own
-options with values from a pool of hostile strings, shipped and mutated scenario and vehicle
-files, and temporary directories.
+arguments drawn from ``random.Random(f"{s}:{i}")``: the numbers and arrays a caller may mean (the
+shapes the numpydoc ``Parameters`` section names, instances of the package's own classes) mixed with
+hostile ones (NaN, +-Inf, huge and negative numbers, complex, bool, str, bytes, None, nested and
+ragged lists, numpy arrays of every dtype and of many shapes including 0-d, read-only,
+non-contiguous, byte-swapped and broadcast views such as ``np.broadcast_to(0.0, (10**12,))``, and
+objects whose ``__float__``, ``__index__``, ``__len__`` or ``__array__`` raise). Half of the cases
+run with warnings turned into errors, as pytest's ``filterwarnings = error`` does. CLI cases build
+argument lists from the parser's own options with values from a pool of hostile strings, shipped and
+mutated scenario and vehicle files, and temporary directories.
 
 The oracle (docs/robustness.md, section 6):
 
