@@ -34,7 +34,8 @@
 #      What remains is every test of argument handling (test_robustness.py's table of over a
 #      thousand bad arguments), the scenario, thruster, waypoint, vehicle, batch, Monte-Carlo,
 #      metrics, user-controller and safe_io tests.
-#   3. Runs the Python-level fuzzer tests/fuzz/fuzz_python.py under the same sanitizers for
+#   3. Runs the fuzzer's own test (tests/fuzz/test_fuzz_python.py), then the Python-level
+#      fuzzer tests/fuzz/fuzz_python.py under the same sanitizers for
 #      PY_FUZZ_SECONDS (default 60): arbitrary objects into every public callable of auvtrack
 #      and auvtrack._core and into the command line; it fails on a crash, an ASan/UBSan report,
 #      a hang or an undocumented exception, and writes a reproducer to build/fuzz-python/.
@@ -101,6 +102,8 @@ LD_PRELOAD="$AUVTRACK_ASAN_PRELOAD" "$PY" -m pytest -q -p no:cacheprovider \
 
 echo "== 3/3: the Python-level fuzzer for ${PY_FUZZ_SECONDS} s under the sanitizers"
 fuzz_status=0
+# First the fuzzer's own test: it must report a crash, a hang and an undocumented exception.
+"$PY" -m pytest -q -p no:cacheprovider tests/fuzz/test_fuzz_python.py || fuzz_status=$?
 "$PY" tests/fuzz/fuzz_python.py --seconds "$PY_FUZZ_SECONDS" --seed "$PY_FUZZ_SEED" \
   --out build/fuzz-python --preload "$AUVTRACK_ASAN_PRELOAD" || fuzz_status=$?
 
