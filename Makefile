@@ -155,7 +155,7 @@ test-sanitizers: system-deps
 # the fast Python tests run against it with the runtimes preloaded, then PY_FUZZ_SECONDS (60) of
 # the Python-level fuzzer (tests/fuzz/fuzz_python.py) under them; tools/run_sanitizers_python.sh
 # says which tests and why. `make fuzz-python` is the fuzzer alone against the regular install
-# (about 70 cases a second instead of about 15).
+# (about 75 cases a second instead of about 30 under ASan, on a busy 2-core machine).
 PY_FUZZ_SECONDS ?= 60
 .PHONY: test-sanitizers-python fuzz-python
 test-sanitizers-python: system-deps venv
