@@ -8,23 +8,18 @@
 # `make test-python`). A summary table is printed at the end; any failure fails the script.
 #
 # What it costs, and what keeps it down (make test's time budget, CONTRIBUTING.md):
-#   - The wheels are built with -O1 and without link-time optimisation (WHEEL_OPT,
-#     CMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG", CMAKE_INTERPROCEDURAL_OPTIMIZATION=OFF, which
-#     stops pybind11's -flto): they test the Python layer, the bindings and the ABI on each
-#     Python, not speed, and build in a fraction of the time of -O3 with LTO (the figures are
-#     in CONTRIBUTING.md). The results are the same:
-#     the tests compare with tolerances of 1e-9, far above what a different optimisation level
-#     changes. The wheel of the project's own .venv Python is built with the same settings as
-#     `make install` (-O3) instead, so that its build directory (build/<wheel tag>) is reused
-#     as it is rather than rebuilt.
+#   - The wheels are built as `make install` builds (-O3, pybind11's LTO); the wheel of the
+#     project's own .venv Python reuses `make install`'s build directory (build/<wheel tag>).
+#     -O1 without LTO was measured and is no faster: the build is bound by the front end
+#     (Eigen and pybind11 templates), and -O3 with LTO defers code generation to a short link
+#     (27 s of CPU for the 17 units) while -O1 generates code in every unit (CONTRIBUTING.md).
 #   - The venv with the newest numpy is made once (the wheel, numpy, pytest, hypothesis and the
 #     package's dependencies); the one with the oldest numpy is a copy of it in which only numpy
 #     is replaced.
 #   - With JOBS >= 2 the two test runs of a Python (oldest and newest numpy) run side by side.
 #
 # Usage: tools/test_pythons.sh [VERSION ...]     (default: 3.9 3.10 3.11 3.12 3.13)
-# Environment: PYENV_VERSIONS (default ~/.pyenv/versions), JOBS (default 2), WHEEL_OPT (default
-# -O1) and WHEEL_LTO (default OFF): WHEEL_OPT=-O3 WHEEL_LTO=ON builds the wheels as a release.
+# Environment: PYENV_VERSIONS (default ~/.pyenv/versions), JOBS (default 2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -69,16 +64,10 @@ for version in "${versions[@]}"; do
     "$builder/bin/python" -m pip install "${pip_flags[@]}" "scikit-build-core>=0.10" pybind11==3.1.0 ninja
   fi
   rm -f "$work/wheels"/auvtrack-*-cp${version/./}-*.whl
-  opt_settings=()
-  if [ "$builder" != .venv ]; then
-    opt_settings=(--config-settings="cmake.define.CMAKE_CXX_FLAGS_RELEASE=${WHEEL_OPT:--O1} -DNDEBUG"
-      --config-settings=cmake.define.CMAKE_INTERPROCEDURAL_OPTIMIZATION="${WHEEL_LTO:-OFF}")
-  fi
-  # Otherwise the same CMake options as `make install`, so that the main Python's build
-  # directory (build/<wheel tag>) is reused incrementally rather than rebuilt.
+  # The same CMake options as `make install`, so that the main Python's build directory
+  # (build/<wheel tag>) is reused incrementally rather than rebuilt.
   CMAKE_BUILD_PARALLEL_LEVEL=${JOBS:-2} "$builder/bin/python" -m pip wheel "${pip_flags[@]}" \
-    --no-build-isolation --no-deps --config-settings=cmake.define.AUVTRACK_WERROR=ON \
-    ${opt_settings[@]+"${opt_settings[@]}"} -w "$work/wheels" .
+    --no-build-isolation --no-deps --config-settings=cmake.define.AUVTRACK_WERROR=ON -w "$work/wheels" .
   wheel=$(ls "$work/wheels"/auvtrack-*-cp${version/./}-*.whl)
   newest="$work/py$version-numpy-newest"
   oldest="$work/py$version-numpy-oldest"
@@ -92,10 +81,12 @@ for version in "${versions[@]}"; do
   sed -i "s|$newest|$oldest|g" "$oldest/pyvenv.cfg"
   "$oldest/bin/python" -m pip install "${pip_flags[@]}" "$wheel" "numpy==$(oldest_numpy "$version")"
   # Run from an empty directory so that the installed package, not python/, is imported.
+  # (A failing suite must not end the script under set -e: its status goes to a file.)
   run_suite() {
+    local rc=0
     (cd "$1" && "$1/bin/python" -m pytest -q -p no:cacheprovider -c "$root/pyproject.toml" \
-      --rootdir "$root" -m "not slow and not embedded" "$root/tests/python") >"$1/pytest.log" 2>&1
-    echo $? >"$1/pytest.status"
+      --rootdir "$root" -m "not slow and not embedded" "$root/tests/python") >"$1/pytest.log" 2>&1 || rc=$?
+    echo "$rc" >"$1/pytest.status"
   }
   if [ "${JOBS:-2}" -ge 2 ]; then
     run_suite "$oldest" &
