@@ -864,6 +864,8 @@ class Findings:
 def drive(args: argparse.Namespace) -> int:
     """Run cases in workers until the budget is spent; print counts; 1 if anything was found."""
     out = Path(args.out)
+    for stale in out.glob("finding-*.txt"):  # the findings of an earlier run
+        stale.unlink()
     deadline = time.monotonic() + args.seconds
     first, last = args.start, args.start + args.cases
     outcomes: Counter = Counter()
