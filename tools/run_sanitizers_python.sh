@@ -57,15 +57,17 @@ SANITIZE="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame
 
 echo "== 1/3: the extension under AddressSanitizer + UndefinedBehaviorSanitizer ($BUILD, $CXX_SAN)"
 # build-type None: the flags below are the whole optimisation setting and NDEBUG stays undefined.
-# CMAKE_INTERPROCEDURAL_OPTIMIZATION=OFF stops pybind11 from adding -flto (which it does for every
-# build type but Debug and RelWithDebInfo): link-time optimisation would move all the code
-# generation into one long link step and blur the sanitizers' stack traces.
+# pybind11 adds -flto here (it does for every build type but Debug and RelWithDebInfo), so the
+# sanitizers' instrumentation and the code generation happen in the link step (about 10 of the
+# 27 minutes of a first build at one job on a busy machine). Turning it off
+# (CMAKE_INTERPROCEDURAL_OPTIMIZATION=OFF) moves that work into the units, where g++ 12 then
+# reports a false -Wmaybe-uninitialized in pid_se3.hpp:86 under -fsanitize and -Werror fails the
+# build: left as it is until that is settled.
 # The link flags put the sanitizer runtimes in the module's DT_NEEDED, so that a missing
 # LD_PRELOAD fails at import ("ASan runtime does not come first") instead of running unchecked.
 CMAKE_BUILD_PARALLEL_LEVEL=$JOBS "$PY" -m pip install --disable-pip-version-check -q --no-input \
   --no-build-isolation --no-deps --upgrade --target "$SITE" \
   -Cbuild-dir="$BUILD/build" -Ccmake.build-type=None \
-  -Ccmake.define.CMAKE_INTERPROCEDURAL_OPTIMIZATION=OFF \
   -Ccmake.define.CMAKE_CXX_COMPILER="$CXX_SAN" \
   -Ccmake.define.CMAKE_CXX_FLAGS="$SANITIZE -O1 -g1" \
   -Ccmake.define.CMAKE_MODULE_LINKER_FLAGS="$SANITIZE" \
