@@ -822,7 +822,7 @@ class Worker:
             self.proc.wait(timeout=10)
         os.close(self.report)
         self.stderr.seek(0)
-        return self.stderr.read()[-20000:].decode(errors="replace")
+        return self.stderr.read()[-200000:].decode(errors="replace")
 
 
 class Findings:
@@ -841,12 +841,19 @@ class Findings:
         if key in self.first:
             return
         self.out.mkdir(parents=True, exist_ok=True)
+        # A sanitizer's report is kept from its first line (its stack traces are long); anything
+        # else (a traceback) by its end.
+        starts = [
+            detail.find(m) for m in ("ERROR: AddressSanitizer", "runtime error:", "Fatal Python")
+        ]
+        starts = [i for i in starts if i >= 0]
+        detail = detail[min(starts) : min(starts) + 8000] if starts else detail[-6000:]
         path = self.out / f"finding-{self.seed}-{info['case']}.txt"
         replay = f"python tests/fuzz/fuzz_python.py --replay {self.seed}:{info['case']}"
         path.write_text(
             f"finding: {kind}\ntarget: {info['target']}\nwarnings as errors: {info['strict']}\n"
             f"call: {info['call']}\nreplay: {replay}  (add --preload for the sanitized build)\n\n"
-            f"{detail[-6000:]}\n"
+            f"{detail}\n"
         )
         self.first[key] = (info["case"], path)
 
