@@ -7,6 +7,17 @@
 # test suite (pytest -m "not slow and not embedded"; the full suite runs on the main Python in
 # `make test-python`). A summary table is printed at the end; any failure fails the script.
 #
+# What it costs, and what keeps it down (make test's time budget, CONTRIBUTING.md):
+#   - The wheels are built as `make install` builds (-O3, pybind11's LTO); the wheel of the
+#     project's own .venv Python reuses `make install`'s build directory (build/<wheel tag>).
+#     -O1 without LTO was measured and is no faster: the build is bound by the front end
+#     (Eigen and pybind11 templates), and -O3 with LTO defers code generation to a short link
+#     (27 s of CPU for the 17 units) while -O1 generates code in every unit (CONTRIBUTING.md).
+#   - The venv with the newest numpy is made once (the wheel, numpy, pytest, hypothesis and the
+#     package's dependencies); the one with the oldest numpy is a copy of it in which only numpy
+#     is replaced.
+#   - With JOBS >= 2 the two test runs of a Python (oldest and newest numpy) run side by side.
+#
 # Usage: tools/test_pythons.sh [VERSION ...]     (default: 3.9 3.10 3.11 3.12 3.13)
 # Environment: PYENV_VERSIONS (default ~/.pyenv/versions), JOBS (default 2).
 set -euo pipefail
@@ -58,17 +69,37 @@ for version in "${versions[@]}"; do
   CMAKE_BUILD_PARALLEL_LEVEL=${JOBS:-2} "$builder/bin/python" -m pip wheel "${pip_flags[@]}" \
     --no-build-isolation --no-deps --config-settings=cmake.define.AUVTRACK_WERROR=ON -w "$work/wheels" .
   wheel=$(ls "$work/wheels"/auvtrack-*-cp${version/./}-*.whl)
-  for which in oldest newest; do
-    if [ "$which" = oldest ]; then spec="numpy==$(oldest_numpy "$version")"; else spec=numpy; fi
-    env="$work/py$version-numpy-$which"
-    rm -rf "$env"
-    "$python" -m venv "$env"
-    "$env/bin/python" -m pip install "${pip_flags[@]}" "$wheel" "$spec" pytest hypothesis
+  newest="$work/py$version-numpy-newest"
+  oldest="$work/py$version-numpy-oldest"
+  rm -rf "$newest" "$oldest"
+  "$python" -m venv "$newest"
+  "$newest/bin/python" -m pip install "${pip_flags[@]}" "$wheel" numpy pytest hypothesis
+  # A copy of the venv (its scripts are not used: everything runs as bin/python -m ...), with
+  # numpy replaced by the oldest supported one; the wheel is named again so that pip re-resolves
+  # its dependencies (matplotlib) against that numpy, as a fresh venv would.
+  cp -a "$newest" "$oldest"
+  sed -i "s|$newest|$oldest|g" "$oldest/pyvenv.cfg"
+  "$oldest/bin/python" -m pip install "${pip_flags[@]}" "$wheel" "numpy==$(oldest_numpy "$version")"
+  # Run from an empty directory so that the installed package, not python/, is imported.
+  # (A failing suite must not end the script under set -e: its status goes to a file.)
+  run_suite() {
+    local rc=0
+    (cd "$1" && "$1/bin/python" -m pytest -q -p no:cacheprovider -c "$root/pyproject.toml" \
+      --rootdir "$root" -m "not slow and not embedded" "$root/tests/python") >"$1/pytest.log" 2>&1 || rc=$?
+    echo "$rc" >"$1/pytest.status"
+  }
+  if [ "${JOBS:-2}" -ge 2 ]; then
+    run_suite "$oldest" &
+    run_suite "$newest"
+    wait
+  else
+    run_suite "$oldest"
+    run_suite "$newest"
+  fi
+  for env in "$oldest" "$newest"; do
     numpy=$("$env/bin/python" -c 'import numpy; print(numpy.__version__)')
-    # Run from an empty directory so that the installed package, not python/, is imported.
     log="$env/pytest.log"
-    if (cd "$env" && "$env/bin/python" -m pytest -q -p no:cacheprovider -c "$root/pyproject.toml" \
-          --rootdir "$root" -m "not slow and not embedded" "$root/tests/python") >"$log" 2>&1; then
+    if [ "$(cat "$env/pytest.status")" = 0 ]; then
       result=$(tail -n 1 "$log" | sed 's/^=* *//; s/ *=*$//')
     else
       result="FAILED: $(tail -n 1 "$log" | sed 's/^=* *//; s/ *=*$//') (see $log)"
