@@ -113,7 +113,7 @@ format: system-deps venv
 .PHONY: dev check
 dev: system-deps venv $(VENV)/.editable
 $(VENV)/.editable:
-	$(PIP) install $(PIP_FLAGS) --no-build-isolation --no-deps -e . \
+	CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) $(PIP) install $(PIP_FLAGS) --no-build-isolation --no-deps -e . \
 	  -Ceditable.rebuild=true -Ceditable.verbose=false -Cbuild-dir=build/editable -Ccmake.define.AUVTRACK_WERROR=ON
 	rm -f $(VENV)/.installed
 	touch $@

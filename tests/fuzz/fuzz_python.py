@@ -32,8 +32,12 @@ The oracle (docs/robustness.md, section 6):
 Each finding is written to ``--out`` as ``finding-<seed>-<case>.txt``: the target, the
 arguments (repr), the traceback or the worker's last output (the sanitizer's report) and the
 command that replays it, ``python tests/fuzz/fuzz_python.py --replay SEED:CASE``. The run ends
-after ``--seconds`` (or ``--cases``), prints the counts per outcome and per target, and exits 1
-if anything was found.
+after ``--seconds`` (or ``--cases``) and prints the counts per outcome and per target. It exits 1
+if a finding of a failing kind was found: with ``--fail-on all`` (the default) every finding;
+with ``--fail-on severe`` (what CI runs) a crash, a hang, unbounded memory, a KeyboardInterrupt
+nobody asked for or a CLI exit status other than 0, 1, 2 (130 after the fuzzer's own Ctrl-C),
+while the undocumented exception types are still reported and written but do not fail the run
+(docs/robustness.md, section 7, says which remain).
 """
 
 from __future__ import annotations
@@ -756,6 +760,8 @@ def _run_one(target: Target, func: Any, args: list, kwargs: dict, strict: bool) 
                 import auvtrack.cli
 
                 code = auvtrack.cli.main(args[0])
+                if code == 130 and _interrupt_requested:  # the documented Ctrl-C status
+                    return "KeyboardInterrupt", ""
                 if code not in (0, 1, 2):
                     return "finding:exit code", f"main returned {code!r}"
                 return f"exit {code}", ""
@@ -825,6 +831,10 @@ class Worker:
         return self.stderr.read()[-200000:].decode(errors="replace")
 
 
+#: The kinds of finding that fail a ``--fail-on severe`` run (the first word of the kind).
+SEVERE = ("crash", "hang", "memory", "KeyboardInterrupt", "exit")
+
+
 class Findings:
     """The findings of a run, one reproducer file per distinct (target, kind of failure)."""
 
@@ -859,6 +869,12 @@ class Findings:
 
     def __len__(self) -> int:
         return sum(self.count.values())
+
+    def failing(self, fail_on: str) -> int:
+        """How many findings fail the run: all of them, or only the SEVERE kinds."""
+        if fail_on == "all":
+            return len(self)
+        return sum(n for (_, kind), n in self.count.items() if kind.split(" ")[0] in SEVERE)
 
     def print(self) -> None:
         """One line per distinct finding: kind, target, how often, the reproducer."""
@@ -953,7 +969,10 @@ def drive(args: argparse.Namespace) -> int:
     for outcome, n in sorted(outcomes.items()):
         print(f"  {outcome:40s} {n}")
     findings.print()
-    return 1 if len(findings) else 0
+    failing = findings.failing(args.fail_on)
+    if args.fail_on == "severe":
+        print(f"failing (--fail-on severe: {', '.join(SEVERE)}): {failing}")
+    return 1 if failing else 0
 
 
 def replay(args: argparse.Namespace) -> int:
@@ -978,6 +997,13 @@ def main(argv: Optional[list] = None) -> int:
     p.add_argument("--max-rss-mb", type=float, default=4096.0)
     p.add_argument("--out", default="build/fuzz-python", help="where findings are written")
     p.add_argument("--preload", default="", help="LD_PRELOAD for the workers (sanitizers)")
+    p.add_argument(
+        "--fail-on",
+        choices=("all", "severe"),
+        default="all",
+        help="exit 1 on every finding (all) or on crashes, hangs, memory, stray "
+        "KeyboardInterrupts and CLI exit codes only (severe)",
+    )
     p.add_argument("--replay", default=None, metavar="SEED:CASE")
     p.add_argument("--list", action="store_true", help="print the targets and exit")
     p.add_argument("--worker", default=None, help=argparse.SUPPRESS)

@@ -40,3 +40,20 @@ def test_fuzzer_reports_crashes_hangs_and_undocumented_exceptions_only(tmp_path)
     assert len(files) == 3, files
     crash = next(p for p in out.iterdir() if "crash" in p.read_text().splitlines()[0])
     assert "replay: python tests/fuzz/fuzz_python.py --replay 1:" in crash.read_text()
+
+
+def test_fail_on_severe_counts_crashes_and_hangs_but_not_exception_types(tmp_path):
+    env = dict(os.environ, AUVTRACK_FUZZ_TARGETS=str(HERE / "selftest_targets.py"))
+    env.pop("LD_PRELOAD", None)
+    proc = subprocess.run(
+        [sys.executable, str(HERE / "fuzz_python.py"), "--cases", "7", "--seconds", "120"]
+        + ["--timeout", "1", "--grace", "2", "--fail-on", "severe", "--out", str(tmp_path)],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    report = proc.stdout
+    assert proc.returncode == 1, report + proc.stderr
+    assert "findings: 3 (3 distinct)" in report, report  # all three still reported
+    assert "): 2" in report.splitlines()[-1], report  # the crash and the hang fail the run
