@@ -34,6 +34,7 @@ import numpy as np
 
 from . import _core, resources
 from . import controllers as _controllers
+from . import scenario_schema as _schema
 from . import thrusters as thr
 from . import trajectories as _trajectories
 from .controllers import AnyController as Controller
@@ -42,8 +43,6 @@ from .scenario_result import ScenarioResult
 from .scenario_schema import (
     _REQUIRED,
     _TOP,
-    BUILTIN_VEHICLES,
-    SECTIONS,
     _controller_spec,
     _current,
     _disturbance,
@@ -65,6 +64,14 @@ from .scenario_schema import (
 from .simulation import _record_arg, cancel_kwargs
 from .trajectories import Trajectory
 from .vehicles import Vehicle
+
+#: Names accepted by ``[vehicle] builtin``, mapped to the shipped vehicle files (defined in
+#: :mod:`auvtrack.scenario_schema`).
+BUILTIN_VEHICLES = _schema.BUILTIN_VEHICLES
+
+#: Every section of a scenario file and the keys it accepts (defined in
+#: :mod:`auvtrack.scenario_schema`).
+SECTIONS = _schema.SECTIONS
 
 __all__ = [
     "BUILTIN_VEHICLES",
