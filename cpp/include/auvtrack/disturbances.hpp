@@ -66,7 +66,7 @@ template <typename S, int Dim, class Gen>
 [[nodiscard]] inline Eigen::Matrix<S, Dim, 1> standard_normal_vector(Gen& gen) noexcept {
   Eigen::Matrix<S, Dim, 1> n;
   for (int i = 0; i < Dim; i += 2) {
-    double n0, n1;
+    double n0 = 0.0, n1 = 0.0;  // both written by standard_normal_pair
     standard_normal_pair(gen, n0, n1);
     n[i] = static_cast<S>(n0);
     if (i + 1 < Dim) n[i + 1] = static_cast<S>(n1);

@@ -147,7 +147,7 @@ class VirtualVelocity {
   struct Terms {
     Matrix3<S> Rt, RtRd, E;
     Vector3<S> e_p, w_ff;
-    S n, em, g;
+    S n = S(0), em = S(0), g = S(0);
     Eigen::Quaternion<S> q;
     Vector6<S> V_r;
   };
