@@ -123,36 +123,6 @@ def check_output_file(path: PathLike, *, what: str = "--out") -> Path:
 
 
 @contextlib.contextmanager
-def atomic_writer(path: PathLike, mode: str = "w", **open_kwargs: Any) -> Iterator[IO[Any]]:
-    """Opens a temporary file beside ``path``; on success it replaces ``path`` atomically.
-
-    ``mode`` is ``"w"`` (text; ``newline``/``encoding`` may be given, UTF-8 by default) or
-    ``"wb"``. If the block raises (or the write, flush or fsync fails), the temporary file is
-    removed and ``path`` is left as it was.
-    """
-    if mode not in ("w", "wb"):
-        raise ValueError(f"mode: 'w' or 'wb', not {mode!r}")
-    target = Path(os.fspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    try:
-        if mode == "w":
-            open_kwargs.setdefault("encoding", "utf-8")
-        with os.fdopen(fd, mode, **open_kwargs) as f:
-            yield f
-            f.flush()
-            os.fsync(f.fileno())
-        # mkstemp creates 0600; give the file the permissions a plain open() would have.
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, target)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-
-
-@contextlib.contextmanager
 def atomic_path(path: PathLike) -> Iterator[str]:
     """A temporary path beside ``path`` (same suffix) for writers that need a file name.
 
@@ -165,6 +135,7 @@ def atomic_path(path: PathLike) -> Iterator[str]:
     os.close(fd)
     try:
         yield tmp
+        # mkstemp creates 0600; give the file the permissions a plain open() would have.
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
@@ -173,6 +144,24 @@ def atomic_path(path: PathLike) -> Iterator[str]:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         raise
+
+
+@contextlib.contextmanager
+def atomic_writer(path: PathLike, mode: str = "w", **open_kwargs: Any) -> Iterator[IO[Any]]:
+    """Opens a temporary file beside ``path``; on success it replaces ``path`` atomically.
+
+    ``mode`` is ``"w"`` (text; ``newline``/``encoding`` may be given, UTF-8 by default) or
+    ``"wb"``. If the block raises (or the write, flush or fsync fails), the temporary file is
+    removed and ``path`` is left as it was.
+    """
+    if mode not in ("w", "wb"):
+        raise ValueError(f"mode: 'w' or 'wb', not {mode!r}")
+    if mode == "w":
+        open_kwargs.setdefault("encoding", "utf-8")
+    with atomic_path(path) as tmp, open(tmp, mode, **open_kwargs) as f:
+        yield f
+        f.flush()
+        os.fsync(f.fileno())
 
 
 def write_text(path: PathLike, text: str) -> str:
