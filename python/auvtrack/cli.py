@@ -588,10 +588,16 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             )
             return 2
         try:
-            from .reproduce import run_paper
+            from .reproduce import resolve_vehicle, run_paper
         except ImportError as exc:
             print(f"auvtrack: error: cannot load the simulation core: {exc}", file=sys.stderr)
             return 1
+        # Every argument is checked before --out is created: a bad --vehicle leaves no folder.
+        try:
+            resolve_vehicle(args.vehicle)
+        except ValueError as exc:
+            print(f"auvtrack reproduce: error: {exc}", file=sys.stderr)
+            return 2
         if _output_dir("reproduce", args) is None:
             return 2
         try:

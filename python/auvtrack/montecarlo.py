@@ -902,8 +902,10 @@ def run(
     finally:
         if bar is not None:
             bar.close()
-        if own:
+        if own_threads:
             pool.shutdown(wait=True, cancel_futures=True)
+        elif own:  # a Dask client's executor: no cancel_futures (its futures were cancelled)
+            pool.shutdown(wait=True)
     if interrupted:
         # Keep what finished, also the runs that completed while the pool shut down.
         seen = {r["index"] for r in rows}

@@ -170,10 +170,14 @@ def test_cli_version_and_usage(capsys):
 
 
 def test_cli_unwritable_output(tmp_path, capsys):
+    # --out is checked before any run (issue 12): a path under a file is refused as an invalid
+    # argument (exit 2), naming --out, and the file is left as it was.
     blocker = tmp_path / "file"
     blocker.write_text("not a directory")
-    assert cli.main(["reproduce", "--out", str(blocker / "sub"), "--dt", "0.1", "--quiet"]) == 1
-    assert "error" in capsys.readouterr().err
+    assert cli.main(["reproduce", "--out", str(blocker / "sub"), "--dt", "0.1", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "error" in err and "--out" in err
+    assert blocker.read_text() == "not a directory"
 
 
 # --------------------------------------------------------------------------- both vehicles
