@@ -147,12 +147,35 @@ inline std::string number_string(double x) {
 
 /// Raises what a failed numpy conversion of argument `name` left pending: numpy's own
 /// ValueError, TypeError, OverflowError or RecursionError (a ragged list, an object numpy cannot
-/// read, a self-referencing sequence) as a ValueError naming the argument (the original chained
-/// as its cause); anything else (a warning turned into an error, KeyboardInterrupt, MemoryError)
+/// read, a self-referencing sequence; numpy < 1.24's VisibleDeprecationWarning for a ragged list
+/// under warnings-as-errors too) as a ValueError naming the argument (the original chained as its
+/// cause); anything else (a warning turned into an error, KeyboardInterrupt, MemoryError)
 /// unchanged. Never returns: a failed conversion's null result is never used.
+/// True when the pending exception is numpy's VisibleDeprecationWarning turned into an error:
+/// numpy < 1.24 warns (instead of raising ValueError) on a ragged nested sequence. The pending
+/// exception is kept pending.
+inline bool pending_is_numpy_ragged_warning() {
+  if (!PyErr_ExceptionMatches(PyExc_Warning)) return false;
+  PyObject *type = nullptr, *value = nullptr, *traceback = nullptr;
+  PyErr_Fetch(&type, &value, &traceback);  // nothing may run with an exception pending
+  bool matches = false;
+  try {
+    const py::module_ np = py::module_::import("numpy");
+    const py::object where =
+        py::hasattr(np, "exceptions") ? np.attr("exceptions") : static_cast<py::object>(np);
+    if (py::hasattr(where, "VisibleDeprecationWarning"))
+      matches = PyErr_GivenExceptionMatches(type, where.attr("VisibleDeprecationWarning").ptr());
+  } catch (const py::error_already_set&) {
+    matches = false;  // (the lookup's own error is dropped: the original is restored below)
+  }
+  PyErr_Restore(type, value, traceback);
+  return matches;
+}
+
 [[noreturn]] inline void conversion_failed(const char* name, const std::string& expected) {
   if (PyErr_ExceptionMatches(PyExc_ValueError) || PyErr_ExceptionMatches(PyExc_TypeError) ||
-      PyErr_ExceptionMatches(PyExc_OverflowError) || PyErr_ExceptionMatches(PyExc_RecursionError)) {
+      PyErr_ExceptionMatches(PyExc_OverflowError) || PyErr_ExceptionMatches(PyExc_RecursionError) ||
+      pending_is_numpy_ragged_warning()) {
     py::raise_from(PyExc_ValueError, (std::string(name) +
                                       " must be an array of real numbers "
                                       "with shape " +
@@ -416,8 +439,11 @@ inline std::int64_t integer_arg(const Integer& x, const char* name, std::int64_t
     return std::string(name) + " must be an integer in [" + std::to_string(lo) + ", " +
            std::to_string(hi) + "]";
   };
+  // numpy's bool scalar is refused before __index__, which numpy (1.x to 2.2 at least) answers
+  // with a DeprecationWarning (an error under warnings-as-errors) rather than a TypeError.
   if (o == nullptr || x.obj.is_none() || PyBool_Check(o) || PyFloat_Check(o) ||
       PyUnicode_Check(o) || PyBytes_Check(o) || PyComplex_Check(o) ||
+      py::isinstance(x.obj, py::module_::import("numpy").attr("bool_")) ||
       (py::isinstance<py::array>(x.obj) &&
        py::reinterpret_borrow<py::array>(x.obj).dtype().kind() == 'b'))
     fail(range() + ", got " + type_name(x.obj) + " " + std::string(py::repr(x.obj)).substr(0, 40));
