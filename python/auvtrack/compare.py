@@ -84,6 +84,14 @@ class ComparisonResult:
             f"{self.suite.name!r}: {len(self.rows)} runs in {self.wall_time:.1f} s)"
         )
 
+    def vehicles(self) -> list[str]:
+        """The vehicles of the result's cells, in the order of the suite."""
+        return list(dict.fromkeys(v for _, v, _ in self.cells))
+
+    def conditions(self, vehicle: str) -> list[str]:
+        """The conditions run on ``vehicle``, in the order of the suite."""
+        return list(dict.fromkeys(c for c, v, _ in self.cells if v == vehicle))
+
     def runs_of(self, condition: str) -> int:
         """Runs per controller and vehicle of a condition of the suite."""
         return next(c.runs for c in self.suite.conditions if c.name == condition)

@@ -54,22 +54,6 @@ def _style(i: int) -> dict[str, str]:
     return {"color": COLORS[i % len(COLORS)], "marker": MARKERS[i % len(MARKERS)]}
 
 
-def _vehicles(result: ComparisonResult) -> list[str]:
-    out: list[str] = []
-    for _, v, _ in result.cells:
-        if v not in out:
-            out.append(v)
-    return out
-
-
-def _conditions(result: ComparisonResult, vehicle: str) -> list[str]:
-    out: list[str] = []
-    for c, v, _ in result.cells:
-        if v == vehicle and c not in out:
-            out.append(c)
-    return out
-
-
 #: What :func:`envelopes` can draw: the trace key, the axis label, the title and the y range.
 _ERRORS = {
     "position": ("|p - p_d| (m)", "Position error", (1e-4, 20.0)),
@@ -87,7 +71,7 @@ def envelopes(
     every condition of ``vehicle``; values below the axis (converged to within 1e-4 m or
     1e-5 rad) are clipped."""
     ylabel, name, ylim = _ERRORS[which]
-    conditions = _conditions(result, vehicle)
+    conditions = result.conditions(vehicle)
     labels = [s.label for s in result.controllers]
     cols = min(4, len(conditions))
     rows = math.ceil(len(conditions) / cols)
@@ -151,14 +135,14 @@ def envelopes(
 
 def success_bars(result: ComparisonResult, path: Union[str, os.PathLike]) -> str:
     """Success rates per condition and controller with 95 % Wilson intervals, per vehicle."""
-    vehicles = _vehicles(result)
+    vehicles = result.vehicles()
     labels = [s.label for s in result.controllers]
     n = len(labels)
     fig, axes = plt.subplots(len(vehicles), 1, figsize=(13.0, 3.0 * len(vehicles) + 0.6))
     axes = np.atleast_1d(axes)
     width = 0.8 / n
     for ax, vehicle in zip(axes, vehicles):
-        conditions = _conditions(result, vehicle)
+        conditions = result.conditions(vehicle)
         x = np.arange(len(conditions))
         for i, label in enumerate(labels):
             rate, low, high, xs = [], [], [], []
@@ -208,7 +192,7 @@ def effort_accuracy(result: ComparisonResult, path: Union[str, os.PathLike]) -> 
     every run of the suite that raised nothing, with the interquartile ranges as bars (bold), and
     the median of each condition (faint). The axes span the bold points; the faint points of
     runs far outside (divergences) are left out."""
-    vehicles = _vehicles(result)
+    vehicles = result.vehicles()
     labels = [s.label for s in result.controllers]
     fig, axes = plt.subplots(1, len(vehicles), figsize=(5.6 * len(vehicles), 4.6), squeeze=False)
     for ax, vehicle in zip(axes[0], vehicles):
@@ -280,7 +264,7 @@ def write_all(result: ComparisonResult, out_dir: Union[str, os.PathLike], fmt: s
         "success": success_bars(result, out / f"success_rates.{fmt}"),
         "effort": effort_accuracy(result, out / f"effort_accuracy.{fmt}"),
     }
-    for vehicle in _vehicles(result):
+    for vehicle in result.vehicles():
         for which in _ERRORS:
             figures[f"envelopes_{which}_{vehicle}"] = envelopes(
                 result, vehicle, out / f"envelopes_{which}_{vehicle}.{fmt}", which

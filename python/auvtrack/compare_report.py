@@ -82,22 +82,6 @@ def _success(cell: dict[str, Any]) -> str:
     )
 
 
-def _vehicles(result: ComparisonResult) -> list[str]:
-    out: list[str] = []
-    for _, v, _ in result.cells:
-        if v not in out:
-            out.append(v)
-    return out
-
-
-def _conditions(result: ComparisonResult, vehicle: str) -> list[str]:
-    out: list[str] = []
-    for c, v, _ in result.cells:
-        if v == vehicle and c not in out:
-            out.append(c)
-    return out
-
-
 def _gains(spec: Any) -> str:
     if not spec.gains:
         return "defaults"
@@ -159,8 +143,8 @@ def blocks(result: ComparisonResult, figures: dict[str, str]) -> list[Block]:
     ]
     if "success" in figures:
         out.append(("img", "success rates", figures["success"]))
-    for vehicle in _vehicles(result):
-        conditions = _conditions(result, vehicle)
+    for vehicle in result.vehicles():
+        conditions = result.conditions(vehicle)
         out.append(("h", 3, f"{vehicle}"))
         rows = []
         for c in conditions:
@@ -171,8 +155,8 @@ def blocks(result: ComparisonResult, figures: dict[str, str]) -> list[Block]:
             rows.append(row)
         out.append(("table", ["condition", *labels], rows))
     out.append(("h", 2, "Ranking per condition"))
-    for vehicle in _vehicles(result):
-        conditions = _conditions(result, vehicle)
+    for vehicle in result.vehicles():
+        conditions = result.conditions(vehicle)
         rows = []
         totals: dict[str, list[int]] = {k: [] for k in labels}
         for c in conditions:
@@ -191,8 +175,8 @@ def blocks(result: ComparisonResult, figures: dict[str, str]) -> list[Block]:
         )
         out += [("h", 3, vehicle), ("table", ["condition", *labels], rows)]
     out.append(("h", 2, "Metrics side by side"))
-    for vehicle in _vehicles(result):
-        for c in _conditions(result, vehicle):
+    for vehicle in result.vehicles():
+        for c in result.conditions(vehicle):
             runs = result.runs_of(c)
             ranks = result.ranks.get((c, vehicle), {})
             rows = []
