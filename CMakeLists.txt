@@ -56,8 +56,22 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/auvtrackConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/auvtrackConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_DATADIR}/auvtrack/cmake)
 
+# The extension's binding units (one per bound concept and per registered controller) repeat
+# most of their template instantiations (Eigen's solvers, pybind11's casters, the closed loops).
+# Compiled as unity batches of 10 (two units) the extension takes about a third of the time of
+# 19 separate units (163 s against 536 s of wall time for a wheel on 2 cores, CONTRIBUTING.md),
+# which every `pip install` from source and each of CI's seven extension builds gains. The
+# developer loop (`make dev`) turns it off, so that a change to one binding file recompiles
+# only that file.
+option(AUVTRACK_UNITY_BUILD "Compile the Python extension's binding units in unity batches" ON)
+set(AUVTRACK_UNITY_BATCH_SIZE 10 CACHE STRING "Binding units per unity batch")
+
 if(AUVTRACK_BUILD_PYTHON)
   add_subdirectory(bindings)
+  if(AUVTRACK_UNITY_BUILD)
+    set_target_properties(_core PROPERTIES
+      UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${AUVTRACK_UNITY_BATCH_SIZE})
+  endif()
 endif()
 
 if(AUVTRACK_BUILD_TESTS)

@@ -81,8 +81,10 @@ test-cpp: system-deps
 
 FIRMWARE_BUILD ?=
 PYTEST_MARKS ?=
+# The suite on JOBS worker processes (pytest-xdist): its long tests (a fresh venv's pip install,
+# the firmware example's build, Dask clusters) wait on compilers and subprocesses, not only CPU.
 test-python: install
-	AUVTRACK_FIRMWARE_BUILD=$(FIRMWARE_BUILD) $(PY) -m pytest $(if $(PYTEST_MARKS),-m "$(PYTEST_MARKS)")
+	AUVTRACK_FIRMWARE_BUILD=$(FIRMWARE_BUILD) $(PY) -m pytest -n $(JOBS) $(if $(PYTEST_MARKS),-m "$(PYTEST_MARKS)")
 
 # Every supported CPython (3.9-3.13, those under ~/.pyenv/versions), each with its oldest and
 # newest numpy: tools/test_pythons.sh.
@@ -114,7 +116,8 @@ format: system-deps venv
 dev: system-deps venv $(VENV)/.editable
 $(VENV)/.editable:
 	CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) $(PIP) install $(PIP_FLAGS) --no-build-isolation --no-deps -e . \
-	  -Ceditable.rebuild=true -Ceditable.verbose=false -Cbuild-dir=build/editable -Ccmake.define.AUVTRACK_WERROR=ON
+	  -Ceditable.rebuild=true -Ceditable.verbose=false -Cbuild-dir=build/editable -Ccmake.define.AUVTRACK_WERROR=ON \
+	  -Ccmake.define.AUVTRACK_UNITY_BUILD=OFF
 	rm -f $(VENV)/.installed
 	touch $@
 

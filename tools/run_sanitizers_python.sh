@@ -93,7 +93,7 @@ LD_PRELOAD="$AUVTRACK_ASAN_PRELOAD" "$PY" -c "import auvtrack._core as c, sys; f
 echo "== 2/3: the Python tests against the sanitized extension"
 pytest_status=0
 # shellcheck disable=SC2086
-LD_PRELOAD="$AUVTRACK_ASAN_PRELOAD" "$PY" -m pytest -q -p no:cacheprovider \
+LD_PRELOAD="$AUVTRACK_ASAN_PRELOAD" "$PY" -m pytest -q -p no:cacheprovider -n "${JOBS:-2}" \
   -m "not slow and not embedded and not pil" \
   --ignore=tests/python/test_stubs.py --ignore=tests/python/test_docs.py \
   --ignore=tests/python/test_readme.py --ignore=tests/python/test_examples.py \
