@@ -6,7 +6,9 @@
 :func:`run` runs every controller (:mod:`auvtrack.compare_controllers`) on every condition and
 vehicle of a suite (:mod:`auvtrack.compare_suite`, the standard one by default). Conditions on
 ideal actuators without disturbances go through :func:`auvtrack.simulate_batch` (all the
-built-in and C-ABI controllers of a condition in one batch on C++ threads); the others through
+built-in and C-ABI controllers of a condition in one batch on C++ threads; one
+:func:`auvtrack.simulate` each when the condition records the controllers' internal state or
+virtual velocity, which a batch does not record); the others through
 the scenario loop (:func:`auvtrack.scenario.run`) on a thread pool, the C++ loop releasing the
 GIL, with the runs of a Monte-Carlo set drawn by :func:`auvtrack.montecarlo.sample` from the
 condition's fixed seed, the same draws for every controller. A controller that raises, or whose
@@ -66,6 +68,13 @@ class ComparisonResult:
         Seconds the runs took.
     load_average : tuple of float
         The 1, 5 and 15-minute load averages when the runs ended (``os.getloadavg``).
+    runs : dict
+        With ``run(..., keep_runs=True)``: ``(condition, vehicle, controller)`` to the run
+        objects of its runs in run order (``SimulationResult`` or ``ScenarioResult``; None for
+        a run that raised). Empty otherwise.
+    run_times : dict
+        With ``keep_runs=True``: the same keys to the wall time of each run, s (the runs of one
+        ``simulate_batch`` share the batch's time). Empty otherwise.
     """
 
     suite: Suite
@@ -76,6 +85,8 @@ class ComparisonResult:
     traces: dict[Key, dict[str, np.ndarray]]
     wall_time: float
     load_average: tuple[float, float, float] = field(default=(float("nan"),) * 3)
+    runs: dict[Key, list[Any]] = field(default_factory=dict)
+    run_times: dict[Key, list[float]] = field(default_factory=dict)
 
     def __repr__(self) -> str:
         """Sizes and time, not the tables."""
@@ -118,11 +129,20 @@ def _message(e: BaseException) -> str:
 
 
 class _Job:
-    """One unit of work of the pool: a batch of ideal runs, or one scenario run."""
+    """One unit of work of the pool: a batch of ideal runs, or one run.
+
+    ``fn`` returns one ``(metrics row, error traces, run object)`` per key; :meth:`__call__`
+    adds the job's wall time.
+    """
 
     def __init__(self, keys: list[tuple[Key, int, int]], fn: Callable[[], list[Any]]):
         self.keys = keys  # (cell, run index, seed) of each result fn returns
         self.fn = fn
+
+    def __call__(self) -> tuple[list[Any], float]:
+        t0 = time.perf_counter()
+        out = self.fn()
+        return out, time.perf_counter() - t0
 
 
 def _ideal_jobs(
@@ -143,8 +163,8 @@ def _ideal_jobs(
     def key(s: ControllerSpec) -> tuple[Key, int, int]:
         return ((condition.name, label, s.label), 0, 0)
 
-    def measured(result: Any) -> tuple[dict[str, Any], tuple[np.ndarray, np.ndarray]]:
-        return cm.run_metrics(result, success, *settle), cm.error_traces(result, grid)
+    def measured(result: Any) -> tuple[dict[str, Any], tuple[np.ndarray, np.ndarray], Any]:
+        return cm.run_metrics(result, success, *settle), cm.error_traces(result, grid), result
 
     def single(s: ControllerSpec) -> list[Any]:
         try:
@@ -157,13 +177,16 @@ def _ideal_jobs(
                 initial=sc.initial,
                 control_period=sc.control_period,
                 record_every=sc.record_every,
+                record=condition.record,
             )
         except Exception as e:  # noqa: BLE001 - a user's controller may raise anything
-            return [(cm.failed_run(_message(e)), None)]
+            return [(cm.failed_run(_message(e)), None, None)]
         return [measured(result)]
 
     jobs = []
-    native = [s for s in specs if s.native]
+    # simulate_batch records no optional channels: a condition that asks for them (``record``)
+    # runs every controller on its own through simulate.
+    native = [s for s in specs if s.native] if not condition.record else []
     if native:
 
         def batch() -> list[Any]:
@@ -184,7 +207,7 @@ def _ideal_jobs(
 
         jobs.append(_Job([key(s) for s in native], batch))
     for s in specs:
-        if not s.native:
+        if s not in native:
             jobs.append(_Job([key(s)], functools.partial(single, s)))
     return jobs
 
@@ -211,10 +234,15 @@ def _scenario_jobs(
         try:
             run_sc = scn.from_mapping(draw.data, base_dir=draw.base_dir, source=draw.source)
             # The comparison's controller replaces the suite's placeholder.
-            result = scn.run(run_sc, seed=draw.seed, controller=s.make(run_sc.vehicle))
+            result = scn.run(
+                run_sc,
+                seed=draw.seed,
+                controller=s.make(run_sc.vehicle),
+                record=condition.record,
+            )
         except Exception as e:  # noqa: BLE001 - a user's controller may raise anything
-            return [(cm.failed_run(_message(e)), None)]
-        return [(cm.run_metrics(result, success, *settle), cm.error_traces(result, grid))]
+            return [(cm.failed_run(_message(e)), None, None)]
+        return [(cm.run_metrics(result, success, *settle), cm.error_traces(result, grid), result)]
 
     return [
         _Job(
@@ -237,6 +265,7 @@ def run(
     fmt: str = "png",
     runs: Optional[int] = None,
     what: str = "out",
+    keep_runs: bool = False,
 ) -> ComparisonResult:
     """Runs a comparison and, with ``out``, writes its report.
 
@@ -263,6 +292,10 @@ def run(
         the draws stay those of the sets' seeds (run i is the same whatever ``runs``).
     what : str
         How error messages name ``out`` (the CLI says ``--out``).
+    keep_runs : bool
+        Keep every run's result object and wall time (``ComparisonResult.runs`` and
+        ``run_times``), e.g. to draw figures of one's own from the recorded samples. Off by
+        default: a large suite's samples take much memory.
 
     Returns
     -------
@@ -317,13 +350,14 @@ def run(
         bar = tqdm(total=total, desc=f"compare {st.name}"[:40], unit="run", leave=False)
     t0 = time.perf_counter()
     done = 0
-    collected: list[tuple[tuple[Key, int, int], dict[str, Any], Any]] = []
+    collected: list[tuple[tuple[Key, int, int], dict[str, Any], Any, Any, float]] = []
     with cf.ThreadPoolExecutor(max_workers=max_workers or os.cpu_count() or 2) as pool:
-        futures = {pool.submit(j.fn): j for j in jobs}
+        futures = {pool.submit(j): j for j in jobs}
         for fut in cf.as_completed(futures):
             job = futures[fut]
-            for k, (row, traces) in zip(job.keys, fut.result()):
-                collected.append((k, row, traces))
+            outcomes, seconds = fut.result()
+            for k, (row, traces, obj) in zip(job.keys, outcomes):
+                collected.append((k, row, traces, obj if keep_runs else None, seconds))
             done += len(job.keys)
             if bar is not None:
                 bar.update(len(job.keys))
@@ -332,7 +366,7 @@ def run(
     if bar is not None:
         bar.close()
     wall = time.perf_counter() - t0
-    result = _assemble(st, specs, meta, collected, wall)
+    result = _assemble(st, specs, meta, collected, wall, keep_runs)
     if out is not None:
         result.write(out, force=True, fmt=fmt)  # checked (and created) before the runs
     return result
@@ -342,8 +376,9 @@ def _assemble(
     st: Suite,
     specs: list[ControllerSpec],
     meta: dict[tuple[str, str], Condition],
-    collected: list[tuple[tuple[Key, int, int], dict[str, Any], Any]],
+    collected: list[tuple[tuple[Key, int, int], dict[str, Any], Any, Any, float]],
     wall: float,
+    keep_runs: bool = False,
 ) -> ComparisonResult:
     order_c = {c.name: i for i, c in enumerate(st.conditions)}
     order_v = {vehicle_label(v): i for i, v in enumerate(st.vehicles())}
@@ -354,7 +389,9 @@ def _assemble(
     rows: list[dict[str, Any]] = []
     by_cell: dict[Key, list[dict[str, Any]]] = {}
     trace_lists: dict[Key, list[Any]] = {}
-    for (cell, index, seed), row, traces in collected:
+    run_objects: dict[Key, list[Any]] = {}
+    run_times: dict[Key, list[float]] = {}
+    for (cell, index, seed), row, traces, obj, seconds in collected:
         condition = meta[(cell[0], cell[1])]
         full = {
             "condition": cell[0],
@@ -368,6 +405,9 @@ def _assemble(
         rows.append(full)
         by_cell.setdefault(cell, []).append(full)
         trace_lists.setdefault(cell, []).append(traces)
+        if keep_runs:
+            run_objects.setdefault(cell, []).append(obj)
+            run_times.setdefault(cell, []).append(seconds)
     cells = {cell: cm.aggregate(r) for cell, r in by_cell.items()}
     ranks: dict[tuple[str, str], dict[str, int]] = {}
     for cond_vehicle in meta:
@@ -396,6 +436,8 @@ def _assemble(
         traces=traces_out,
         wall_time=wall,
         load_average=(float(load[0]), float(load[1]), float(load[2])),
+        runs=run_objects,
+        run_times=run_times,
     )
 
 

@@ -4,8 +4,10 @@ A suite is a TOML file: a name, a description, ``[defaults]`` (scenario sections
 every condition), ``[metrics]`` (thresholds of the settling times and the envelopes' grid) and a
 list of ``[[conditions]]``. Each condition is a scenario (the documentation's *Scenarios* page)
 without ``[vehicle]``, ``[controller]`` and ``[outputs]``: its ``vehicles`` list says which
-vehicles it runs on, ``controllers`` (optional) which controllers, and a ``[montecarlo]`` table
-makes it a Monte-Carlo set with a fixed seed. Every mistake is refused with a ``ValueError`` that
+vehicles it runs on, ``controllers`` (optional) which controllers, ``record`` (optional) which
+optional channels of the closed loop to record (``"internal"``, ``"virtual_velocity"``: see
+:func:`auvtrack.simulate`), and a ``[montecarlo]`` table makes it a Monte-Carlo set with a fixed
+seed. Every mistake is refused with a ``ValueError`` that
 names the file, the condition and the key.
 
 >>> from auvtrack import compare_suite                 # doctest: +SKIP
@@ -33,6 +35,7 @@ else:  # pragma: no cover - exercised only on Python < 3.11
 __all__ = [
     "CONDITION_KEYS",
     "GROUPS",
+    "RECORD_CHANNELS",
     "METRIC_KEYS",
     "PAPER",
     "STANDARD",
@@ -67,8 +70,11 @@ SCENARIO_SECTIONS = (
     "success",
     "montecarlo",
 )
+#: The optional recordings a condition may ask for (``record``), as ``auvtrack.simulate`` names
+#: them: the controller's internal state (the adaptive gains) and the virtual velocity V_r, V_r'.
+RECORD_CHANNELS = ("internal", "virtual_velocity")
 #: Every key of a ``[[conditions]]`` entry.
-CONDITION_KEYS = {"name", "group", "description", "vehicles", "controllers"} | set(
+CONDITION_KEYS = {"name", "group", "description", "vehicles", "controllers", "record"} | set(
     SCENARIO_SECTIONS
 )
 #: The keys of ``[metrics]`` and their defaults: the settling-time thresholds (m, rad) and the
@@ -100,8 +106,11 @@ class Condition:
     runs : int
         Runs per controller and vehicle: ``[montecarlo] runs``, or 1.
     ideal : bool
-        Whether it runs on ideal actuators with no disturbance (``simulate_batch``) rather than
-        in the scenario loop.
+        Whether it runs on ideal actuators with no disturbance (``simulate`` or
+        ``simulate_batch``) rather than in the scenario loop.
+    record : tuple of str
+        Optional channels every run records (:data:`RECORD_CHANNELS`); an ideal condition that
+        records any runs each controller through ``simulate`` (``simulate_batch`` records none).
     """
 
     name: str
@@ -112,6 +121,7 @@ class Condition:
     data: dict
     runs: int
     ideal: bool
+    record: tuple[str, ...] = ()
 
     def scenario_mapping(self, vehicle: str) -> dict:
         """The scenario mapping of this condition on ``vehicle``, with a placeholder controller
@@ -263,6 +273,17 @@ def _condition(
     controllers = None
     if "controllers" in entry:
         controllers = _strings(entry["controllers"], f"{head}.controllers")
+    record: tuple[str, ...] = ()
+    if "record" in entry:
+        items = entry["record"]
+        if not isinstance(items, list) or not all(isinstance(x, str) for x in items):
+            raise ValueError(f"{head}.record must be a list of strings, got {items!r}")
+        unknown = [x for x in items if x not in RECORD_CHANNELS]
+        if unknown:
+            raise ValueError(
+                f"{head}.record: unknown channel(s) {unknown}; allowed: {list(RECORD_CHANNELS)}"
+            )
+        record = tuple(dict.fromkeys(items))
     sections = {k: v for k, v in entry.items() if k in SCENARIO_SECTIONS}
     data = _merge(defaults, sections)
     thrusters = data.get("thrusters")
@@ -290,6 +311,7 @@ def _condition(
         data=data,
         runs=runs,
         ideal=not any(k in data for k in PERTURBING),
+        record=record,
     )
     # The scenario schema does the rest, with the condition as the source of its messages.
     for vehicle in vehicles:

@@ -74,6 +74,10 @@ def test_schema_errors_name_the_file_condition_and_key():
     assert "'helix'" in msg and "[vehicle].file" in msg
     msg = bad(lambda d: d["conditions"].append(dict(d["conditions"][0])))
     assert "'helix'" in msg and "name" in msg
+    msg = bad(lambda d: d["conditions"][0].update(record=["gains"]))
+    assert "'helix'" in msg and ".record" in msg and "'internal'" in msg
+    msg = bad(lambda d: d["conditions"][0].update(record="internal"))
+    assert "'helix'" in msg and ".record must be a list" in msg
 
 
 def test_schema_error_from_a_file_names_it(tmp_path):
@@ -178,6 +182,23 @@ def test_paper_suite_reproduces_the_reproduction_exactly():
             assert row["mean_abs_u"] == [float(x) for x in mean]
             seen += 1
     assert seen == 16
+
+
+def test_a_recording_condition_keeps_the_runs_and_their_numbers():
+    """record = ["internal"] sends an ideal condition through simulate one controller at a time:
+    the runs carry the internal state and give the batch's numbers."""
+    data = json.loads(json.dumps(SMALL))
+    data["conditions"] = data["conditions"][:1]
+    batch = compare.run(["1+", "2"], suite=compare_suite.from_mapping(data), progress=False)
+    data["conditions"][0]["record"] = ["internal"]
+    suite = compare_suite.from_mapping(data)
+    assert suite.conditions[0].record == ("internal",)
+    recorded = compare.run(["1+", "2"], suite=suite, progress=False, keep_runs=True)
+    assert batch.runs == {} and set(recorded.runs) == set(recorded.cells)
+    for cell, (res,) in recorded.runs.items():
+        assert res.internal is not None and res.internal.shape[0] == res.t.shape[0]
+        assert len(recorded.run_times[cell]) == 1 and recorded.run_times[cell][0] > 0
+    assert recorded.rows == batch.rows
 
 
 # ----------------------------------------------------------------------------- user controllers
@@ -375,3 +396,4 @@ def test_a_c_abi_function_by_module_and_name(tmp_path, monkeypatch):
 
     alone = simulate(Vehicle.odin(), spec.make(), trajectories.Helix(), 4.0, dt=0.002)
     assert row["rms_position_error"] == metrics.rms_errors(alone).position
+
