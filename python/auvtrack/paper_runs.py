@@ -1,7 +1,9 @@
 """The paper's runs (Section 5): the eight (controller, trajectory, duration) triples, the
 controllers with the paper's gains, the desired trajectories and the vehicles of the
-reproduction, and :func:`run_set`, which simulates them (the *run* part of ``auvtrack
-reproduce``; the same runs as a comparison: ``auvtrack compare 1 1+ 2 2+ --suite paper``).
+reproduction, and :func:`run_comparison`, which runs them as the comparison of the four paper
+controllers on the shipped suite ``paper`` (the *run* part of ``auvtrack reproduce``; the same as
+``auvtrack compare 1 1+ 2 2+ --suite paper``). :func:`run_set` simulates the same runs directly,
+one :func:`auvtrack.simulate` each: the independent check of the comparison.
 """
 
 from __future__ import annotations
@@ -13,6 +15,8 @@ from typing import TYPE_CHECKING, Any, Optional, Union
 from . import paper_values as pv
 
 if TYPE_CHECKING:
+    from .compare import ComparisonResult
+    from .compare_suite import Suite
     from .controllers import AnyController as Controller
     from .trajectories import Trajectory
     from .vehicles import Vehicle
@@ -23,8 +27,12 @@ __all__ = [
     "VEHICLE_CHOICES",
     "make_controller",
     "make_trajectory",
+    "paper_suite",
     "resolve_vehicle",
+    "results_of",
+    "run_comparison",
     "run_set",
+    "suite_vehicle",
 ]
 
 #: The eight runs: (controller, trajectory, duration in s), durations as in the paper's figures.
@@ -111,6 +119,127 @@ def resolve_vehicle(choice: Union[str, os.PathLike[str]] = DEFAULT_VEHICLE) -> t
     return name, auvtrack.Vehicle.from_file(name)
 
 
+def suite_vehicle(choice: Union[str, os.PathLike[str]] = DEFAULT_VEHICLE) -> str:
+    """The suite entry (``vehicles = [...]``) of a ``--vehicle`` choice: the identified vehicle's
+    file, ``"odin"`` for the surrogate (``Vehicle.odin()``), or the file given, as an absolute
+    path (a suite resolves relative files against its own folder)."""
+    from . import identification
+    from .vehicles import DATA_DIR
+
+    name = os.fspath(choice)
+    if name == "surrogate":
+        return "odin"
+    if name == "identified":
+        return str(DATA_DIR / identification.IDENTIFIED_FILE)
+    return os.path.abspath(name)
+
+
+def paper_suite(
+    vehicle: Union[str, os.PathLike[str]] = DEFAULT_VEHICLE,
+    dt: float = 1e-3,
+    control_period: Optional[float] = None,
+    record: Sequence[str] = (),
+) -> Suite:
+    """The shipped suite ``paper`` on one vehicle, at a given step, recording what is asked.
+
+    Parameters
+    ----------
+    vehicle : {"identified", "surrogate"} or path
+        A ``--vehicle`` choice (:func:`suite_vehicle`).
+    dt, control_period : float
+        Integration step and controller period, s (``None``: the step).
+    record : sequence of str
+        Optional channels of every run (``"internal"``: the adaptive gains of the paper's
+        figures; see :data:`auvtrack.compare_suite.RECORD_CHANNELS`).
+
+    Returns
+    -------
+    Suite
+        Validated like any suite file (a bad step is refused naming the condition and key).
+    """
+    import sys
+
+    from . import compare_suite
+
+    if sys.version_info >= (3, 11):
+        import tomllib
+    else:  # pragma: no cover - exercised only on Python < 3.11
+        import tomli as tomllib
+
+    with compare_suite.PAPER.open("rb") as f:
+        data = tomllib.load(f)
+    simulation = data.setdefault("defaults", {}).setdefault("simulation", {})
+    simulation["dt"] = float(dt)
+    if control_period is not None:
+        simulation["control_period"] = float(control_period)
+    for condition in data["conditions"]:
+        condition["vehicles"] = [suite_vehicle(vehicle)]
+        if record:
+            condition["record"] = list(record)
+    return compare_suite.from_mapping(
+        data, base_dir=str(compare_suite.SUITES_DIR), source=str(compare_suite.PAPER)
+    )
+
+
+def run_comparison(
+    vehicle: Union[str, os.PathLike[str]] = DEFAULT_VEHICLE,
+    dt: float = 1e-3,
+    control_period: Optional[float] = None,
+    gains: Optional[Mapping[str, Mapping[str, Any]]] = None,
+    record: Sequence[str] = (),
+) -> ComparisonResult:
+    """The paper's runs on one vehicle as a comparison: :func:`auvtrack.compare.run` of the four
+    paper controllers (the paper's gains with ``gains`` replacing them) on :func:`paper_suite`,
+    keeping the run objects (``ComparisonResult.runs``; :func:`results_of` keys them as
+    :func:`run_set` does).
+
+    Raises
+    ------
+    ValueError
+        For an unknown gain, a step the suite refuses, or a run that raised (e.g. a gain value
+        the controller refuses): the paper's runs have no failures to report, only errors.
+    """
+    from . import compare, compare_controllers
+
+    g = gains or {}
+    specs = [compare_controllers.parse(ctr, dict(g.get(ctr, {}))) for ctr in _CONTROLLER_CLASSES]
+    result = compare.run(
+        specs,
+        suite=paper_suite(vehicle, dt, control_period, record),
+        progress=False,
+        keep_runs=True,
+    )
+    for row in result.rows:
+        if row["error"] is not None:
+            raise ValueError(f"Controller {row['controller']}, {row['condition']}: {row['error']}")
+    return result
+
+
+def results_of(
+    comparison: ComparisonResult,
+) -> tuple[dict[tuple[str, str], Any], dict[tuple[str, str], float]]:
+    """The run objects and wall times (s) of a :func:`run_comparison`, keyed
+    ``(controller, trajectory)`` in the order of :data:`RUNS`.
+
+    Raises
+    ------
+    ValueError
+        If the comparison's runs are not the paper's (:data:`RUNS`).
+    """
+    found: dict[tuple[str, str, float], tuple[Any, float]] = {}
+    for condition in comparison.suite.conditions:
+        traj = condition.data["trajectory"]["type"]
+        duration = float(condition.data["simulation"]["duration"])
+        for cell, objects in comparison.runs.items():
+            if cell[0] == condition.name:
+                found[(cell[2], traj, duration)] = (objects[0], comparison.run_times[cell][0])
+    if sorted(found) != sorted(RUNS):
+        raise ValueError(f"not the paper's runs: {sorted(found)} against {sorted(RUNS)}")
+    results = {(c, t): found[(c, t, d)][0] for c, t, d in RUNS}
+    times = {(c, t): found[(c, t, d)][1] for c, t, d in RUNS}
+    return results, times
+
+
 def run_set(
     vehicle: Vehicle,
     dt: float = 1e-3,
@@ -118,7 +247,10 @@ def run_set(
     gains: Optional[Mapping[str, Mapping[str, Any]]] = None,
     runs: Sequence[tuple[str, str, float]] = RUNS,
 ) -> dict[tuple[str, str], Any]:
-    """Simulate the reproduction's runs on one vehicle.
+    """Simulate the reproduction's runs on one vehicle directly, one ``auvtrack.simulate`` each.
+
+    ``auvtrack reproduce`` runs them as a comparison (:func:`run_comparison`); this loop is the
+    independent check that the comparison's runs are the paper's runs.
 
     Parameters
     ----------

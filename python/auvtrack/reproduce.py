@@ -1,7 +1,9 @@
 """Reproduction of the paper's Section 5: eight runs, Tables 1-4, figures and a report.
 
-:func:`run_paper` simulates the four controllers on the two desired trajectories with the
-paper's gains and initial state, and writes into an output directory
+:func:`run_paper` runs the four controllers on the two desired trajectories with the paper's
+gains and initial state, as the comparison of the four on the shipped suite ``paper``
+(:func:`auvtrack.paper_runs.run_comparison`, :mod:`auvtrack.compare`), and writes into an
+output directory
 
 ``report.md``
     The setup, every departure from the paper, Tables 1-4 side by side with the paper's
@@ -74,6 +76,8 @@ from .paper_runs import (
     make_controller,
     make_trajectory,
     resolve_vehicle,
+    results_of,
+    run_comparison,
     run_set,
 )
 
@@ -110,6 +114,10 @@ def run_paper(
     animation: bool = False,
 ) -> dict[str, object]:
     """Run the paper's eight simulations and write the report, tables and figures.
+
+    The runs are the comparison of the four paper controllers on the shipped suite ``paper``
+    (:func:`auvtrack.paper_runs.run_comparison`), on each vehicle; the report's vehicle also
+    records the adaptive controllers' internal state (the gain figures).
 
     Controllers 1, 1+, 2 and 2+ (gains of Section 5.1) each track the helix (eq. 48; 25 s for
     Controllers 1/1+, 20 s for 2/2+) and the pitch loop (eq. 49; 20 s for 1/1+, 40 s for
@@ -153,8 +161,10 @@ def run_paper(
         :func:`table_rows`), ``dt``, ``control_period`` and ``wall_time`` (total, s);
         ``vehicle`` (the report's vehicle label), ``vehicles`` (labels in report order),
         ``claims`` (vehicle label to :func:`auvtrack.reproduction_evidence.score_claims`),
-        ``tables_by_vehicle`` (label to rows), ``evidence`` (the computed explanations) and
-        ``evidence_figures`` (id to path).
+        ``tables_by_vehicle`` (label to rows), ``evidence`` (the computed explanations),
+        ``evidence_figures`` (id to path), ``results`` (vehicle label to ``(controller,
+        trajectory)`` to the run's ``SimulationResult``) and ``comparisons`` (vehicle label to
+        the :class:`auvtrack.compare.ComparisonResult` those runs come from).
 
     Raises
     ------
@@ -193,32 +203,22 @@ def run_paper(
     t_start = time.perf_counter()
     others = [c for c in VEHICLE_CHOICES if c != label]
     gains = {k: dict(v) for k, v in (gains or {}).items()}
-    results: dict[tuple[str, str], Any] = {}
+    controllers_used: dict[str, Controller] = {
+        ctr: make_controller(ctr, **gains.get(ctr, {})) for ctr in _CONTROLLER_CLASSES
+    }
+    # The paper's runs are the comparison of its four controllers on the suite `paper`; the
+    # report's vehicle also records the adaptive gains (the internal state) for their figures.
+    comparisons = {label: run_comparison(vehicle, dt, control_period, gains, ("internal",))}
+    results, walls = results_of(comparisons[label])
     entries: list[dict[str, Any]] = []
-    controllers_used: dict[str, Controller] = {}
     for k, (ctr, traj, duration) in enumerate(RUNS, start=1):
-        controller = make_controller(ctr, **gains.get(ctr, {}))
-        controllers_used.setdefault(ctr, controller)
-        trajectory = make_trajectory(traj)
-        t0 = time.perf_counter()
-        res = auvtrack.simulate(
-            vehicle_obj,
-            controller,
-            trajectory,
-            duration,
-            dt=dt,
-            control_period=control_period,
-            record=("internal",),
-        )
-        wall = time.perf_counter() - t0
-        results[(ctr, traj)] = res
-        e = _summarise(ctr, traj, duration, res, wall)
-        entries.append(e)
+        res, wall = results[(ctr, traj)], walls[(ctr, traj)]
+        entries.append(_summarise(ctr, traj, duration, res, wall))
         say(
             f"[{k}/{len(RUNS)}] Ctr {ctr:<2} {traj:<10} {duration:4.0f} s simulated  "
             f"wall {wall:7.3f} s  {_outcome_text(res, ascii_only=True)}"
         )
-    sim_wall = time.perf_counter() - t_start
+    sim_wall = comparisons[label].wall_time
 
     from . import reproduction_evidence as ev
 
@@ -226,7 +226,8 @@ def run_paper(
     all_results: dict[str, Mapping[tuple[str, str], Any]] = {label: results}
     for other in others:
         vehicles[other] = resolve_vehicle(other)[1]
-        all_results[other] = run_set(vehicles[other], dt, control_period, gains)
+        comparisons[other] = run_comparison(other, dt, control_period, gains)
+        all_results[other] = results_of(comparisons[other])[0]
     order = [v for v in ("surrogate", "identified") if v in vehicles] + [
         v for v in vehicles if v not in ("surrogate", "identified")
     ]
@@ -358,4 +359,6 @@ def run_paper(
         "tables_by_vehicle": tables_by_vehicle,
         "evidence": evidence,
         "evidence_figures": evidence_figures,
+        "results": all_results,
+        "comparisons": comparisons,
     }

@@ -397,3 +397,65 @@ def test_a_c_abi_function_by_module_and_name(tmp_path, monkeypatch):
     alone = simulate(Vehicle.odin(), spec.make(), trajectories.Helix(), 4.0, dt=0.002)
     assert row["rms_position_error"] == metrics.rms_errors(alone).position
 
+
+def test_reproduce_runs_come_from_the_comparison(tmp_path, monkeypatch):
+    """run_paper's run objects are the comparison's (the suite `paper` through compare.run, the
+    report's vehicle recording the internal state), not a loop of its own, and they are the
+    paper's runs: the same numbers as the direct loop of run_set."""
+    from auvtrack import gain_plots, paper_plots, paper_runs
+
+    def no_direct_loop(*args, **kwargs):
+        raise AssertionError("run_paper simulated the paper's runs outside compare")
+
+    monkeypatch.setattr(paper_runs, "run_set", no_direct_loop)
+    monkeypatch.setattr(reproduce, "run_set", no_direct_loop)
+    comparisons = []
+    real_run = compare.run
+
+    def spy_run(*args, **kwargs):
+        comparisons.append(real_run(*args, **kwargs))
+        return comparisons[-1]
+
+    monkeypatch.setattr(compare, "run", spy_run)
+    drawn = {}
+
+    def figures(results, out_dir, **kwargs):
+        drawn["paper"] = dict(results)
+        return {}
+
+    def gain_figures(results, out_dir):
+        drawn["gains"] = dict(results)
+        return {}
+
+    monkeypatch.setattr(paper_plots, "paper_figures", figures)
+    monkeypatch.setattr(gain_plots, "adaptive_gain_figures", gain_figures)
+    dt = 0.01
+    out = reproduce.run_paper(tmp_path / "rep", dt=dt, progress=None)
+    assert [c.suite.name for c in comparisons] == ["paper", "paper"]
+    assert out["comparisons"]["identified"] is comparisons[0]
+    assert out["comparisons"]["surrogate"] is comparisons[1]
+    for label, comparison in zip(("identified", "surrogate"), comparisons):
+        results = out["results"][label]
+        assert len(results) == len(reproduce.RUNS) == len(comparison.rows)
+        cells = {
+            (cell[2], cond.data["trajectory"]["type"]): cell
+            for cond in comparison.suite.conditions
+            for cell in comparison.runs
+            if cell[0] == cond.name
+        }
+        for key, res in results.items():
+            assert res is comparison.runs[cells[key]][0]
+            recorded = getattr(res, "internal", None) is not None
+            assert recorded == (label == "identified"), (label, key)
+    assert all(drawn["paper"][k] is v for k, v in out["results"]["identified"].items())
+    assert all(drawn["gains"][k] is v for k, v in out["results"]["identified"].items())
+    # The same numbers as the paper's runs simulated directly, one auvtrack.simulate each.
+    monkeypatch.undo()
+    direct = reproduce.run_set(reproduce.resolve_vehicle("identified")[1], dt)
+    by_key = {(e["controller"], e["trajectory"]): e for e in out["runs"]}
+    for ctr, traj, duration in reproduce.RUNS:
+        expected = reproduce._summarise(ctr, traj, duration, direct[(ctr, traj)], 0.0)
+        got = by_key[(ctr, traj)]
+        for k in expected:
+            if k != "wall_time":
+                assert got[k] == expected[k], (ctr, traj, k)
