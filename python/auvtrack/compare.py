@@ -11,7 +11,9 @@ built-in and C-ABI controllers of a condition in one batch on C++ threads; one
 virtual velocity, which a batch does not record); the others through
 the scenario loop (:func:`auvtrack.scenario.run`) on a thread pool, the C++ loop releasing the
 GIL, with the runs of a Monte-Carlo set drawn by :func:`auvtrack.montecarlo.sample` from the
-condition's fixed seed, the same draws for every controller. A controller that raises, or whose
+condition's fixed seed, the same draws for every controller (a condition with ``[thrusters]
+peak_fraction`` gives each controller its own thrust limits, from its nominal run:
+:meth:`auvtrack.compare_suite.Condition.thrust_limit`). A controller that raises, or whose
 run diverges, is a failed run in the results, never the end of the comparison. The metrics are
 :mod:`auvtrack.compare_metrics`; :meth:`ComparisonResult.write` writes the report
 (:mod:`auvtrack.compare_report`, figures :mod:`auvtrack.compare_figures`).
@@ -75,6 +77,10 @@ class ComparisonResult:
     run_times : dict
         With ``keep_runs=True``: the same keys to the wall time of each run, s (the runs of one
         ``simulate_batch`` share the batch's time). Empty otherwise.
+    thrust_limits : dict
+        ``(condition, vehicle, controller)`` to the thrust limit (N) of each controller under a
+        condition with ``[thrusters] peak_fraction`` (its own: a fraction of its nominal peak);
+        NaN where the limit could not be derived (the runs are failed runs, with the reason).
     """
 
     suite: Suite
@@ -87,6 +93,7 @@ class ComparisonResult:
     load_average: tuple[float, float, float] = field(default=(float("nan"),) * 3)
     runs: dict[Key, list[Any]] = field(default_factory=dict)
     run_times: dict[Key, list[float]] = field(default_factory=dict)
+    thrust_limits: dict[Key, float] = field(default_factory=dict)
 
     def __repr__(self) -> str:
         """Sizes and time, not the tables."""
@@ -220,8 +227,13 @@ def _scenario_jobs(
     grid: np.ndarray,
     success: dict,
     settle: tuple[float, float],
+    limits: Optional[dict[str, Union[float, str]]] = None,
 ) -> list[_Job]:
-    """One job per controller and run; the runs are the condition's Monte-Carlo draws."""
+    """One job per controller and run; the runs are the condition's Monte-Carlo draws.
+
+    ``limits`` (a ``peak_fraction`` condition): per controller label, its thrust limit (N), or
+    the message of why it has none (its runs are then failed runs).
+    """
     from . import montecarlo
 
     label = vehicle_label(vehicle)
@@ -231,8 +243,15 @@ def _scenario_jobs(
         draws = [montecarlo.RunSpec(0, sc.seed, sc.data, sc.base_dir, sc.source, {}, len(grid))]
 
     def one(s: ControllerSpec, draw: Any) -> list[Any]:
+        data = draw.data
+        if limits is not None:
+            limit = limits[s.label]
+            if isinstance(limit, str):
+                return [(cm.failed_run(limit), None, None)]
+            note = f"limits = {condition.peak_fraction:g} x {s.label}'s unsaturated peak"
+            data = compare_suite.with_thrust_limit(data, limit, note)
         try:
-            run_sc = scn.from_mapping(draw.data, base_dir=draw.base_dir, source=draw.source)
+            run_sc = scn.from_mapping(data, base_dir=draw.base_dir, source=draw.source)
             # The comparison's controller replaces the suite's placeholder.
             result = scn.run(
                 run_sc,
@@ -252,6 +271,20 @@ def _scenario_jobs(
         for s in specs
         for d in draws
     ]
+
+
+def _thrust_limits(
+    condition: Condition, sc: scn.Scenario, specs: list[ControllerSpec]
+) -> dict[str, Union[float, str]]:
+    """Each controller's thrust limit under a ``peak_fraction`` condition (one nominal run each,
+    before the condition's runs), or the message of why it has none."""
+    out: dict[str, Union[float, str]] = {}
+    for s in specs:
+        try:
+            out[s.label] = condition.thrust_limit(sc, s.make(sc.vehicle))
+        except Exception as e:  # noqa: BLE001 - a user's controller may raise anything
+            out[s.label] = f"thrust limit from the nominal run: {_message(e)}"
+    return out
 
 
 def run(
@@ -327,6 +360,7 @@ def run(
     settle = (float(st.metrics["settle_position"]), float(st.metrics["settle_rotation"]))
     jobs: list[_Job] = []
     meta: dict[tuple[str, str], Condition] = {}
+    thrust_limits: dict[Key, float] = {}
     for condition in st.conditions:
         chosen = [s for s in specs if _applies(condition, s)]
         if not chosen:
@@ -338,8 +372,19 @@ def run(
                 source=f"{st.source}: condition {condition.name!r}",
             )
             grid = np.linspace(0.0, sc.duration, int(st.metrics["envelope_points"]))
-            make = _ideal_jobs if condition.ideal else _scenario_jobs
-            jobs.extend(make(condition, vehicle, sc, chosen, grid, sc.success, settle))
+            args = (condition, vehicle, sc, chosen, grid, sc.success, settle)
+            if condition.ideal:
+                jobs.extend(_ideal_jobs(*args))
+            elif condition.peak_fraction is not None:
+                limits = _thrust_limits(condition, sc, chosen)
+                for s in chosen:
+                    limit = limits[s.label]
+                    thrust_limits[(condition.name, vehicle_label(vehicle), s.label)] = (
+                        float("nan") if isinstance(limit, str) else limit
+                    )
+                jobs.extend(_scenario_jobs(*args, limits=limits))
+            else:
+                jobs.extend(_scenario_jobs(*args))
             meta[(condition.name, vehicle_label(vehicle))] = condition
     total = sum(len(j.keys) for j in jobs)
     bar = None
@@ -367,6 +412,7 @@ def run(
         bar.close()
     wall = time.perf_counter() - t0
     result = _assemble(st, specs, meta, collected, wall, keep_runs)
+    result.thrust_limits = thrust_limits
     if out is not None:
         result.write(out, force=True, fmt=fmt)  # checked (and created) before the runs
     return result

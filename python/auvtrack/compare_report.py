@@ -127,6 +127,25 @@ def blocks(result: ComparisonResult, figures: dict[str, str]) -> list[Block]:
                 if any(k[0] == c.name for k in result.cells)
             ],
         ),
+    ]
+    if result.thrust_limits:
+        limited = list(dict.fromkeys((c, v) for c, v, _ in result.thrust_limits))
+        out += [
+            (
+                "p",
+                "Thrust limits of the conditions with `peak_fraction` (N): each controller's own, "
+                "the fraction times its largest thruster force in its unsaturated nominal run.",
+            ),
+            (
+                "table",
+                ["condition", "vehicle", *labels],
+                [
+                    [c, v, *(_g(result.thrust_limits.get((c, v, k)), 4) for k in labels)]
+                    for c, v in limited
+                ],
+            ),
+        ]
+    out += [
         (
             "p",
             "A run succeeds when it does not diverge and its position and attitude errors, "
@@ -381,6 +400,8 @@ def cell_rows(result: ComparisonResult) -> list[dict[str, Any]]:
                 )
             }
         )
+        if (c, v, k) in result.thrust_limits:  # a peak_fraction condition: its own limit
+            row["thrust_limit"] = result.thrust_limits[(c, v, k)]
         for m in cm.SCALARS:
             for s in ("median", "p5", "p95"):
                 row[f"{m}_{s}"] = cell[m][s]

@@ -7,7 +7,11 @@ without ``[vehicle]``, ``[controller]`` and ``[outputs]``: its ``vehicles`` list
 vehicles it runs on, ``controllers`` (optional) which controllers, ``record`` (optional) which
 optional channels of the closed loop to record (``"internal"``, ``"virtual_velocity"``: see
 :func:`auvtrack.simulate`), and a ``[montecarlo]`` table makes it a Monte-Carlo set with a fixed
-seed. Every mistake is refused with a ``ValueError`` that
+seed. ``[thrusters] peak_fraction`` (with ``peak_window``) gives each controller limits of that
+fraction of *its own* peak thruster force in the condition's nominal run (nominal plant and
+initial state, no limits, current, disturbance or noise; see
+:func:`auvtrack.scenario.nominal_peak_thrust`): the limits differ between controllers, the
+draws of a Monte-Carlo set do not. Every mistake is refused with a ``ValueError`` that
 names the file, the condition and the key.
 
 >>> from auvtrack import compare_suite                 # doctest: +SKIP
@@ -18,6 +22,7 @@ names the file, the condition and the key.
 from __future__ import annotations
 
 import copy
+import math
 import os
 import sys
 from collections.abc import Mapping
@@ -46,6 +51,7 @@ __all__ = [
     "load",
     "resolve",
     "suite_names",
+    "with_thrust_limit",
 ]
 
 #: Folder of the suite files shipped with the package.
@@ -111,6 +117,12 @@ class Condition:
     record : tuple of str
         Optional channels every run records (:data:`RECORD_CHANNELS`); an ideal condition that
         records any runs each controller through ``simulate`` (``simulate_batch`` records none).
+    peak_fraction : float or None
+        ``[thrusters] peak_fraction``: each controller's thrust limits are +-peak_fraction times
+        its own nominal peak thruster force (:meth:`thrust_limit`); None for limits common to
+        all.
+    peak_window : float or None
+        ``[thrusters] peak_window``: only the first seconds of the nominal run count, s.
     """
 
     name: str
@@ -122,11 +134,21 @@ class Condition:
     runs: int
     ideal: bool
     record: tuple[str, ...] = ()
+    peak_fraction: Optional[float] = None
+    peak_window: Optional[float] = None
 
     def scenario_mapping(self, vehicle: str) -> dict:
         """The scenario mapping of this condition on ``vehicle``, with a placeholder controller
-        (the comparison supplies its own controllers)."""
+        (the comparison supplies its own controllers) and, for a ``peak_fraction`` condition,
+        the thrusters without the per-controller limits (:meth:`thrust_limit` and
+        :func:`with_thrust_limit` add them)."""
         data = copy.deepcopy(self.data)
+        if self.peak_fraction is not None:
+            t = data["thrusters"]
+            t.pop("peak_fraction")
+            t.pop("peak_window", None)
+            if t.get("use", "vehicle") == "direct":
+                t.setdefault("saturation", "scale")  # as a scenario with peak_fraction does
         data["name"] = self.name
         path = Path(vehicle)
         if vehicle in scn.BUILTIN_VEHICLES:
@@ -135,6 +157,39 @@ class Condition:
             data["vehicle"] = {"file": str(path)}
         data["controller"] = {"type": "1+"}
         return data
+
+    def thrust_limit(self, sc: scn.Scenario, controller: Any) -> float:
+        """The thrust limit of ``controller`` under this ``peak_fraction`` condition, N:
+        ``peak_fraction`` times the largest thruster force of its nominal run of ``sc`` (the
+        scenario of :meth:`scenario_mapping`) over ``peak_window``; the same number a scenario
+        file with that ``[controller]`` and ``peak_fraction`` derives.
+
+        Raises
+        ------
+        ValueError
+            If the condition has no ``peak_fraction``, or the nominal run needs no thrust.
+        """
+        if self.peak_fraction is None:
+            raise ValueError(f"condition {self.name!r} has no [thrusters] peak_fraction")
+        peak = scn.nominal_peak_thrust(sc, window=self.peak_window, controller=controller)
+        if not peak > 0:
+            raise ValueError(
+                f"condition {self.name!r}: [thrusters].peak_fraction: the unsaturated nominal "
+                "run needs no thrust, so no limit can be derived from its peak"
+            )
+        return self.peak_fraction * peak
+
+
+def with_thrust_limit(data: Mapping, limit: float, note: str = "") -> dict:
+    """A copy of a scenario mapping whose thrusters are limited to +-``limit`` N (``f_max`` and
+    ``f_min``), ``note`` appended to ``[thrusters] note``: a run of a ``peak_fraction``
+    condition with one controller's limit (:meth:`Condition.thrust_limit`)."""
+    out = copy.deepcopy(dict(data))
+    t = out.setdefault("thrusters", {})
+    t["f_max"], t["f_min"] = float(limit), -float(limit)
+    if note:
+        t["note"] = (str(t.get("note", "")) + f" ({note})").strip()
+    return out
 
 
 @dataclass
@@ -243,6 +298,33 @@ def _metrics(t: Any, source: str) -> dict:
     return out
 
 
+def _positive(value: Any, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < math.inf:
+        raise ValueError(f"{where} must be a finite number > 0, got {value!r}")
+    return float(value)
+
+
+def _peak(t: Any, head: str) -> tuple[Optional[float], Optional[float]]:
+    """``[thrusters] peak_fraction`` and ``peak_window`` (None if absent), checked as a scenario
+    checks them; the scenario schema checks the rest of ``[thrusters]``."""
+    if not isinstance(t, Mapping):
+        return None, None
+    if "peak_window" in t and "peak_fraction" not in t:
+        raise ValueError(f"{head}: [thrusters].peak_window needs 'peak_fraction'")
+    if "peak_fraction" not in t:
+        return None, None
+    if "f_max" in t or "f_min" in t:
+        raise ValueError(
+            f"{head}: [thrusters]: give either 'peak_fraction' (each controller's own limits) "
+            "or 'f_max'/'f_min' (the same for all), not both"
+        )
+    fraction = _positive(t["peak_fraction"], f"{head}: [thrusters].peak_fraction")
+    window = None
+    if "peak_window" in t:
+        window = _positive(t["peak_window"], f"{head}: [thrusters].peak_window")
+    return fraction, window
+
+
 def _condition(
     entry: Any, index: int, defaults: Mapping, source: str, base_dir: str, seen: set
 ) -> Condition:
@@ -286,14 +368,7 @@ def _condition(
         record = tuple(dict.fromkeys(items))
     sections = {k: v for k, v in entry.items() if k in SCENARIO_SECTIONS}
     data = _merge(defaults, sections)
-    thrusters = data.get("thrusters")
-    if isinstance(thrusters, Mapping) and "peak_fraction" in thrusters:
-        # peak_fraction refers to one controller's own unsaturated peak: a comparison needs the
-        # same limits for every controller.
-        raise ValueError(
-            f"{head}.thrusters.peak_fraction: a comparison needs limits that are the same for "
-            "every controller; give f_max/f_min (or use the vehicle's own)"
-        )
+    peak_fraction, peak_window = _peak(data.get("thrusters"), head)
     runs = 1
     if "montecarlo" in data:
         mc = data["montecarlo"]
@@ -312,6 +387,8 @@ def _condition(
         runs=runs,
         ideal=not any(k in data for k in PERTURBING),
         record=record,
+        peak_fraction=peak_fraction,
+        peak_window=peak_window,
     )
     # The scenario schema does the rest, with the condition as the source of its messages.
     for vehicle in vehicles:

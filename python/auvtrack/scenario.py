@@ -392,7 +392,9 @@ def run(
     )
 
 
-def nominal_peak_thrust(sc: Scenario, window: Optional[float] = None) -> float:
+def nominal_peak_thrust(
+    sc: Scenario, window: Optional[float] = None, controller: Optional[Controller] = None
+) -> float:
     """The largest thruster force of the scenario's *unsaturated, undisturbed* run: nominal plant,
     no limits, no current, disturbance or noise (what ``[thrusters] peak_fraction`` refers to), N.
 
@@ -401,6 +403,9 @@ def nominal_peak_thrust(sc: Scenario, window: Optional[float] = None) -> float:
     window : float, optional
         Only the first ``window`` seconds of the run count (``[thrusters] peak_window``), e.g.
         to leave out the blow-up of an Euler-angle controller at the pitch singularity.
+    controller : Controller, optional
+        The controller of that run instead of the scenario's (a comparison's controller: each
+        has its own peak).
     """
     unlimited = thr.with_limits(sc.thrusters, f_min=-np.inf, f_max=np.inf, saturation="none")
     duration = sc.duration if window is None else min(sc.duration, float(window))
@@ -414,5 +419,6 @@ def nominal_peak_thrust(sc: Scenario, window: Optional[float] = None) -> float:
         disturbance=_core.scenario.WrenchDisturbance(),
         noise=_core.scenario.SensorNoise(),
         record_every=max(1, int(round(duration / sc.dt)) + 1),
+        controller=controller,
     )
     return float(raw["peak_thrust"])

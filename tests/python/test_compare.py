@@ -332,27 +332,72 @@ def test_cli_compare(tmp_path, capsys, user_module):
     assert compare_suite.load(tmp_path / "standard.toml").name == "standard"
 
 
-def test_robustness_suite_runs_what_the_study_runs():
+@pytest.mark.parametrize("name", ["helix-unsaturated", "pitch-loop-saturated"])
+def test_robustness_suite_runs_what_montecarlo_runs(name):
     """A condition of the robustness suite gives, run for run, what auvtrack.montecarlo gives for
-    the same scenario (tools/robustness_study.py's way of running it)."""
+    the scenario of one controller. Under peak_fraction each controller gets its own limits: those
+    the scenario file with that [controller] and [thrusters] peak_fraction derives itself."""
+    import copy
+
     from auvtrack import montecarlo, scenario
 
     suite = compare_suite.load("robustness")
-    suite.conditions = suite.conditions[:1]
-    result = compare.run(["1+"], suite=suite, runs=2, progress=False)
-    condition = suite.conditions[0]
-    data = condition.scenario_mapping("odin")
-    data["controller"] = {"type": "1+"}
-    sc = scenario.from_mapping(data, base_dir=suite.base_dir)
-    study = montecarlo.run(sc, runs=2, progress=False)
-    mine = [r for r in result.rows if r["condition"] == condition.name]
-    assert [r["run"] for r in mine] == [0, 1]
-    for ours, theirs in zip(mine, study.rows):
-        assert ours["seed"] == theirs["seed"]
-        assert ours["success"] == theirs["success"]
-        for key in ("final_position_error", "rms_position_error", "control_energy"):
-            assert ours[key] == theirs[key], key
-        assert ours["saturated_time"] == theirs["saturated_time"]
+    suite.conditions = [c for c in suite.conditions if c.name == name]
+    (condition,) = suite.conditions
+    result = compare.run(["1", "2+"], suite=suite, runs=2, progress=False)
+    limits = {}
+    for ctr in ("1", "2+"):
+        data = copy.deepcopy(condition.data)  # with peak_fraction, as a scenario file has it
+        data.update(name=name, vehicle={"builtin": "odin"}, controller={"type": ctr})
+        sc = scenario.from_mapping(data, base_dir=suite.base_dir)
+        limits[ctr] = sc.peak_limit
+        study = montecarlo.run(sc, runs=2, progress=False)
+        mine = [r for r in result.rows if r["controller"] == ctr]
+        assert [r["run"] for r in mine] == [0, 1]
+        for ours, theirs in zip(mine, study.rows):
+            assert ours["seed"] == theirs["seed"]
+            assert ours["success"] == theirs["success"]
+            for key in ("final_position_error", "rms_position_error", "control_energy"):
+                assert ours[key] == theirs[key], (ctr, key)
+            assert ours["saturated_time"] == theirs["saturated_time"]
+    if condition.peak_fraction is None:
+        assert limits == {"1": None, "2+": None} and result.thrust_limits == {}
+    else:
+        assert limits["1"] > 0 and limits["2+"] > 0 and limits["1"] != limits["2+"]
+        assert result.thrust_limits == {(name, "odin", c): limits[c] for c in ("1", "2+")}
+        # the limit is 50 % of the controller's own nominal peak over the first 10 s
+        for ctr in ("1", "2+"):
+            nominal = copy.deepcopy(data)
+            nominal["controller"] = {"type": ctr}
+            nominal["thrusters"] = {"use": "vehicle", "saturation": "none"}
+            nominal.pop("montecarlo")
+            nominal["simulation"] = dict(nominal["simulation"], duration=10.0)
+            peak = scenario.run(scenario.from_mapping(nominal)).peak_thrust
+            assert limits[ctr] == pytest.approx(0.5 * peak, rel=1e-12)
+
+
+def test_a_peak_fraction_condition_schema_and_failures(user_module):
+    data = json.loads(json.dumps(SMALL))
+    data["conditions"][1]["thrusters"] = {"use": "vehicle", "peak_fraction": 0.5}
+    suite = compare_suite.from_mapping(data, source="peak.toml")
+    assert suite.conditions[1].peak_fraction == 0.5 and suite.conditions[1].peak_window is None
+    assert "peak_fraction" not in suite.conditions[1].scenario_mapping("odin")["thrusters"]
+    # a controller whose nominal run raises has no limit: its runs fail, the others go on
+    result = compare.run(["1+", f"{user_module}:Raising"], suite=suite, progress=False)
+    raising = [r for r in result.rows if r["condition"] == "noisy" and r["controller"] == "Raising"]
+    assert len(raising) == 3
+    assert all("thrust limit from the nominal run" in r["error"] for r in raising)
+    assert all("sensor lost" in r["error"] for r in raising)
+    assert math.isnan(result.thrust_limits[("noisy", "odin", "Raising")])
+    assert result.thrust_limits[("noisy", "odin", "1+")] > 0
+    assert all(r["error"] is None for r in result.rows if r["controller"] == "1+")
+    thr = data["conditions"][1]["thrusters"]
+    msg = bad(lambda d: d["conditions"][1].update(thrusters={**thr, "f_max": 10.0}))
+    assert "'noisy'" in msg and "peak_fraction" in msg and "f_max" in msg
+    msg = bad(lambda d: d["conditions"][1].update(thrusters={**thr, "peak_fraction": -1}))
+    assert "'noisy'" in msg and "[thrusters].peak_fraction must be" in msg
+    msg = bad(lambda d: d["conditions"][1].update(thrusters={"use": "vehicle", "peak_window": 2}))
+    assert "'noisy'" in msg and "peak_window needs 'peak_fraction'" in msg
 
 
 def test_the_documented_own_controller_runs_by_one_argument(monkeypatch, tmp_path):
