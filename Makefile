@@ -171,11 +171,12 @@ stubs: install
 clean:
 	rm -rf build $(VENV) results
 
-# The Monte-Carlo robustness study of docs/robustness-study.md (about 6 minutes on 2 cores; not
-# part of `make test`): results/study/ and the figures docs/figures/study_*.png.
+# The Monte-Carlo robustness study of docs/robustness-study.md: the four paper controllers on the
+# shipped suite robustness of `auvtrack compare` (not part of `make test`), its report in
+# results/study/ (report.md, report.html, results.csv, runs.csv, results.json, figures).
 .PHONY: study
 study: install
-	$(PY) tools/robustness_study.py --runs 200
+	$(PY) -m auvtrack compare 1 1+ 2 2+ --suite robustness --out results/study --force
 
 # Re-identifies the vehicle of the paper from its Tables 3-4 (tools/identify_vehicle.py, scipy;
 # about 4 minutes on one core) and rewrites python/auvtrack/data/vehicles/odin_identified*.toml.
