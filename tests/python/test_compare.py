@@ -74,6 +74,10 @@ def test_schema_errors_name_the_file_condition_and_key():
     assert "'helix'" in msg and "[vehicle].file" in msg
     msg = bad(lambda d: d["conditions"].append(dict(d["conditions"][0])))
     assert "'helix'" in msg and "name" in msg
+    msg = bad(lambda d: d["conditions"][0].update(record=["gains"]))
+    assert "'helix'" in msg and ".record" in msg and "'internal'" in msg
+    msg = bad(lambda d: d["conditions"][0].update(record="internal"))
+    assert "'helix'" in msg and ".record must be a list" in msg
 
 
 def test_schema_error_from_a_file_names_it(tmp_path):
@@ -178,6 +182,23 @@ def test_paper_suite_reproduces_the_reproduction_exactly():
             assert row["mean_abs_u"] == [float(x) for x in mean]
             seen += 1
     assert seen == 16
+
+
+def test_a_recording_condition_keeps_the_runs_and_their_numbers():
+    """record = ["internal"] sends an ideal condition through simulate one controller at a time:
+    the runs carry the internal state and give the batch's numbers."""
+    data = json.loads(json.dumps(SMALL))
+    data["conditions"] = data["conditions"][:1]
+    batch = compare.run(["1+", "2"], suite=compare_suite.from_mapping(data), progress=False)
+    data["conditions"][0]["record"] = ["internal"]
+    suite = compare_suite.from_mapping(data)
+    assert suite.conditions[0].record == ("internal",)
+    recorded = compare.run(["1+", "2"], suite=suite, progress=False, keep_runs=True)
+    assert batch.runs == {} and set(recorded.runs) == set(recorded.cells)
+    for cell, (res,) in recorded.runs.items():
+        assert res.internal is not None and res.internal.shape[0] == res.t.shape[0]
+        assert len(recorded.run_times[cell]) == 1 and recorded.run_times[cell][0] > 0
+    assert recorded.rows == batch.rows
 
 
 # ----------------------------------------------------------------------------- user controllers
@@ -311,27 +332,72 @@ def test_cli_compare(tmp_path, capsys, user_module):
     assert compare_suite.load(tmp_path / "standard.toml").name == "standard"
 
 
-def test_robustness_suite_runs_what_the_study_runs():
+@pytest.mark.parametrize("name", ["helix-unsaturated", "pitch-loop-saturated"])
+def test_robustness_suite_runs_what_montecarlo_runs(name):
     """A condition of the robustness suite gives, run for run, what auvtrack.montecarlo gives for
-    the same scenario (tools/robustness_study.py's way of running it)."""
+    the scenario of one controller. Under peak_fraction each controller gets its own limits: those
+    the scenario file with that [controller] and [thrusters] peak_fraction derives itself."""
+    import copy
+
     from auvtrack import montecarlo, scenario
 
     suite = compare_suite.load("robustness")
-    suite.conditions = suite.conditions[:1]
-    result = compare.run(["1+"], suite=suite, runs=2, progress=False)
-    condition = suite.conditions[0]
-    data = condition.scenario_mapping("odin")
-    data["controller"] = {"type": "1+"}
-    sc = scenario.from_mapping(data, base_dir=suite.base_dir)
-    study = montecarlo.run(sc, runs=2, progress=False)
-    mine = [r for r in result.rows if r["condition"] == condition.name]
-    assert [r["run"] for r in mine] == [0, 1]
-    for ours, theirs in zip(mine, study.rows):
-        assert ours["seed"] == theirs["seed"]
-        assert ours["success"] == theirs["success"]
-        for key in ("final_position_error", "rms_position_error", "control_energy"):
-            assert ours[key] == theirs[key], key
-        assert ours["saturated_time"] == theirs["saturated_time"]
+    suite.conditions = [c for c in suite.conditions if c.name == name]
+    (condition,) = suite.conditions
+    result = compare.run(["1", "2+"], suite=suite, runs=2, progress=False)
+    limits = {}
+    for ctr in ("1", "2+"):
+        data = copy.deepcopy(condition.data)  # with peak_fraction, as a scenario file has it
+        data.update(name=name, vehicle={"builtin": "odin"}, controller={"type": ctr})
+        sc = scenario.from_mapping(data, base_dir=suite.base_dir)
+        limits[ctr] = sc.peak_limit
+        study = montecarlo.run(sc, runs=2, progress=False)
+        mine = [r for r in result.rows if r["controller"] == ctr]
+        assert [r["run"] for r in mine] == [0, 1]
+        for ours, theirs in zip(mine, study.rows):
+            assert ours["seed"] == theirs["seed"]
+            assert ours["success"] == theirs["success"]
+            for key in ("final_position_error", "rms_position_error", "control_energy"):
+                assert ours[key] == theirs[key], (ctr, key)
+            assert ours["saturated_time"] == theirs["saturated_time"]
+    if condition.peak_fraction is None:
+        assert limits == {"1": None, "2+": None} and result.thrust_limits == {}
+    else:
+        assert limits["1"] > 0 and limits["2+"] > 0 and limits["1"] != limits["2+"]
+        assert result.thrust_limits == {(name, "odin", c): limits[c] for c in ("1", "2+")}
+        # the limit is 50 % of the controller's own nominal peak over the first 10 s
+        for ctr in ("1", "2+"):
+            nominal = copy.deepcopy(data)
+            nominal["controller"] = {"type": ctr}
+            nominal["thrusters"] = {"use": "vehicle", "saturation": "none"}
+            nominal.pop("montecarlo")
+            nominal["simulation"] = dict(nominal["simulation"], duration=10.0)
+            peak = scenario.run(scenario.from_mapping(nominal)).peak_thrust
+            assert limits[ctr] == pytest.approx(0.5 * peak, rel=1e-12)
+
+
+def test_a_peak_fraction_condition_schema_and_failures(user_module):
+    data = json.loads(json.dumps(SMALL))
+    data["conditions"][1]["thrusters"] = {"use": "vehicle", "peak_fraction": 0.5}
+    suite = compare_suite.from_mapping(data, source="peak.toml")
+    assert suite.conditions[1].peak_fraction == 0.5 and suite.conditions[1].peak_window is None
+    assert "peak_fraction" not in suite.conditions[1].scenario_mapping("odin")["thrusters"]
+    # a controller whose nominal run raises has no limit: its runs fail, the others go on
+    result = compare.run(["1+", f"{user_module}:Raising"], suite=suite, progress=False)
+    raising = [r for r in result.rows if r["condition"] == "noisy" and r["controller"] == "Raising"]
+    assert len(raising) == 3
+    assert all("thrust limit from the nominal run" in r["error"] for r in raising)
+    assert all("sensor lost" in r["error"] for r in raising)
+    assert math.isnan(result.thrust_limits[("noisy", "odin", "Raising")])
+    assert result.thrust_limits[("noisy", "odin", "1+")] > 0
+    assert all(r["error"] is None for r in result.rows if r["controller"] == "1+")
+    thr = data["conditions"][1]["thrusters"]
+    msg = bad(lambda d: d["conditions"][1].update(thrusters={**thr, "f_max": 10.0}))
+    assert "'noisy'" in msg and "peak_fraction" in msg and "f_max" in msg
+    msg = bad(lambda d: d["conditions"][1].update(thrusters={**thr, "peak_fraction": -1}))
+    assert "'noisy'" in msg and "[thrusters].peak_fraction must be" in msg
+    msg = bad(lambda d: d["conditions"][1].update(thrusters={"use": "vehicle", "peak_window": 2}))
+    assert "'noisy'" in msg and "peak_window needs 'peak_fraction'" in msg
 
 
 def test_the_documented_own_controller_runs_by_one_argument(monkeypatch, tmp_path):
@@ -375,3 +441,66 @@ def test_a_c_abi_function_by_module_and_name(tmp_path, monkeypatch):
 
     alone = simulate(Vehicle.odin(), spec.make(), trajectories.Helix(), 4.0, dt=0.002)
     assert row["rms_position_error"] == metrics.rms_errors(alone).position
+
+
+def test_reproduce_runs_come_from_the_comparison(tmp_path, monkeypatch):
+    """run_paper's run objects are the comparison's (the suite `paper` through compare.run, the
+    report's vehicle recording the internal state), not a loop of its own, and they are the
+    paper's runs: the same numbers as the direct loop of run_set."""
+    from auvtrack import gain_plots, paper_plots, paper_runs
+
+    def no_direct_loop(*args, **kwargs):
+        raise AssertionError("run_paper simulated the paper's runs outside compare")
+
+    monkeypatch.setattr(paper_runs, "run_set", no_direct_loop)
+    monkeypatch.setattr(reproduce, "run_set", no_direct_loop)
+    comparisons = []
+    real_run = compare.run
+
+    def spy_run(*args, **kwargs):
+        comparisons.append(real_run(*args, **kwargs))
+        return comparisons[-1]
+
+    monkeypatch.setattr(compare, "run", spy_run)
+    drawn = {}
+
+    def figures(results, out_dir, **kwargs):
+        drawn["paper"] = dict(results)
+        return {}
+
+    def gain_figures(results, out_dir):
+        drawn["gains"] = dict(results)
+        return {}
+
+    monkeypatch.setattr(paper_plots, "paper_figures", figures)
+    monkeypatch.setattr(gain_plots, "adaptive_gain_figures", gain_figures)
+    dt = 0.01
+    out = reproduce.run_paper(tmp_path / "rep", dt=dt, progress=None)
+    assert [c.suite.name for c in comparisons] == ["paper", "paper"]
+    assert out["comparisons"]["identified"] is comparisons[0]
+    assert out["comparisons"]["surrogate"] is comparisons[1]
+    for label, comparison in zip(("identified", "surrogate"), comparisons):
+        results = out["results"][label]
+        assert len(results) == len(reproduce.RUNS) == len(comparison.rows)
+        cells = {
+            (cell[2], cond.data["trajectory"]["type"]): cell
+            for cond in comparison.suite.conditions
+            for cell in comparison.runs
+            if cell[0] == cond.name
+        }
+        for key, res in results.items():
+            assert res is comparison.runs[cells[key]][0]
+            recorded = getattr(res, "internal", None) is not None
+            assert recorded == (label == "identified"), (label, key)
+    assert all(drawn["paper"][k] is v for k, v in out["results"]["identified"].items())
+    assert all(drawn["gains"][k] is v for k, v in out["results"]["identified"].items())
+    # The same numbers as the paper's runs simulated directly, one auvtrack.simulate each.
+    monkeypatch.undo()
+    direct = reproduce.run_set(reproduce.resolve_vehicle("identified")[1], dt)
+    by_key = {(e["controller"], e["trajectory"]): e for e in out["runs"]}
+    for ctr, traj, duration in reproduce.RUNS:
+        expected = reproduce._summarise(ctr, traj, duration, direct[(ctr, traj)], 0.0)
+        got = by_key[(ctr, traj)]
+        for k in expected:
+            if k != "wall_time":
+                assert got[k] == expected[k], (ctr, traj, k)
