@@ -74,9 +74,16 @@ SKIP_MODULES = {"auvtrack.pil"}
 # Callables not fuzzed: dask_client starts a cluster of worker processes (a resource, not data);
 # the command line's --dask is left out for the same reason.
 SKIP_CALLABLES = {"auvtrack.montecarlo.dask_client"}
-# Exceptions that docs/robustness.md promises: ValueError naming the argument, and pybind11's
-# TypeError for an argument of the wrong class.
+# Exceptions that docs/robustness.md promises of every call: ValueError naming the argument, and
+# TypeError for an argument of the wrong class. A target may document more in the numpydoc
+# ``Raises`` section of its docstring (OSError for a failed write, NotImplementedError of an
+# abstract base); an exception of a class named there, or of a subclass of one (FileExistsError
+# for OSError), is documented for that target too.
 DOCUMENTED = (ValueError, TypeError)
+# The methods of the hostile objects below: an exception they raise that reaches the caller
+# unchanged is the argument's own (as ``float(x)`` lets ``x.__float__``'s error through), not an
+# undocumented exception of the target.
+HOSTILE_METHODS = {"__float__", "__index__", "__int__", "__array__", "__len__", "__getitem__"}
 
 
 # --------------------------------------------------------------------------------------------
@@ -410,6 +417,51 @@ class Target:
     obj: Any
     params: list
     owner: Optional[str] = None  # the class of a method or setter
+    raises: frozenset = frozenset()  # the exception names of its docstring's Raises section
+
+    def __post_init__(self) -> None:
+        if not self.raises and self.kind in ("function", "method") and self.obj is not None:
+            docs = [inspect.getdoc(self.obj) or ""]
+            if inspect.isclass(self.obj) and "__init__" in vars(self.obj):
+                docs.append(inspect.getdoc(self.obj.__init__) or "")
+            self.raises = frozenset().union(*(raises_section(d) for d in docs))
+
+    def documents(self, exc: BaseException) -> bool:
+        """Whether the exception's class, or a base class of it, is named in ``Raises``."""
+        return any(cls.__name__ in self.raises for cls in type(exc).__mro__)
+
+
+def raises_section(doc: str) -> frozenset:
+    """The exception names of a numpydoc ``Raises`` section: the lines at the section's own
+    indentation up to the next section (a title underlined with dashes), ``A, B`` split."""
+    lines = doc.splitlines()
+    names: set = set()
+    for i, line in enumerate(lines[:-1]):
+        if line.strip() != "Raises" or not re.fullmatch(r"\s*-{3,}\s*", lines[i + 1]):
+            continue
+        indent = len(line) - len(line.lstrip())
+        for j in range(i + 2, len(lines)):
+            text = lines[j]
+            if j + 1 < len(lines) and re.fullmatch(r"\s*-{3,}\s*", lines[j + 1]):
+                break  # the next section's title
+            if text.strip() and len(text) - len(text.lstrip()) == indent:
+                names.update(n.strip() for n in text.split(",") if n.strip().isidentifier())
+    return frozenset(names)
+
+
+def _from_argument(exc: BaseException) -> bool:
+    """Whether ``exc`` was raised by one of this file's hostile objects and reached the caller
+    unchanged (its innermost frame is one of :data:`HOSTILE_METHODS` here)."""
+    tb = exc.__traceback__
+    if tb is None:
+        return False
+    while tb.tb_next is not None:
+        tb = tb.tb_next
+    code = tb.tb_frame.f_code
+    return (
+        code.co_name in HOSTILE_METHODS
+        and Path(code.co_filename).resolve() == Path(__file__).resolve()
+    )
 
 
 def _doc_hints(doc: str) -> dict:
@@ -551,7 +603,12 @@ def _add_class(targets: dict, qual: str, cls: Any) -> None:
                 hint = (inspect.getdoc(member) or "").splitlines()[:1]
                 param = Param("value", True, False, " ".join(hint))
                 targets[f"{qual}.{attr}="] = Target(
-                    f"{qual}.{attr}=", "setter", attr, [param], qual
+                    f"{qual}.{attr}=",
+                    "setter",
+                    attr,
+                    [param],
+                    qual,
+                    raises_section(inspect.getdoc(member) or ""),
                 )
             continue
         if isinstance(member, (staticmethod, classmethod)):
@@ -771,11 +828,15 @@ def _run_one(target: Target, func: Any, args: list, kwargs: dict, strict: bool) 
         if _interrupt_requested:
             return "KeyboardInterrupt", ""
         return "finding:KeyboardInterrupt", traceback.format_exc(limit=20)
-    except DOCUMENTED as exc:
-        if target.kind == "cli":
+    except BaseException as exc:  # noqa: BLE001 - classified here
+        if target.kind == "cli":  # the command line reports errors by its exit status
             return f"finding:{type(exc).__name__}", traceback.format_exc(limit=20)
-        return type(exc).__name__, ""
-    except BaseException as exc:  # noqa: BLE001 - every other exception is a finding
+        if isinstance(exc, DOCUMENTED):
+            return type(exc).__name__, ""
+        if target.documents(exc):
+            return f"{type(exc).__name__} (documented)", ""
+        if isinstance(exc, Exception) and _from_argument(exc):
+            return f"{type(exc).__name__} (the argument's own)", ""
         return f"finding:{type(exc).__name__}", traceback.format_exc(limit=20)
 
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import ctypes
 import signal
+import sys
 import time
 
 
@@ -44,3 +45,50 @@ def ignores_ctrl_c(x: float = 0.0) -> None:
 def long_but_interruptible(x: float = 0.0) -> None:
     """Runs long but raises KeyboardInterrupt at Ctrl-C: not a finding."""
     time.sleep(60.0)
+
+
+def raises_documented_os_error(x: float = 0.0) -> None:
+    """A failed write raising the OSError subclass it documents: not a finding.
+
+    Raises
+    ------
+    ValueError
+        Never here.
+    OSError
+        When the file cannot be written (FileExistsError is one).
+    """
+    raise FileExistsError("out exists")
+
+
+def raises_undocumented_os_error(x: float = 0.0) -> None:
+    """An OSError subclass its docstring names only in prose, not in Raises: a finding.
+
+    The word OSError here is not a Raises section.
+
+    Returns
+    -------
+    None
+    """
+    raise FileExistsError("out exists")
+
+
+def propagates_argument_error(x: float = 0.0) -> None:
+    """Lets the exception of the argument's own ``__float__`` through: not a finding.
+
+    The fuzzer's RaisingFloat stands for the argument (the fuzzer chooses the arguments, so
+    this target makes the one it converts).
+    """
+    float(_fuzzer().RaisingFloat())
+
+
+def _fuzzer():
+    """The fuzzer's module, for its hostile objects (their frames are what it recognises)."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parent / "fuzz_python.py"
+    spec = importlib.util.spec_from_file_location("fuzz_python_objects", path)
+    assert spec is not None and spec.loader is not None
+    mod = sys.modules.setdefault(spec.name, importlib.util.module_from_spec(spec))
+    spec.loader.exec_module(mod)
+    return mod

@@ -15,13 +15,13 @@ HERE = Path(__file__).resolve().parent
 
 
 def test_fuzzer_reports_crashes_hangs_and_undocumented_exceptions_only(tmp_path):
-    # Seven targets, each called exactly once (cases 0-6 go round the sorted list); a short
+    # Ten targets, each called exactly once (cases 0-9 go round the sorted list); a short
     # timeout so that the two long ones are interrupted after 1 s.
     env = dict(os.environ, AUVTRACK_FUZZ_TARGETS=str(HERE / "selftest_targets.py"))
     env.pop("LD_PRELOAD", None)
     out = tmp_path / "findings"
     proc = subprocess.run(
-        [sys.executable, str(HERE / "fuzz_python.py"), "--cases", "7", "--seconds", "120"]
+        [sys.executable, str(HERE / "fuzz_python.py"), "--cases", "10", "--seconds", "120"]
         + ["--timeout", "1", "--grace", "2", "--out", str(out)],
         env=env,
         capture_output=True,
@@ -30,14 +30,22 @@ def test_fuzzer_reports_crashes_hangs_and_undocumented_exceptions_only(tmp_path)
     )
     report = proc.stdout
     assert proc.returncode == 1, report + proc.stderr
-    assert "7 cases" in report, report
-    assert "findings: 3 (3 distinct)" in report, report
+    assert "10 cases" in report, report
+    assert "findings: 4 (4 distinct)" in report, report
     assert "RuntimeError: fuzz_targets.raises_runtime_error" in report
     assert "crash: fuzz_targets.segfaults" in report
     assert "hang: fuzz_targets.ignores_ctrl_c" in report
     assert "interrupted" in report  # long_but_interruptible: KeyboardInterrupt within the grace
+    # An OSError subclass is documented where the Raises section names OSError, and only there
+    # (a mention in the prose does not count).
+    assert "FileExistsError: fuzz_targets.raises_undocumented_os_error" in report, report
+    assert "raises_documented_os_error" not in report, report
+    assert "FileExistsError (documented)" in report, report
+    # The exception of the argument's own __float__ passed through is not the target's.
+    assert "propagates_argument_error" not in report, report
+    assert "ArithmeticError (the argument's own)" in report, report
     files = sorted(p.name for p in out.iterdir())
-    assert len(files) == 3, files
+    assert len(files) == 4, files
     crash = next(p for p in out.iterdir() if "crash" in p.read_text().splitlines()[0])
     assert "replay: python tests/fuzz/fuzz_python.py --replay 1:" in crash.read_text()
 
@@ -46,7 +54,7 @@ def test_fail_on_severe_counts_crashes_and_hangs_but_not_exception_types(tmp_pat
     env = dict(os.environ, AUVTRACK_FUZZ_TARGETS=str(HERE / "selftest_targets.py"))
     env.pop("LD_PRELOAD", None)
     proc = subprocess.run(
-        [sys.executable, str(HERE / "fuzz_python.py"), "--cases", "7", "--seconds", "120"]
+        [sys.executable, str(HERE / "fuzz_python.py"), "--cases", "10", "--seconds", "120"]
         + ["--timeout", "1", "--grace", "2", "--fail-on", "severe", "--out", str(tmp_path)],
         env=env,
         capture_output=True,
@@ -55,5 +63,5 @@ def test_fail_on_severe_counts_crashes_and_hangs_but_not_exception_types(tmp_pat
     )
     report = proc.stdout
     assert proc.returncode == 1, report + proc.stderr
-    assert "findings: 3 (3 distinct)" in report, report  # all three still reported
+    assert "findings: 4 (4 distinct)" in report, report  # all four still reported
     assert "): 2" in report.splitlines()[-1], report  # the crash and the hang fail the run
