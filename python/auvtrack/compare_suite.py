@@ -235,10 +235,16 @@ def resolve(name_or_path: Union[str, os.PathLike]) -> Path:
         If it is neither a shipped suite nor an existing file.
     """
     text = os.fspath(name_or_path)
+    if not isinstance(text, str):
+        raise ValueError(f"suite {text!r}: a suite name or path must be a str")
     if text in suite_names():
         return SUITES_DIR / f"{text}.toml"
     path = Path(text)
-    if path.is_file():
+    try:
+        is_file = path.is_file()
+    except OSError as e:  # a name too long, a loop of links
+        raise ValueError(f"suite {text[:80]!r}: {e.strerror or e}") from None
+    if is_file:
         return path
     raise ValueError(
         f"suite {text!r}: neither a shipped suite ({', '.join(suite_names())}) nor a file"
@@ -259,6 +265,10 @@ def load(path: Union[str, os.PathLike]) -> Suite:
             data = tomllib.load(f)
     except tomllib.TOMLDecodeError as e:
         raise ValueError(f"{file}: not valid TOML: {e}") from None
+    except OSError as e:  # unreadable
+        raise ValueError(f"{file}: cannot read the suite file: {e.strerror or e}") from None
+    except RecursionError:
+        raise ValueError(f"{file}: not valid TOML: nested too deeply") from None
     return from_mapping(data, base_dir=str(file.resolve().parent), source=str(file))
 
 

@@ -88,6 +88,8 @@ def scenario_names() -> list[str]:
 
 
 def _lookup(name: str, files: dict[str, Path], kind: str, base: Path) -> Path:
+    if not isinstance(name, str):
+        raise TypeError(f"{kind}_path: name must be a str, got {type(name).__name__}")
     if name in files:
         return files[name]
     key = name[: -len(".toml")] if name.endswith(".toml") else name
@@ -122,6 +124,8 @@ def scenario_path(name: str) -> Path:
     ------
     ValueError
         If no shipped scenario has that name (the message lists the names).
+    TypeError
+        If ``name`` is not a str.
     """
     return _lookup(name, _scenario_files(), "scenario", SCENARIOS_DIR)
 
@@ -144,6 +148,8 @@ def vehicle_path(name: str) -> Path:
     ------
     ValueError
         If no shipped vehicle has that name (the message lists the names).
+    TypeError
+        If ``name`` is not a str.
     """
     return _lookup(name, _vehicle_files(), "vehicle", VEHICLES_DIR)
 
@@ -175,8 +181,12 @@ def copy_scenario(name: str, dest_dir: Union[str, os.PathLike], overwrite: bool 
     ------
     ValueError
         For an unknown name, or a ``dest_dir`` that is a file.
+    TypeError
+        If ``name`` is not a str.
     FileExistsError
         If the copy exists and ``overwrite`` is false.
+    OSError
+        When ``dest_dir`` cannot be created or the copy cannot be written.
     """
     return _copy(scenario_path(name), dest_dir, overwrite)
 
@@ -189,16 +199,31 @@ def copy_vehicle(name: str, dest_dir: Union[str, os.PathLike], overwrite: bool =
     ------
     ValueError
         For an unknown name, or a ``dest_dir`` that is a file.
+    TypeError
+        If ``name`` is not a str.
     FileExistsError
         If the copy exists and ``overwrite`` is false.
+    OSError
+        When ``dest_dir`` cannot be created or the copy cannot be written.
     """
     return _copy(vehicle_path(name), dest_dir, overwrite)
 
 
 def describe(path: Union[str, os.PathLike]) -> str:
     """A one-line description of a scenario or vehicle file: its ``name`` and ``description``
-    ("" when it has neither)."""
-    with open(path, "rb") as f:
-        data = tomllib.load(f)
+    ("" when it has neither).
+
+    Raises
+    ------
+    ValueError
+        If the file cannot be read (missing, a directory) or is not valid TOML, naming it.
+    """
+    try:
+        with open(path, "rb") as f:
+            data = tomllib.load(f)
+    except OSError as e:
+        raise ValueError(f"{os.fspath(path)}: cannot read the file: {e.strerror or e}") from e
+    except RecursionError:
+        raise ValueError(f"{os.fspath(path)}: not valid TOML: nested too deeply") from None
     parts = [str(data[k]) for k in ("name", "description") if data.get(k)]
     return ": ".join(parts)

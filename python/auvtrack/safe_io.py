@@ -29,6 +29,8 @@ from typing import IO, Any, Union
 
 import numpy as np
 
+from . import resources
+
 __all__ = [
     "atomic_path",
     "atomic_writer",
@@ -74,9 +76,14 @@ def prepare_output_dir(path: PathLike, *, force: bool = False, what: str = "--ou
     if not isinstance(text, str) or text.strip() == "":
         raise ValueError(f"{what}: an empty path is not an output directory")
     out = Path(text)
-    if out.exists() and not out.is_dir():
+    try:  # stat() itself fails on a name too long, a loop of links, a directory not readable
+        exists, is_dir = out.exists(), out.is_dir()
+        full = is_dir and any(out.iterdir())
+    except OSError as e:
+        raise ValueError(f"{what}: cannot use {text!r}: {e.strerror or e}") from e
+    if exists and not is_dir:
         raise ValueError(f"{what}: {text!r} exists and is not a directory")
-    if out.is_dir() and any(out.iterdir()) and not force:
+    if full and not force:
         raise ValueError(
             f"{what}: {text!r} is not empty; choose a new directory or pass force "
             "(--force) to replace the files written there"
@@ -108,10 +115,14 @@ def check_output_file(path: PathLike, *, what: str = "--out") -> Path:
     if not isinstance(text, str) or text.strip() == "":
         raise ValueError(f"{what}: an empty path is not an output file")
     target = Path(text)
-    if target.is_dir():
-        raise ValueError(f"{what}: {text!r} is a directory, not a file")
     parent = target.parent if str(target.parent) else Path(".")
-    if not parent.is_dir():
+    try:  # stat() itself fails on a name too long, a loop of links
+        is_dir, parent_is_dir = target.is_dir(), parent.is_dir()
+    except OSError as e:
+        raise ValueError(f"{what}: cannot use {text!r}: {e.strerror or e}") from e
+    if is_dir:
+        raise ValueError(f"{what}: {text!r} is a directory, not a file")
+    if not parent_is_dir:
         raise ValueError(f"{what}: the directory of {text!r} does not exist")
     try:
         fd, probe = tempfile.mkstemp(prefix=".auvtrack-probe-", dir=parent)
@@ -129,6 +140,14 @@ def atomic_path(path: PathLike) -> Iterator[str]:
     For libraries that open the file themselves (matplotlib's movie writers, ffmpeg): write to
     the yielded name; on success it replaces ``path`` atomically, on failure it is removed and
     ``path`` is left as it was.
+
+    Raises
+    ------
+    OSError
+        The subclass of the failure, as :func:`open` raises it: the temporary file cannot be
+        created (FileNotFoundError for a missing directory, PermissionError, an over-long name)
+        or the rename fails (IsADirectoryError when ``path`` is a directory); the block's own
+        exception propagates unchanged.
     """
     target = Path(os.fspath(path))
     fd, tmp = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=target.suffix, dir=target.parent)
@@ -153,6 +172,14 @@ def atomic_writer(path: PathLike, mode: str = "w", **open_kwargs: Any) -> Iterat
     ``mode`` is ``"w"`` (text; ``newline``/``encoding`` may be given, UTF-8 by default) or
     ``"wb"``. If the block raises (or the write, flush or fsync fails), the temporary file is
     removed and ``path`` is left as it was.
+
+    Raises
+    ------
+    ValueError
+        For a ``mode`` other than ``"w"`` and ``"wb"``.
+    OSError
+        When the file cannot be written (see :func:`atomic_path`; a full disk's OSError from the
+        write, flush or fsync).
     """
     if mode not in ("w", "wb"):
         raise ValueError(f"mode: 'w' or 'wb', not {mode!r}")
@@ -165,28 +192,58 @@ def atomic_writer(path: PathLike, mode: str = "w", **open_kwargs: Any) -> Iterat
 
 
 def write_text(path: PathLike, text: str) -> str:
-    """Writes ``text`` (UTF-8) to ``path`` atomically; returns ``str(path)``."""
+    """Writes ``text`` (UTF-8) to ``path`` atomically; returns ``str(path)``.
+
+    Raises
+    ------
+    OSError
+        When the file cannot be written (:func:`atomic_writer`); ``path`` is then unchanged.
+    """
     with atomic_writer(path, "w") as f:
         f.write(text)
     return os.fspath(path)
 
 
 def write_bytes(path: PathLike, data: bytes) -> str:
-    """Writes ``data`` to ``path`` atomically; returns ``str(path)``."""
+    """Writes ``data`` to ``path`` atomically; returns ``str(path)``.
+
+    Raises
+    ------
+    OSError
+        When the file cannot be written (:func:`atomic_writer`); ``path`` is then unchanged.
+    """
     with atomic_writer(path, "wb") as f:
         f.write(data)
     return os.fspath(path)
 
 
 def savez(path: PathLike, **arrays: Any) -> str:
-    """:func:`numpy.savez_compressed` of ``arrays`` to ``path``, atomically; returns the path."""
+    """:func:`numpy.savez_compressed` of ``arrays`` to ``path``, atomically; returns the path.
+
+    Raises
+    ------
+    OSError
+        When the file cannot be written (:func:`atomic_writer`); ``path`` is then unchanged.
+    """
     with atomic_writer(path, "wb") as f:
         np.savez_compressed(f, **arrays)
     return os.fspath(path)
 
 
 def savefig(fig: Any, path: PathLike, **kwargs: Any) -> str:
-    """``fig.savefig(path, **kwargs)`` atomically (the format from ``path``'s suffix)."""
+    """``fig.savefig(path, **kwargs)`` atomically (the format from ``path``'s suffix).
+
+    Raises
+    ------
+    TypeError
+        If ``fig`` is not a matplotlib Figure (an object with ``savefig``).
+    ValueError
+        For a format or option matplotlib refuses.
+    OSError
+        When the file cannot be written (:func:`atomic_writer`); ``path`` is then unchanged.
+    """
+    if not callable(getattr(fig, "savefig", None)):
+        raise TypeError(f"savefig: fig must be a matplotlib Figure, got {type(fig).__name__}")
     kwargs.setdefault("format", Path(os.fspath(path)).suffix.lstrip(".") or None)
     with atomic_writer(path, "wb") as f:
         fig.savefig(f, **kwargs)
@@ -199,13 +256,31 @@ def to_strict_json(x: Any) -> Any:
     Mappings keep their keys (made ``str``), sequences and arrays become lists, numpy scalars
     become Python numbers, ``bool`` stays ``bool``. Other objects are returned as they are (and
     :func:`json.dumps` decides whether it can write them).
+
+    Raises
+    ------
+    ValueError
+        For a container that contains itself (as :func:`json.dumps` refuses one), and for an
+        array whose list would not fit in memory (:func:`auvtrack.resources.check_memory`; a
+        broadcast view such as ``np.broadcast_to(0.0, (10**12,))``).
     """
+    return _strict(x, set())
+
+
+def _strict(x: Any, parents: set[int]) -> Any:
+    if isinstance(x, (Mapping, list, tuple, np.ndarray)):
+        if id(x) in parents:
+            raise ValueError("x contains itself (a circular reference): it has no JSON text")
+        parents = parents | {id(x)}
     if isinstance(x, Mapping):
-        return {str(k): to_strict_json(v) for k, v in x.items()}
+        return {str(k): _strict(v, parents) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
-        return [to_strict_json(v) for v in x]
+        return [_strict(v, parents) for v in x]
     if isinstance(x, np.ndarray):
-        return [to_strict_json(v) for v in x.tolist()]
+        # tolist() makes one Python object of ~32 bytes per element, JSON text ~25 more.
+        if x.size > 1_000_000:  # read the memory bound only for arrays that could exceed it
+            resources.check_memory(64.0 * x.size, f"x (an array of {x.size} elements)")
+        return [_strict(v, parents) for v in x.tolist()]
     if isinstance(x, (bool, np.bool_)):
         return bool(x)
     if isinstance(x, np.integer):
@@ -217,10 +292,30 @@ def to_strict_json(x: Any) -> Any:
 
 
 def json_text(x: Any, *, indent: int = 2) -> str:
-    """Standard JSON text of ``x`` (see :func:`to_strict_json`), ending in a newline."""
+    """Standard JSON text of ``x`` (see :func:`to_strict_json`), ending in a newline.
+
+    Raises
+    ------
+    ValueError
+        See :func:`to_strict_json`.
+    TypeError
+        For an object :func:`json.dumps` cannot write (a set, a custom class).
+    ValueError
+        Also for an ``indent`` that is not an integer from 0 to 64.
+    """
+    if isinstance(indent, bool) or not isinstance(indent, int) or not 0 <= indent <= 64:
+        raise ValueError(f"json_text: indent must be an integer from 0 to 64, got {indent!r:.60}")
     return json.dumps(to_strict_json(x), indent=indent, allow_nan=False) + "\n"
 
 
 def write_json(path: PathLike, x: Any, *, indent: int = 2) -> str:
-    """Writes :func:`json_text` of ``x`` to ``path`` atomically; returns the path."""
+    """Writes :func:`json_text` of ``x`` to ``path`` atomically; returns the path.
+
+    Raises
+    ------
+    ValueError, TypeError
+        See :func:`json_text`; nothing is written then.
+    OSError
+        When the file cannot be written (:func:`atomic_writer`); ``path`` is then unchanged.
+    """
     return write_text(path, json_text(x, indent=indent))

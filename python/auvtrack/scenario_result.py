@@ -129,7 +129,14 @@ class ScenarioResult:
 
     def save_npz(self, path: Union[str, os.PathLike]) -> str:
         """Writes every array and scalar to a compressed ``.npz`` file, atomically
-        (:func:`auvtrack.safe_io.savez`); returns the path."""
+        (:func:`auvtrack.safe_io.savez`); returns the path.
+
+        Raises
+        ------
+        OSError
+            When the file cannot be written (:func:`auvtrack.safe_io.savez`); ``path`` is then
+            unchanged.
+        """
         scalars = dict(
             diverged=self.diverged,
             diverged_at=np.nan if self.diverged_at is None else self.diverged_at,
