@@ -20,6 +20,7 @@ ffmpeg, which must be on the PATH.
 
 from __future__ import annotations
 
+import math
 import os
 import shutil
 from collections.abc import Mapping, Sequence
@@ -29,7 +30,7 @@ from typing import Any, Optional, Union
 import numpy as np
 from matplotlib.ticker import MaxNLocator
 
-from . import plotting, safe_io
+from . import _checks, plotting, safe_io
 from .plotting import plt
 
 __all__ = [
@@ -86,7 +87,7 @@ def load_npz(path: Union[str, os.PathLike]) -> SimpleNamespace:
             data = {k: z[k] for k in z.files}
     except FileNotFoundError:
         raise ValueError(f"result file not found: {os.fspath(path)}") from None
-    except (OSError, ValueError) as exc:
+    except (OSError, ValueError, EOFError) as exc:  # EOFError: an empty file (/dev/null)
         raise ValueError(f"{os.fspath(path)}: not a result .npz ({exc})") from None
     need = ("t", "p", "R", "p_d", "position_error", "rotation_error")
     missing = [k for k in need if k not in data]
@@ -113,7 +114,22 @@ def load_npz(path: Union[str, os.PathLike]) -> SimpleNamespace:
 
 def frame_times(t_end: float, fps: int, speed: float, max_frames: int = 600) -> np.ndarray:
     """Simulated times of the frames: ``fps`` frames per second of animation showing ``speed``
-    simulated seconds per second, from 0 to ``t_end`` inclusive, at most ``max_frames``."""
+    simulated seconds per second, from 0 to ``t_end`` inclusive, at most ``max_frames``.
+
+    Raises
+    ------
+    ValueError
+        If ``t_end`` is not a finite number >= 0, ``speed`` not a finite positive number, or
+        ``fps`` or ``max_frames`` not a positive integer (naming the argument).
+    """
+    for name, value in (("t_end", t_end), ("speed", speed)):
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+            raise ValueError(f"frame_times: {name} must be a number, got {value!r:.60}")
+        if not math.isfinite(value) or value < 0 or (name == "speed" and value == 0):
+            raise ValueError(f"frame_times: {name} must be finite and positive, got {value!r}")
+    for name, value in (("fps", fps), ("max_frames", max_frames)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+            raise ValueError(f"frame_times: {name} must be an integer >= 1, got {value!r:.60}")
     n = int(np.floor(t_end / speed * fps + 1e-9)) + 1
     n = max(2, min(n, max_frames))
     return np.linspace(0.0, t_end, n)
@@ -199,8 +215,8 @@ def animate(
         raise ValueError(f"fps must be an integer >= 1, got {fps!r}")
     if not (np.isfinite(speed) and speed > 0):
         raise ValueError(f"speed must be a positive number, got {speed!r}")
-    if not (np.isfinite(dpi) and dpi >= 20):
-        raise ValueError(f"dpi must be >= 20, got {dpi!r}")
+    if not (np.isfinite(dpi) and 20 <= dpi <= plotting.MAX_DPI):
+        raise ValueError(f"dpi must be >= 20 and <= {plotting.MAX_DPI}, got {dpi!r}")
     if follow is not None and not (np.isfinite(follow) and follow > 0):
         raise ValueError(f"follow must be a positive half-width in m, got {follow!r}")
     items = _items(runs)
@@ -525,7 +541,20 @@ def paper_animation(
     -------
     str
         The path written.
+
+    Raises
+    ------
+    TypeError
+        If ``results`` is not a mapping of ``(controller, trajectory)`` to runs.
+    ValueError
+        If one of the four pitch-loop runs is missing, or as for :func:`animate`.
+    OSError
+        When the file cannot be written.
     """
+    func = "paper_animation"
+    _checks.require_results(results, func=func)
+    keys = [(c, "pitch_loop") for c in ("1", "1+", "2", "2+")]
+    _checks.require_keys(results, keys, func=func, arg="results")
     runs = {f"Ctr {c}": results[(c, "pitch_loop")] for c in ("1", "1+", "2", "2+")}
     return animate(
         runs,

@@ -232,7 +232,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="simulated seconds per second of animation (default: 2)",
     )
     ani.add_argument(
-        "--dpi", type=_count(20), default=80, metavar="N", help="resolution (default: 80)"
+        "--dpi", type=_count(20, _MAX_DPI), default=80, metavar="N", help="resolution (default: 80)"
     )
     ani.add_argument(
         "--follow",
@@ -307,7 +307,7 @@ def _figure_options(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--dpi",
-        type=_count(20),
+        type=_count(20, _MAX_DPI),
         default=None,
         metavar="N",
         help="resolution of the figures, dots per inch (default: 120)",
@@ -324,7 +324,11 @@ def _positive(text: str) -> float:
     return value
 
 
-def _count(minimum: int) -> Callable[[str], int]:
+#: auvtrack.plotting.MAX_DPI (not imported here: matplotlib would load for every command).
+_MAX_DPI = 1200
+
+
+def _count(minimum: int, maximum: Optional[int] = None) -> Callable[[str], int]:
     def parse(text: str) -> int:
         try:
             value = int(text)
@@ -332,6 +336,8 @@ def _count(minimum: int) -> Callable[[str], int]:
             raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
         if value < minimum:
             raise argparse.ArgumentTypeError(f"must be >= {minimum}, got {value}")
+        if maximum is not None and value > maximum:
+            raise argparse.ArgumentTypeError(f"must be <= {maximum}, got {value}")
         return value
 
     return parse

@@ -29,7 +29,7 @@ from typing import Any, Optional, Union
 
 import numpy as np
 
-from . import metrics
+from . import _checks, metrics
 from . import paper_values as pv
 
 __all__ = [
@@ -151,7 +151,7 @@ def _as_dict(params: Union[Mapping[str, float], Sequence[float], np.ndarray]) ->
         if missing:
             raise ValueError(f"params is missing {', '.join(missing)}")
         return {k: float(params[k]) for k in PARAMETERS}
-    a = np.asarray(params, dtype=float).ravel()
+    a = _checks.real_array(params, "params").ravel()
     if a.shape != (len(PARAMETERS),):
         raise ValueError(f"params must have {len(PARAMETERS)} values, got shape {a.shape}")
     return dict(zip(PARAMETERS, (float(x) for x in a)))

@@ -34,7 +34,7 @@ from typing import Any, NamedTuple, Optional
 import numpy as np
 import numpy.typing as npt
 
-from . import resources
+from . import _checks, resources
 
 __all__ = [
     "ErrorPair",
@@ -66,19 +66,8 @@ class ErrorPair(NamedTuple):
 def _real(value: Any, name: str) -> npt.NDArray[np.float64]:
     """``value`` as a float64 array, refusing what a cast would change or could not do: complex
     (the imaginary part would be dropped with a ComplexWarning), bool, strings, objects."""
-    try:
-        a = np.asarray(value)
-    except (TypeError, ValueError, OverflowError) as e:  # ragged lists, ints beyond int64
-        raise ValueError(f"{name} must be an array of real numbers: {e}") from None
-    if a.dtype.kind not in "iuf":
-        raise ValueError(
-            f"{name} must hold real numbers (an integer or floating dtype), got dtype {a.dtype}"
-        )
-    with np.errstate(over="raise"):
-        try:
-            return a.astype(float, copy=False)
-        except FloatingPointError:  # a longdouble beyond float64
-            raise ValueError(f"{name} holds values beyond the float64 range") from None
+    out: npt.NDArray[np.float64] = _checks.real_array(value, name)
+    return out
 
 
 def _arrays(

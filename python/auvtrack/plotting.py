@@ -56,6 +56,9 @@ __all__ = [
 FIGSIZE = (7.0, 4.0)
 #: Default resolution of saved figures, dots per inch (PNG; PDF and SVG are vector formats).
 DPI = 120
+#: The largest resolution accepted, dots per inch: a 13-inch figure is then 15 600 pixels wide
+#: (Agg's limit is 2**16 per side; the bitmap of a larger resolution would take gigabytes).
+MAX_DPI = 1200
 #: File formats :func:`save_figure` writes.
 FORMATS = ("png", "pdf", "svg")
 
@@ -616,7 +619,12 @@ def save_figure(
     Raises
     ------
     ValueError
-        If the format is not one of :data:`FORMATS` or ``dpi`` is not positive.
+        If the format is not one of :data:`FORMATS` or ``dpi`` is not positive and at most
+        :data:`MAX_DPI`.
+    TypeError
+        If ``fig`` is not a matplotlib Figure.
+    OSError
+        When the file cannot be written (:func:`auvtrack.safe_io.savefig`).
     """
     path = os.fspath(path)
     root, suffix = os.path.splitext(path)
@@ -635,9 +643,9 @@ def save_figure(
         path = root + "." + fmt
     if dpi is None:
         dpi = DPI
-    if not (isinstance(dpi, (int, float)) and math.isfinite(dpi) and dpi > 0):
+    if not (isinstance(dpi, (int, float)) and math.isfinite(dpi) and 0 < dpi <= MAX_DPI):
         plt.close(fig)
-        raise ValueError(f"dpi must be a positive number, got {dpi!r}")
+        raise ValueError(f"dpi must be a positive number <= {MAX_DPI}, got {dpi!r}")
     try:
         safe_io.savefig(fig, path, dpi=dpi, format=fmt)  # atomic: a failed write keeps the old file
     finally:

@@ -251,9 +251,14 @@ def step_count(duration: float, dt: float, what: str = "duration") -> int:
     Raises
     ------
     ValueError
-        Naming ``what``, the duration, dt and the number of steps.
+        Naming ``what``, the duration, dt and the number of steps (also for a negative count or
+        a dt that is not positive, which a caller that did not check them would pass).
     """
+    if not dt > 0:  # (a zero dt would raise ZeroDivisionError below)
+        raise ValueError(f"{what}: dt must be > 0, got {dt!r}")
     steps_real = duration / dt
+    if steps_real < 0:
+        raise ValueError(f"{what}: duration / dt must be >= 0, got {duration!r} / {dt!r}")
     if not steps_real <= MAX_STEPS:  # also catches an overflow to inf
         raise ValueError(
             f"{what}: duration / dt must be <= 2**53 steps (so that the step index and t stay "

@@ -18,6 +18,7 @@ from typing import Optional, Union
 import numpy as np
 import numpy.typing as npt
 
+from . import _checks
 from ._core.thrusters import Thrusters6, Thrusters8
 
 __all__ = [
@@ -58,10 +59,11 @@ def allocation_from_geometry(positions: npt.ArrayLike, directions: npt.ArrayLike
     Raises
     ------
     ValueError
-        For wrong shapes, non-finite values or a zero direction (naming the argument).
+        For wrong shapes, non-finite values (also a longdouble beyond float64), arrays that
+        are not real numbers, or a zero direction (naming the argument).
     """
-    r = np.asarray(positions, dtype=float)
-    d = np.asarray(directions, dtype=float)
+    r = _checks.real_array(positions, "positions")
+    d = _checks.real_array(directions, "directions")
     if r.ndim != 2 or r.shape[1] != 3:
         raise ValueError(f"positions must have shape (N, 3), got {r.shape}")
     if d.shape != r.shape:
@@ -100,9 +102,10 @@ def make_thrusters(
     Raises
     ------
     ValueError
-        For an unsupported N, a wrong shape, rank < 6, or inconsistent limits.
+        For an unsupported N, a wrong shape, rank < 6, inconsistent limits, or arrays that are
+        not real numbers (complex, bool, strings; naming the argument).
     """
-    B = np.asarray(allocation, dtype=float)
+    B = _checks.real_array(allocation, "allocation")
     if B.ndim != 2 or B.shape[0] != 6:
         raise ValueError(f"allocation must have shape (6, N), got {B.shape}")
     cls = SUPPORTED_COUNTS.get(B.shape[1])
@@ -111,11 +114,11 @@ def make_thrusters(
             f"allocation has {B.shape[1]} thrusters; the Python binding supports N in "
             f"{sorted(SUPPORTED_COUNTS)} (other counts: use the C++ template Thrusters<S, N>)"
         )
-    return cls(B, _limit(f_min), _limit(f_max), saturation, float(time_constant))
+    return cls(B, _limit(f_min, "f_min"), _limit(f_max, "f_max"), saturation, float(time_constant))
 
 
-def _limit(x: npt.ArrayLike) -> float | npt.NDArray[np.float64]:
-    a = np.asarray(x, dtype=float)
+def _limit(x: npt.ArrayLike, name: str) -> float | npt.NDArray[np.float64]:
+    a = _checks.real_array(x, name)
     return float(a) if a.ndim == 0 else a
 
 
@@ -141,7 +144,22 @@ def with_limits(
     saturation: str | None = None,
     time_constant: float | None = None,
 ) -> Thrusters:
-    """A copy of ``thrusters`` with some settings replaced (None keeps the current one)."""
+    """A copy of ``thrusters`` with some settings replaced (None keeps the current one).
+
+    Raises
+    ------
+    TypeError
+        If ``thrusters`` is not a Thrusters6 or Thrusters8.
+    ValueError
+        See :func:`make_thrusters`.
+    """
+    _checks.require(
+        thrusters,
+        (Thrusters6, Thrusters8),
+        func="with_limits",
+        arg="thrusters",
+        allowed="a Thrusters6 or Thrusters8",
+    )
     return make_thrusters(
         thrusters.allocation,
         thrusters.f_min if f_min is None else f_min,
