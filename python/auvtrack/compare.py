@@ -32,8 +32,8 @@ from typing import Any, Callable, Optional, Union
 
 import numpy as np
 
+from . import _checks, compare_suite
 from . import compare_metrics as cm
-from . import compare_suite
 from . import scenario as scn
 from .compare_controllers import ControllerSpec, parse_all
 from .compare_suite import Condition, Suite
@@ -81,6 +81,11 @@ class ComparisonResult:
         ``(condition, vehicle, controller)`` to the thrust limit (N) of each controller under a
         condition with ``[thrusters] peak_fraction`` (its own: a fraction of its nominal peak);
         NaN where the limit could not be derived (the runs are failed runs, with the reason).
+
+    Raises
+    ------
+    TypeError
+        On construction, for a field of the wrong class (naming it).
     """
 
     suite: Suite
@@ -94,6 +99,21 @@ class ComparisonResult:
     runs: dict[Key, list[Any]] = field(default_factory=dict)
     run_times: dict[Key, list[float]] = field(default_factory=dict)
     thrust_limits: dict[Key, float] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        func = "ComparisonResult"
+        _checks.require(self.suite, Suite, func=func, arg="suite", allowed="a Suite")
+        _checks.require(self.controllers, list, func=func, arg="controllers", allowed="a list")
+        for i, spec in enumerate(self.controllers):
+            _checks.require(
+                spec, ControllerSpec, func=func, arg=f"controllers[{i}]", allowed="a ControllerSpec"
+            )
+        _checks.require_rows(self.rows, func=func, arg="rows")
+        for arg in ("cells", "ranks", "traces", "runs", "run_times", "thrust_limits"):
+            _checks.require(getattr(self, arg), dict, func=func, arg=arg, allowed="a dict")
+        _checks.require(
+            self.wall_time, (int, float), func=func, arg="wall_time", allowed="a number (s)"
+        )
 
     def __repr__(self) -> str:
         """Sizes and time, not the tables."""
@@ -111,8 +131,18 @@ class ComparisonResult:
         return list(dict.fromkeys(c for c, v, _ in self.cells if v == vehicle))
 
     def runs_of(self, condition: str) -> int:
-        """Runs per controller and vehicle of a condition of the suite."""
-        return next(c.runs for c in self.suite.conditions if c.name == condition)
+        """Runs per controller and vehicle of a condition of the suite.
+
+        Raises
+        ------
+        ValueError
+            If the suite has no condition of that name (the message lists them).
+        """
+        for c in self.suite.conditions:
+            if c.name == condition:
+                return c.runs
+        names = ", ".join(c.name for c in self.suite.conditions)
+        raise ValueError(f"runs_of: the suite has no condition {condition!r}; it has: {names}")
 
     def write(
         self, out_dir: Union[str, os.PathLike], *, force: bool = False, fmt: str = "png"

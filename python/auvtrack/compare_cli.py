@@ -22,7 +22,18 @@ def _suite_names() -> list[str]:
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
-    """Adds the ``compare`` sub-command to the ``auvtrack`` command's sub-parsers."""
+    """Adds the ``compare`` sub-command to the ``auvtrack`` command's sub-parsers.
+
+    Raises
+    ------
+    TypeError
+        If ``subparsers`` is not the result of ``ArgumentParser.add_subparsers()``.
+    """
+    if not callable(getattr(subparsers, "add_parser", None)):
+        raise TypeError(
+            "add_parser: subparsers must be the result of argparse.ArgumentParser."
+            f"add_subparsers(), got {type(subparsers).__name__}"
+        )
     p = subparsers.add_parser(
         "compare",
         help="compare controllers on a suite of conditions and write one report",
@@ -77,7 +88,19 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Runs ``auvtrack compare`` with parsed arguments; returns the exit code (0 done, 1 a
-    failure to write, 2 invalid arguments)."""
+    failure to write, 2 invalid arguments).
+
+    Raises
+    ------
+    TypeError
+        If ``args`` is not an ``argparse.Namespace`` (the parsed arguments of ``auvtrack
+        compare``).
+    """
+    if not isinstance(args, argparse.Namespace):
+        raise TypeError(
+            f"main: args must be an argparse.Namespace (parsed by auvtrack compare), got "
+            f"{type(args).__name__}"
+        )
     name = "auvtrack compare"
     if args.copy_suite is not None:
         try:

@@ -25,7 +25,7 @@ import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first
 import numpy as np  # noqa: E402
 from matplotlib.ticker import NullFormatter  # noqa: E402
 
-from . import safe_io  # noqa: E402
+from . import _checks, safe_io  # noqa: E402
 
 if TYPE_CHECKING:
     from .compare import ComparisonResult
@@ -69,7 +69,24 @@ def envelopes(
 ) -> str:
     """Error envelopes (``which``: ``"position"`` or ``"rotation"``) of every controller on
     every condition of ``vehicle``; values below the axis (converged to within 1e-4 m or
-    1e-5 rad) are clipped."""
+    1e-5 rad) are clipped.
+
+    Raises
+    ------
+    TypeError
+        If ``result`` is not a ComparisonResult.
+    ValueError
+        If ``which`` is not ``"position"`` or ``"rotation"``, or ``vehicle`` has no runs in it.
+    OSError
+        When the file cannot be written (:func:`auvtrack.safe_io.savefig`).
+    """
+    _checks.require_comparison(result, func="envelopes")
+    if which not in _ERRORS:
+        raise ValueError(f"envelopes: which must be 'position' or 'rotation', got {which!r}")
+    if vehicle not in result.vehicles():
+        raise ValueError(
+            f"envelopes: vehicle {vehicle!r} has no runs; the result's: {result.vehicles()}"
+        )
     ylabel, name, ylim = _ERRORS[which]
     conditions = result.conditions(vehicle)
     labels = [s.label for s in result.controllers]
@@ -134,7 +151,16 @@ def envelopes(
 
 
 def success_bars(result: ComparisonResult, path: Union[str, os.PathLike]) -> str:
-    """Success rates per condition and controller with 95 % Wilson intervals, per vehicle."""
+    """Success rates per condition and controller with 95 % Wilson intervals, per vehicle.
+
+    Raises
+    ------
+    TypeError
+        If ``result`` is not a ComparisonResult.
+    OSError
+        When the file cannot be written (:func:`auvtrack.safe_io.savefig`).
+    """
+    _checks.require_comparison(result, func="success_bars")
     vehicles = result.vehicles()
     labels = [s.label for s in result.controllers]
     n = len(labels)
@@ -191,7 +217,16 @@ def effort_accuracy(result: ComparisonResult, path: Union[str, os.PathLike]) -> 
     error, averaged over the success window), per vehicle: for each controller the median over
     every run of the suite that raised nothing, with the interquartile ranges as bars (bold), and
     the median of each condition (faint). The axes span the bold points; the faint points of
-    runs far outside (divergences) are left out."""
+    runs far outside (divergences) are left out.
+
+    Raises
+    ------
+    TypeError
+        If ``result`` is not a ComparisonResult.
+    OSError
+        When the file cannot be written (:func:`auvtrack.safe_io.savefig`).
+    """
+    _checks.require_comparison(result, func="effort_accuracy")
     vehicles = result.vehicles()
     labels = [s.label for s in result.controllers]
     fig, axes = plt.subplots(1, len(vehicles), figsize=(5.6 * len(vehicles), 4.6), squeeze=False)
@@ -258,7 +293,16 @@ def effort_accuracy(result: ComparisonResult, path: Union[str, os.PathLike]) -> 
 
 def write_all(result: ComparisonResult, out_dir: Union[str, os.PathLike], fmt: str = "png") -> dict:
     """Writes every figure into ``out_dir``; returns figure id to path (ids: ``success``,
-    ``effort``, ``envelopes_position_<vehicle>``, ``envelopes_rotation_<vehicle>``)."""
+    ``effort``, ``envelopes_position_<vehicle>``, ``envelopes_rotation_<vehicle>``).
+
+    Raises
+    ------
+    TypeError
+        If ``result`` is not a ComparisonResult.
+    OSError
+        When a file cannot be written (:func:`auvtrack.safe_io.savefig`).
+    """
+    _checks.require_comparison(result, func="write_all")
     out = Path(out_dir)
     figures = {
         "success": success_bars(result, out / f"success_rates.{fmt}"),

@@ -17,7 +17,7 @@ from typing import Any, Optional
 
 import numpy as np
 
-from . import metrics
+from . import _checks, metrics
 
 __all__ = [
     "SCALARS",
@@ -70,8 +70,13 @@ def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, floa
     Raises
     ------
     ValueError
-        Unless 0 <= successes <= n and z > 0.
+        Unless 0 <= successes <= n are integers and z > 0 a real number.
     """
+    for name, value in (("successes", successes), ("n", n)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+            raise ValueError(f"wilson_interval: {name} must be an integer, got {value!r:.60}")
+    if isinstance(z, bool) or not isinstance(z, (int, float, np.integer, np.floating)):
+        raise ValueError(f"wilson_interval: z must be a real number, got {z!r:.60}")
     if not (0 <= successes <= n) or not z > 0:
         raise ValueError(f"need 0 <= successes <= n and z > 0, got {successes}, {n}, {z}")
     if n == 0:
@@ -110,7 +115,20 @@ def run_metrics(
         ``success``, ``diverged``, ``diverged_at``, ``fault``, ``error`` (None), the
         :data:`SCALARS` (settling times None when never settled) and ``peak_abs_u``,
         ``mean_abs_u`` (6 each).
+
+    Raises
+    ------
+    TypeError
+        If ``result`` is not a run or ``success`` not a mapping.
+    ValueError
+        If ``success`` lacks ``position``, ``rotation`` or ``window``, or for arrays of
+        ``result`` the metrics refuse (:mod:`auvtrack.metrics`).
     """
+    _checks.require_result(result, func="run_metrics")
+    _checks.require_mapping(success, func="run_metrics", arg="success")
+    _checks.require_keys(
+        success, ("position", "rotation", "window"), func="run_metrics", arg="success"
+    )
     final = metrics.final_errors(result, last=float(success["window"]))
     rms = metrics.rms_errors(result)
     mx = metrics.max_errors(result)
@@ -160,7 +178,19 @@ def failed_run(message: str) -> dict[str, Any]:
 
 
 def error_traces(result: Any, grid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Position and rotation errors of a run resampled on ``grid`` (NaN after a divergence)."""
+    """Position and rotation errors of a run resampled on ``grid`` (NaN after a divergence).
+
+    Raises
+    ------
+    TypeError
+        If ``result`` is not a run.
+    ValueError
+        If ``grid`` is not a 1-D array of real numbers.
+    """
+    _checks.require_result(result, func="error_traces")
+    grid = _checks.real_array(grid, "grid")
+    if grid.ndim != 1:
+        raise ValueError(f"error_traces: grid must be a 1-D array, got shape {grid.shape}")
     t = np.asarray(result.t)
     out = []
     for values in (result.position_error, result.rotation_error):
@@ -195,7 +225,17 @@ def aggregate(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
         ``diverged``, ``errors`` (runs whose controller raised), and for each of
         :data:`SCALARS` a dict ``median``, ``p5``, ``p95``, ``n`` (over the runs where it is
         defined: a settling time only where the run settled, nothing from a run that raised).
+
+    Raises
+    ------
+    TypeError
+        If ``rows`` is not a sequence of mappings (the rows of :func:`run_metrics`).
+    ValueError
+        If a row lacks ``success`` or ``diverged``.
     """
+    _checks.require_rows(rows, func="aggregate")
+    for i, r in enumerate(rows):
+        _checks.require_keys(r, ("success", "diverged"), func="aggregate", arg=f"rows[{i}]")
     n = len(rows)
     k = sum(bool(r["success"]) for r in rows)
     low, high = wilson_interval(k, n)
@@ -223,7 +263,23 @@ def rank(cells: Mapping[str, Mapping[str, Any]]) -> dict[str, int]:
     ----------
     cells : mapping
         Controller label to its :func:`aggregate`.
+
+    Raises
+    ------
+    TypeError
+        If ``cells`` is not a mapping of labels to mappings.
+    ValueError
+        If a cell lacks ``success_rate``, ``rms_position_error`` or ``rms_rotation_error``.
     """
+    _checks.require_mapping(cells, func="rank", arg="cells", allowed="a mapping of label to cell")
+    for label, cell in cells.items():
+        _checks.require_mapping(cell, func="rank", arg=f"cells[{label!r}]")
+        _checks.require_keys(
+            cell,
+            ("success_rate", "rms_position_error", "rms_rotation_error"),
+            func="rank",
+            arg=f"cells[{label!r}]",
+        )
 
     def key(label: str) -> tuple[float, float, float]:
         c = cells[label]

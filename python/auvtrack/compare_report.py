@@ -32,8 +32,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Optional, Union
 
+from . import _checks, safe_io
 from . import compare_metrics as cm
-from . import safe_io
 
 if TYPE_CHECKING:
     from .compare import ComparisonResult
@@ -92,7 +92,17 @@ def _gains(spec: Any) -> str:
 
 def blocks(result: ComparisonResult, figures: dict[str, str]) -> list[Block]:
     """The report as blocks: ``("h", level, text)``, ``("p", text)``, ``("table", header,
-    rows)``, ``("img", alt, file name)``, ``("ul", items)``."""
+    rows)``, ``("img", alt, file name)``, ``("ul", items)``.
+
+    Raises
+    ------
+    TypeError
+        If ``result`` is not a ComparisonResult or ``figures`` not a mapping.
+    """
+    _checks.require_comparison(result, func="blocks")
+    _checks.require_mapping(
+        figures, func="blocks", arg="figures", allowed="a mapping of id to path"
+    )
     st = result.suite
     labels = [s.label for s in result.controllers]
     load = ", ".join(f"{x:.2f}" for x in result.load_average)
@@ -302,7 +312,14 @@ def _md_cell(text: str) -> str:
 
 
 def markdown(items: Sequence[Block]) -> str:
-    """Markdown of report blocks (tables as GitHub pipe tables)."""
+    """Markdown of report blocks (tables as GitHub pipe tables).
+
+    Raises
+    ------
+    TypeError
+        If ``items`` is not a sequence of blocks (tuples, :func:`blocks`).
+    """
+    _check_blocks(items, "markdown")
     lines: list[str] = []
     for b in items:
         if b[0] == "h":
@@ -339,9 +356,28 @@ _CSS = (
 )
 
 
+def _check_blocks(items: Any, func: str) -> None:
+    allowed = "a sequence of report blocks (tuples from blocks())"
+    if isinstance(items, (str, bytes)) or not isinstance(items, Sequence):
+        raise TypeError(f"{func}: items must be {allowed}, got {type(items).__name__}")
+    for i, b in enumerate(items):
+        if not (isinstance(b, tuple) and b and isinstance(b[0], str)):
+            raise TypeError(f"{func}: items[{i}] must be a block (a tuple), got {b!r:.60}")
+
+
 def render_html(items: Sequence[Block], title: str) -> str:
     """A self-contained HTML page of report blocks: the PNG or SVG figures are embedded as
-    base64 data URIs (a PDF figure is linked, browsers do not inline it)."""
+    base64 data URIs (a PDF figure is linked, browsers do not inline it).
+
+    Raises
+    ------
+    TypeError
+        If ``items`` is not a sequence of blocks (tuples, :func:`blocks`) or ``title`` not a str.
+    OSError
+        When a figure file of an ``img`` block cannot be read.
+    """
+    _check_blocks(items, "render_html")
+    _checks.require(title, str, func="render_html", arg="title", allowed="a str")
     parts = [
         "<!DOCTYPE html>",
         '<html lang="en"><head><meta charset="utf-8">',
@@ -375,7 +411,14 @@ def render_html(items: Sequence[Block], title: str) -> str:
 
 
 def cell_rows(result: ComparisonResult) -> list[dict[str, Any]]:
-    """One flat row per controller, condition and vehicle (the rows of ``results.csv``)."""
+    """One flat row per controller, condition and vehicle (the rows of ``results.csv``).
+
+    Raises
+    ------
+    TypeError
+        If ``result`` is not a ComparisonResult.
+    """
+    _checks.require_comparison(result, func="cell_rows")
     groups = {c.name: c.group for c in result.suite.conditions}
     out = []
     for (c, v, k), cell in result.cells.items():
@@ -411,7 +454,14 @@ def cell_rows(result: ComparisonResult) -> list[dict[str, Any]]:
 
 def run_rows(result: ComparisonResult) -> list[dict[str, Any]]:
     """One flat row per run (the rows of ``runs.csv``): the 6 entries of ``peak_abs_u`` and
-    ``mean_abs_u`` as ``peak_abs_u_1`` ... ``mean_abs_u_6``."""
+    ``mean_abs_u`` as ``peak_abs_u_1`` ... ``mean_abs_u_6``.
+
+    Raises
+    ------
+    TypeError
+        If ``result`` is not a ComparisonResult.
+    """
+    _checks.require_comparison(result, func="run_rows")
     out = []
     for r in result.rows:
         row = {k: v for k, v in r.items() if k not in ("peak_abs_u", "mean_abs_u")}
@@ -445,10 +495,16 @@ def write(
 
     Raises
     ------
+    TypeError
+        If ``result`` is not a ComparisonResult.
     ValueError
         If ``out_dir`` is not usable (:func:`auvtrack.safe_io.prepare_output_dir`), or ``fmt``
         is not png, pdf or svg.
+    OSError
+        When a file cannot be written (:mod:`auvtrack.safe_io`; files replaced are left as they
+        were).
     """
+    _checks.require_comparison(result, func="write")
     from . import compare_figures
 
     if fmt not in ("png", "pdf", "svg"):

@@ -73,7 +73,13 @@ class Controller:
     """
 
     def step(self, t: float, state: _core.State, reference: Any, dt: float) -> npt.ArrayLike:
-        """The control input u (6,) at time t; dt is the control period, s."""
+        """The control input u (6,) at time t; dt is the control period, s.
+
+        Raises
+        ------
+        NotImplementedError
+            Always, here: a subclass implements it (the base class is abstract).
+        """
         raise NotImplementedError(
             f"{type(self).__name__} must implement step(t, state, reference, dt)"
         )

@@ -15,7 +15,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 
-from . import safe_io  # noqa: E402
+from . import _checks, safe_io  # noqa: E402
 
 __all__ = ["FILE", "adaptive_gain_figures", "report_lines"]
 
@@ -33,7 +33,15 @@ def adaptive_gain_figures(
 
     Runs without a recorded internal state are left out; with none at all, nothing is drawn
     and the mapping is empty.
+
+    Raises
+    ------
+    TypeError
+        If ``results`` is not a mapping of ``(controller, trajectory)`` to runs.
+    OSError
+        When the figure cannot be written (:func:`auvtrack.safe_io.savefig`).
     """
+    _checks.require_results(results, func="adaptive_gain_figures")
     panels = [
         (key, res)
         for key, res in sorted(results.items())

@@ -36,7 +36,7 @@ from typing import Any, Callable, Optional, Union
 
 import numpy as np
 
-from . import _core, resources, safe_io, so3
+from . import _checks, _core, resources, safe_io, so3
 from . import scenario as scn
 from .scenario_schema import check_scenario_recording
 
@@ -289,9 +289,12 @@ def random_sources(sc: scn.Scenario) -> list[str]:
 
     Raises
     ------
+    TypeError
+        If ``sc`` is not a Scenario.
     ValueError
         For a bad ``[montecarlo]`` section.
     """
+    _checks.require(sc, scn.Scenario, func="random_sources", arg="sc", allowed="a Scenario")
     cfg = _parse(sc.montecarlo or {}, sc.source)
     out = []
     for table, d in cfg["distributions"].items():
@@ -359,9 +362,12 @@ def sample(
 
     Raises
     ------
+    TypeError
+        If ``sc`` is not a Scenario.
     ValueError
         For a bad ``[montecarlo]`` section (naming the key), or bad ``runs``/``seed``.
     """
+    _checks.require(sc, scn.Scenario, func="sample", arg="sc", allowed="a Scenario")
     cfg = _parse(sc.montecarlo or {}, sc.source)
     runs = cfg["runs"] if runs is None else runs
     seed = cfg["seed"] if seed is None else seed
@@ -552,7 +558,13 @@ def run_one(spec: RunSpec, cancel: Optional[Any] = None) -> dict[str, Any]:
         :func:`auvtrack.scenario.summarize` (NaN for a run without a sample), and ``_t``,
         ``_position_error``, ``_rotation_error``: the errors resampled on ``envelope_points``
         times from 0 to the last recorded sample (:func:`trace_grid`; NaN after a divergence).
+
+    Raises
+    ------
+    TypeError
+        If ``spec`` is not a RunSpec (from :func:`sample`).
     """
+    _checks.require(spec, RunSpec, func="run_one", arg="spec", allowed="a RunSpec (see sample)")
     cancelled = getattr(_core, "RunCancelled", None)
     try:
         sc = scn.from_mapping(spec.data, base_dir=spec.base_dir, source=spec.source)
@@ -605,7 +617,13 @@ def summarize_rows(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     ``failed`` counts the runs that raised (their metrics are NaN and left out of the
     percentiles, as are the NaN metrics of runs without a sample); with no row at all the rate
     is NaN and every statistic empty.
+
+    Raises
+    ------
+    TypeError
+        If ``rows`` is not a sequence of mappings (the rows of :func:`run_one`).
     """
+    _checks.require_rows(rows, func="summarize_rows")
     n = len(rows)
     succ = sum(bool(r.get("success", False)) for r in rows)
     out: dict[str, Any] = {
@@ -653,6 +671,11 @@ class MonteCarloResult:
         :func:`summarize_rows`, plus ``seed``, ``scenario``, ``runs_requested`` and
         ``partial`` (true when the study was interrupted and ``rows`` holds only the runs that
         had finished).
+
+    Raises
+    ------
+    TypeError
+        On construction, for a field of the wrong class (naming it).
     """
 
     name: str
@@ -661,6 +684,16 @@ class MonteCarloResult:
     position_error: np.ndarray
     rotation_error: np.ndarray
     summary: dict[str, Any]
+
+    def __post_init__(self) -> None:
+        func = "MonteCarloResult"
+        _checks.require(self.name, str, func=func, arg="name", allowed="a str")
+        _checks.require_rows(self.rows, func=func, arg="rows")
+        for arg in ("t", "position_error", "rotation_error"):
+            _checks.require(
+                getattr(self, arg), np.ndarray, func=func, arg=arg, allowed="an ndarray"
+            )
+        _checks.require_mapping(self.summary, func=func, arg="summary")
 
     def __repr__(self) -> str:
         """Runs, outcome and trace sizes, not the arrays."""
@@ -692,7 +725,16 @@ class MonteCarloResult:
         ``summary.json`` is standard JSON: NaN and infinities are written as ``null``; in
         ``runs.csv`` they (and None) are empty cells. Whether ``out_dir`` may already hold files
         is the caller's choice (``auvtrack montecarlo`` refuses a non-empty one without
-        ``--force``)."""
+        ``--force``).
+
+        Raises
+        ------
+        ValueError
+            For a ``fmt`` other than png, pdf and svg (with plots).
+        OSError
+            The subclass of the failure when ``out_dir`` cannot be created (FileExistsError:
+            it is a file) or a file cannot be written (:mod:`auvtrack.safe_io`).
+        """
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         written = []
@@ -827,6 +869,8 @@ def run(
 
     Raises
     ------
+    TypeError
+        If ``sc`` is not a Scenario.
     ValueError
         For a bad ``[montecarlo]`` section or argument, or a study that does not fit in the
         memory this process may use (:func:`check_study_memory`), before any run starts.
@@ -842,6 +886,7 @@ def run(
         When more than one run is asked for and nothing in the scenario is random
         (:func:`random_sources` is empty): every run would be the same.
     """
+    _checks.require(sc, scn.Scenario, func="run", arg="sc", allowed="a Scenario")
     if client is not None and executor is not None:
         raise ValueError("give an executor or a Dask client, not both")
     if max_workers is not None and (

@@ -11,7 +11,7 @@ from typing import Any, Optional
 
 import numpy as np
 
-from . import metrics
+from . import _checks, metrics
 from . import paper_values as pv
 
 __all__ = [
@@ -55,7 +55,15 @@ def classify(result: Any) -> str:
         final errors (:func:`auvtrack.metrics.final_errors` over :data:`FINAL_WINDOW`) are
         below :data:`CONVERGED_POSITION` and :data:`CONVERGED_ROTATION`; else
         ``"not converged"``.
+
+    Raises
+    ------
+    TypeError
+        If ``result`` is not a run.
+    ValueError
+        For arrays of ``result`` the metrics refuse (:mod:`auvtrack.metrics`).
     """
+    _checks.require_result(result, func="classify")
     if bool(result.diverged):
         return "diverged"
     fe = metrics.final_errors(result, FINAL_WINDOW)
@@ -93,9 +101,12 @@ def table_rows(results: Mapping[tuple[str, str], Any]) -> list[dict[str, object]
 
     Raises
     ------
+    TypeError
+        If ``results`` is not a mapping of ``(controller, trajectory)`` to runs.
     ValueError
         If a needed run is missing.
     """
+    _checks.require_results(results, func="table_rows")
     rows = []
     for number, tab in pv.TABLES.items():
         for ctr in tab.controllers:
@@ -152,7 +163,16 @@ def _outcome_text(result: Any, ascii_only: bool = False) -> str:
 def summarise_run(
     ctr: str, traj: str, duration: float, result: Any, wall: float
 ) -> dict[str, object]:
-    """The report's summary of one run: outcome, final and RMS errors, settling times, energy."""
+    """The report's summary of one run: outcome, final and RMS errors, settling times, energy.
+
+    Raises
+    ------
+    TypeError
+        If ``result`` is not a run.
+    ValueError
+        For arrays of ``result`` the metrics refuse (:mod:`auvtrack.metrics`).
+    """
+    _checks.require_result(result, func="summarise_run")
     fe = metrics.final_errors(result, FINAL_WINDOW)
     rms = metrics.rms_errors(result)
     t = np.asarray(result.t)

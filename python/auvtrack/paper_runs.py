@@ -12,6 +12,7 @@ import os
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any, Optional, Union
 
+from . import _checks
 from . import paper_values as pv
 
 if TYPE_CHECKING:
@@ -198,7 +199,15 @@ def run_comparison(
     ValueError
         For an unknown gain, a step the suite refuses, or a run that raised (e.g. a gain value
         the controller refuses): the paper's runs have no failures to report, only errors.
+    TypeError
+        If ``gains`` is not a mapping of controller key to a mapping of gains.
     """
+    if gains is not None:
+        _checks.require_mapping(
+            gains, func="run_comparison", arg="gains", allowed="a mapping of mappings"
+        )
+        for key, g in gains.items():
+            _checks.require_mapping(g, func="run_comparison", arg=f"gains[{key!r}]")
     from . import compare, compare_controllers
 
     g = gains or {}
@@ -223,9 +232,13 @@ def results_of(
 
     Raises
     ------
+    TypeError
+        If ``comparison`` is not a ComparisonResult.
     ValueError
-        If the comparison's runs are not the paper's (:data:`RUNS`).
+        If the comparison's runs are not the paper's (:data:`RUNS`), or were not kept
+        (``keep_runs=True``).
     """
+    _checks.require_comparison(comparison, func="results_of", arg="comparison")
     found: dict[tuple[str, str, float], tuple[Any, float]] = {}
     for condition in comparison.suite.conditions:
         traj = condition.data["trajectory"]["type"]
@@ -267,8 +280,33 @@ def run_set(
     -------
     dict
         ``(controller, trajectory)`` to the run's ``SimulationResult``.
+
+    Raises
+    ------
+    TypeError
+        If ``vehicle`` is not a Vehicle, ``gains`` not a mapping of mappings or ``runs`` not a
+        sequence of ``(controller, trajectory, duration)`` triples.
+    ValueError
+        For an unknown controller or trajectory, or gains or numbers the simulation refuses.
     """
     import auvtrack
+
+    from .vehicles import Vehicle
+
+    func = "run_set"
+    _checks.require(vehicle, Vehicle, func=func, arg="vehicle", allowed="a Vehicle")
+    if gains is not None:
+        _checks.require_mapping(gains, func=func, arg="gains", allowed="a mapping of mappings")
+        for key, g in gains.items():
+            _checks.require_mapping(g, func=func, arg=f"gains[{key!r}]")
+    if isinstance(runs, (str, bytes)) or not isinstance(runs, Sequence):
+        raise TypeError(f"{func}: runs must be a sequence of triples, got {type(runs).__name__}")
+    for i, item in enumerate(runs):
+        if not (isinstance(item, (tuple, list)) and len(item) == 3):
+            raise TypeError(
+                f"{func}: runs[{i}] must be a (controller, trajectory, duration) triple, got "
+                f"{item!r:.60}"
+            )
 
     out = {}
     for ctr, traj, duration in runs:

@@ -22,7 +22,7 @@ from typing import Any, Callable, Optional
 
 import numpy as np
 
-from . import metrics, safe_io
+from . import _checks, metrics, safe_io
 from . import paper_values as pv
 
 __all__ = [
@@ -70,6 +70,16 @@ def _settle(result: Any, threshold: float, which: str) -> Optional[float]:
     return metrics.settling_time(result, threshold, which)
 
 
+#: The runs the claims read: each controller on both trajectories.
+_ALL_RUNS = [(c, t) for t in ("pitch_loop", "helix") for c in ("1", "1+", "2", "2+")]
+_HELIX_RUNS = [(c, "helix") for c in ("1", "1+", "2", "2+")]
+
+
+def _check_runs(results: Any, func: str, arg: str, keys: Sequence[tuple[str, str]]) -> None:
+    _checks.require_results(results, func=func, arg=arg)
+    _checks.require_keys(results, keys, func=func, arg=arg)
+
+
 def score_claims(
     results: Mapping[tuple[str, str], Any],
     classify: Callable[[Any], str],
@@ -97,7 +107,18 @@ def score_claims(
         then the figure claims ``"Fig. 1"`` and ``"Fig. 4"`` of :func:`figure_claims`),
         ``claim`` (the paper's statement), ``reproduced`` (bool) and ``evidence`` (text with
         the numbers), in order.
+
+    Raises
+    ------
+    TypeError
+        If ``results`` is not a mapping of ``(controller, trajectory)`` to runs, or
+        ``classify`` is not callable.
+    ValueError
+        If ``results`` lacks one of the eight runs.
     """
+    _check_runs(results, "score_claims", "results", _ALL_RUNS)
+    if not callable(classify):
+        raise TypeError(f"score_claims: classify must be callable, got {type(classify).__name__}")
     out: list[dict[str, Any]] = []
     # C1: pitch loop
     parts, ok = [], True
@@ -178,7 +199,17 @@ def crossover_radius(k1: float, sigma: float) -> Optional[float]:
 
     Below it Controller 1+'s bounded corrective speed exceeds Controller 1's sigma |e_p|. A
     positive root exists iff k1 > sigma (the left side has slope k1 at 0 and is bounded).
+
+    Raises
+    ------
+    ValueError
+        Unless ``k1`` and ``sigma`` are finite positive numbers.
     """
+    for name, value in (("k1", k1), ("sigma", sigma)):
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+            raise ValueError(f"crossover_radius: {name} must be a number, got {value!r:.60}")
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"crossover_radius: {name} must be finite and > 0, got {value!r}")
     if k1 <= sigma:
         return None
     lo, hi = 1e-9, k1 / sigma + 1.0
@@ -280,7 +311,21 @@ def k1_mechanism(
 
 
 def k1_figure(mech: Mapping[str, Any], path: str) -> str:
-    """Plot the k1 mechanism (commanded speed against |e_p| and against t) to ``path`` (PNG)."""
+    """Plot the k1 mechanism (commanded speed against |e_p| and against t) to ``path`` (PNG).
+
+    Raises
+    ------
+    TypeError
+        If ``mech`` is not a mapping (:func:`k1_mechanism`).
+    ValueError
+        If ``mech`` lacks ``curves`` or ``crossover``.
+    OSError
+        When the file cannot be written (:func:`auvtrack.safe_io.savefig`).
+    """
+    _checks.require_mapping(
+        mech, func="k1_figure", arg="mech", allowed="the mapping of k1_mechanism"
+    )
+    _checks.require_keys(mech, ("curves", "crossover"), func="k1_figure", arg="mech")
     import matplotlib
 
     matplotlib.use("Agg")
@@ -351,7 +396,16 @@ def yaw_damping_bound(
     dict
         ``T``, ``int_r``, ``delta_r``, ``int_r2``, ``I``, ``q``, ``mean_u6`` and ``bound`` (N m s),
         and ``bound_ideal`` for the exact ramp.
+
+    Raises
+    ------
+    TypeError
+        If ``result`` is not a run (with ``t`` and ``V``) or ``vehicle`` not a Vehicle.
     """
+    _checks.require_attrs(result, ("t", "V"), func="yaw_damping_bound", arg="result")
+    _checks.require_attrs(
+        vehicle, ("M", "D_quadratic"), func="yaw_damping_bound", arg="vehicle", allowed="a Vehicle"
+    )
     t = np.asarray(result.t)
     sel = (t >= window[0]) & (t <= window[1])
     tt, r = t[sel], np.asarray(result.V)[sel, 5]
@@ -397,8 +451,33 @@ def chatter_scaling(
         controller (least-squares slope of log max against log dt: 0.5 is a random walk of
         beta dt kicks) and ``dt_for_paper`` per controller (the step at which the fitted power
         law gives the paper's Table 3 value of max(|u4|, |u5|)).
+
+    Raises
+    ------
+    TypeError
+        If ``make_controller`` or ``make_trajectory`` is not callable, or ``results`` not a
+        mapping of runs.
+    ValueError
+        Unless ``dt``, ``duration`` and every factor are finite positive numbers, or as
+        ``auvtrack.simulate`` refuses its arguments.
     """
     import auvtrack
+
+    func = "chatter_scaling"
+    for arg, fn in (("make_controller", make_controller), ("make_trajectory", make_trajectory)):
+        if not callable(fn):
+            raise TypeError(f"{func}: {arg} must be callable, got {type(fn).__name__}")
+    if results is not None:
+        _checks.require_results(results, func=func)
+    numbers = [("dt", dt), ("duration", duration)]
+    if isinstance(factors, (str, bytes)) or not isinstance(factors, (Sequence, np.ndarray)):
+        raise ValueError(f"{func}: factors must be a sequence of numbers, got {factors!r:.60}")
+    numbers += [(f"factors[{i}]", f) for i, f in enumerate(factors)]
+    for name, value in numbers:
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+            raise ValueError(f"{func}: {name} must be a number, got {value!r:.60}")
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{func}: {name} must be finite and > 0, got {value!r}")
 
     steps = [dt * f for f in factors]
     out: dict[str, Any] = {"dt": steps, "max": {}, "slope": {}, "dt_for_paper": {}}
@@ -427,7 +506,15 @@ def chatter_scaling(
 
 def crossover_time(result_base: Any, result_hier: Any, t_min: float = 0.5) -> Optional[float]:
     """First time after ``t_min`` at which the hierarchical run's position error falls below
-    the baseline's, having been above it (the crossover of the paper's Figs. 1 and 4)."""
+    the baseline's, having been above it (the crossover of the paper's Figs. 1 and 4).
+
+    Raises
+    ------
+    TypeError
+        If ``result_base`` or ``result_hier`` is not a run (with ``t`` and ``position_error``).
+    """
+    for arg, res in (("result_base", result_base), ("result_hier", result_hier)):
+        _checks.require_attrs(res, ("t", "position_error"), func="crossover_time", arg=arg)
     tb, eb = np.asarray(result_base.t), np.asarray(result_base.position_error)
     th, eh = np.asarray(result_hier.t), np.asarray(result_hier.position_error)
     t_end = min(tb[-1], th[-1])
@@ -448,7 +535,16 @@ CROSSOVER_TOLERANCE = 0.5
 
 
 def figure_claims(results: Mapping[tuple[str, str], Any]) -> list[dict[str, Any]]:
-    """Scores of the figures' described time histories (Figs. 1 and 4), held out."""
+    """Scores of the figures' described time histories (Figs. 1 and 4), held out.
+
+    Raises
+    ------
+    TypeError
+        If ``results`` is not a mapping of ``(controller, trajectory)`` to runs.
+    ValueError
+        If ``results`` lacks a helix run of one of the four controllers.
+    """
+    _check_runs(results, "figure_claims", "results", _HELIX_RUNS)
     out = []
     for fam, (base, hier) in enumerate((("1", "1+"), ("2", "2+")), start=1):
         tc = crossover_time(results[(base, "helix")], results[(hier, "helix")])
@@ -494,8 +590,30 @@ def compute_evidence(
         (:func:`chatter_scaling` on the report's vehicle), ``fifth`` (per vehicle: Tables 1-2
         rows of Controller 1 with 4 and 5 regressors), ``maxima`` (Table 4 predicted by the
         vehicle fitted to Table 3 alone, or None if its file is missing).
+
+    Raises
+    ------
+    TypeError
+        If ``vehicles`` is not a mapping of names to Vehicles, ``all_results`` not a mapping of
+        the same names to the runs of each, or ``make_controller``/``make_trajectory`` not
+        callable.
+    ValueError
+        If ``label`` or a vehicle has no runs in ``all_results``, or a helix run is missing.
     """
     import auvtrack
+
+    func = "compute_evidence"
+    _checks.require_mapping(vehicles, func=func, arg="vehicles", allowed="a mapping of Vehicles")
+    _checks.require_mapping(
+        all_results, func=func, arg="all_results", allowed="a mapping of vehicle name to runs"
+    )
+    _checks.require_keys(all_results, [label, *vehicles], func=func, arg="all_results")
+    _checks.require_keys(vehicles, [label], func=func, arg="vehicles")
+    for name in vehicles:
+        _check_runs(all_results[name], func, f"all_results[{name!r}]", _HELIX_RUNS)
+    for arg, fn in (("make_controller", make_controller), ("make_trajectory", make_trajectory)):
+        if not callable(fn):
+            raise TypeError(f"{func}: {arg} must be callable, got {type(fn).__name__}")
 
     from . import identification
     from .vehicles import DATA_DIR
@@ -607,7 +725,22 @@ def _in_sample(vehicle: str, number: int) -> bool:
 
 
 def vehicles_lines(vehicles: Mapping[str, Any], order: Sequence[str], label: str) -> list[str]:
-    """The vehicles section: parameters side by side, and what is in-sample and held out."""
+    """The vehicles section: parameters side by side, and what is in-sample and held out.
+
+    Raises
+    ------
+    TypeError
+        If ``vehicles`` is not a mapping of names to Vehicles or ``order`` not a sequence of
+        names.
+    ValueError
+        If a name of ``order`` is not in ``vehicles``.
+    """
+    _checks.require_mapping(vehicles, func="vehicles_lines", arg="vehicles")
+    if isinstance(order, (str, bytes)) or not isinstance(order, Sequence):
+        raise TypeError(
+            f"vehicles_lines: order must be a sequence of names, got {type(order).__name__}"
+        )
+    _checks.require_keys(vehicles, list(order), func="vehicles_lines", arg="vehicles")
     from . import identification as ident
     from .vehicles import DATA_DIR
 
@@ -671,7 +804,19 @@ def vehicles_lines(vehicles: Mapping[str, Any], order: Sequence[str], label: str
 def side_by_side_lines(
     tables_by_vehicle: Mapping[str, Sequence[Mapping[str, Any]]], order: Sequence[str]
 ) -> list[str]:
-    """Tables 1-4: paper and every vehicle side by side, with ratios and the in-sample mark."""
+    """Tables 1-4: paper and every vehicle side by side, with ratios and the in-sample mark.
+
+    Raises
+    ------
+    TypeError
+        If ``tables_by_vehicle`` is not a mapping of vehicle name to table rows
+        (:func:`auvtrack.paper_metrics.table_rows`) or ``order`` not a sequence of names.
+    ValueError
+        If a name of ``order`` has no rows.
+    """
+    _checks.require_tables(
+        tables_by_vehicle, order, func="side_by_side_lines", arg="tables_by_vehicle"
+    )
     out = [
         "## Tables 1-4 on both vehicles",
         "",
@@ -726,7 +871,21 @@ def claims_lines(
     order: Sequence[str],
     gains: Optional[Mapping[str, Mapping[str, Any]]] = None,
 ) -> list[str]:
-    """The claim scores on every vehicle."""
+    """The claim scores on every vehicle.
+
+    Raises
+    ------
+    TypeError
+        If ``claims`` is not a mapping of vehicle name to claim rows (:func:`score_claims`),
+        ``order`` not a sequence of names or ``gains`` not a mapping.
+    ValueError
+        If ``order`` is empty or names a vehicle without claims.
+    """
+    _checks.require_tables(claims, order, func="claims_lines", arg="claims")
+    if not order:
+        raise ValueError("claims_lines: order must name at least one vehicle")
+    if gains is not None:
+        _checks.require_mapping(gains, func="claims_lines", arg="gains")
     out = [
         "## The paper's claims, scored",
         "",
@@ -768,7 +927,17 @@ def write_csvs(
     tables_by_vehicle: Mapping[str, Sequence[Mapping[str, Any]]],
     claims: Mapping[str, Sequence[Mapping[str, Any]]],
 ) -> tuple[str, str]:
-    """Write ``tables_vehicles.csv`` and ``claims.csv``; returns both paths."""
+    """Write ``tables_vehicles.csv`` and ``claims.csv``; returns both paths.
+
+    Raises
+    ------
+    TypeError
+        If ``tables_by_vehicle`` or ``claims`` is not a mapping of vehicle name to rows.
+    OSError
+        When a file cannot be written (:func:`auvtrack.safe_io.atomic_writer`).
+    """
+    _checks.require_tables(tables_by_vehicle, None, func="write_csvs", arg="tables_by_vehicle")
+    _checks.require_tables(claims, None, func="write_csvs", arg="claims")
     import csv
     import os
 
@@ -815,7 +984,22 @@ def write_csvs(
 
 
 def evidence_lines(evidence: Mapping[str, Any], label: str, dt: float) -> list[str]:
-    """The 'why the numbers differ' section, every statement from a computed number."""
+    """The 'why the numbers differ' section, every statement from a computed number.
+
+    Raises
+    ------
+    TypeError
+        If ``evidence`` is not the mapping of :func:`compute_evidence`.
+    ValueError
+        If it lacks one of its sections.
+    """
+    _checks.require_mapping(evidence, func="evidence_lines", arg="evidence")
+    _checks.require_keys(
+        evidence,
+        ("k1", "k1_counterfactual", "u6", "chatter", "fifth", "maxima"),
+        func="evidence_lines",
+        arg="evidence",
+    )
     out = [
         "## Why the numbers differ: computed evidence",
         "",

@@ -168,7 +168,14 @@ class Scenario:
         )
 
     def make_controller(self) -> Controller:
-        """A fresh controller of the scenario's type and gains."""
+        """A fresh controller of the scenario's type and gains.
+
+        Raises
+        ------
+        ValueError
+            If ``controller_key`` is not a built-in controller or ``python:module:Class``, or
+            the gains are not accepted (a Scenario whose fields were changed after loading).
+        """
         return _make_controller(self.controller_key, self.controller_gains, _Where(self.source))
 
     @property
@@ -348,10 +355,16 @@ def run(
 
     Raises
     ------
+    TypeError
+        If ``sc`` is not a Scenario.
     ValueError
         On an invalid seed, record_every or record; when an overriding ``record_every`` makes
         the recording too large for the memory this process may use.
     """
+    if not isinstance(sc, Scenario):
+        raise TypeError(
+            f"run: sc must be a Scenario (auvtrack.scenario.load), got {type(sc).__name__}"
+        )
     if seed is not None and (
         isinstance(seed, (bool, np.bool_))
         or not isinstance(seed, (int, np.integer))

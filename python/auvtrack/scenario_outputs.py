@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Any, Union
 
 import numpy as np
 
-from . import metrics, safe_io
+from . import _checks, metrics, safe_io
 
 if TYPE_CHECKING:
     from .scenario import Scenario
@@ -38,7 +38,16 @@ def summarize(result: ScenarioResult, sc: Scenario) -> dict[str, Any]:
         A run that recorded no sample (it diverged at t = 0) has every statistic NaN (None
         for ``settling_time``; written as ``null`` in JSON), ``success`` false and
         ``duration`` 0.
+
+    Raises
+    ------
+    TypeError
+        If ``result`` is not a ScenarioResult or ``sc`` not a Scenario (naming the argument).
+    ValueError
+        For arrays of ``result`` the metrics refuse (:mod:`auvtrack.metrics`).
     """
+    _checks.require_result(result, func="summarize")
+    _checks.require_scenario(sc, func="summarize", attrs=("success",))
     s = sc.success
     if result.t.size == 0:
         return _no_sample_summary(result, sc)
@@ -128,7 +137,20 @@ def write_outputs(
     -------
     list of str
         The files written.
+
+    Raises
+    ------
+    TypeError
+        If ``result`` is not a ScenarioResult or ``sc`` not a Scenario (naming the argument).
+    ValueError
+        See :func:`summarize`.
+    OSError
+        The subclass of the failure when ``out_dir`` cannot be created (FileExistsError: it is
+        a file) or a file cannot be written (:mod:`auvtrack.safe_io`); the files already written
+        stay, a file being replaced is left as it was.
     """
+    _checks.require_result(result, func="write_outputs")
+    _checks.require_scenario(sc, func="write_outputs", attrs=("outputs", "name"))
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     written = []

@@ -11,12 +11,12 @@ from __future__ import annotations
 import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Optional, Union
+from typing import TYPE_CHECKING, Any, Optional, Union
 
 import numpy as np
 from matplotlib.ticker import MaxNLocator
 
-from . import plotting, safe_io
+from . import _checks, plotting, safe_io
 from .plotting import plt, set_min_yrange, wrap_title
 
 if TYPE_CHECKING:
@@ -58,8 +58,8 @@ def save_figure(
         if fmt not in plotting.FORMATS:
             raise ValueError(f"fmt must be one of {plotting.FORMATS}, got {fmt!r}")
         dpi = plotting.DPI if dpi is None else dpi
-        if not (isinstance(dpi, (int, float)) and np.isfinite(dpi) and dpi > 0):
-            raise ValueError(f"dpi must be a positive number, got {dpi!r}")
+        if not (isinstance(dpi, (int, float)) and np.isfinite(dpi) and 0 < dpi <= plotting.MAX_DPI):
+            raise ValueError(f"dpi must be a positive number <= {plotting.MAX_DPI}, got {dpi!r}")
         return safe_io.savefig(fig, path.with_suffix("." + fmt), dpi=dpi, format=fmt)
     finally:
         plt.close(fig)
@@ -90,7 +90,18 @@ def scenario_figures(
     -------
     list of str
         The files written.
+
+    Raises
+    ------
+    TypeError
+        If ``result`` is not a ScenarioResult or ``scenario`` not a Scenario.
+    OSError
+        When a figure cannot be written (:func:`auvtrack.safe_io.savefig`).
     """
+    _checks.require_result(result, func="scenario_figures")
+    _checks.require_scenario(
+        scenario, func="scenario_figures", arg="scenario", attrs=("name", "controller_key")
+    )
     out = Path(out_dir)
     label = f"Ctr {scenario.controller_key}"
     written = []
@@ -149,10 +160,24 @@ def scenario_figures(
     return written
 
 
+def _check_axes(ax: Any, func: str) -> None:
+    if not all(callable(getattr(ax, m, None)) for m in ("hist", "plot", "fill_between")):
+        raise TypeError(f"{func}: ax must be a matplotlib Axes, got {type(ax).__name__}")
+
+
 def histogram_axes(
     ax: Axes, values: Sequence[float], xlabel: str, log: bool = False, bins: int = 30
 ) -> None:
-    """A histogram of finite ``values`` on ``ax`` (log-spaced bins when ``log``)."""
+    """A histogram of finite ``values`` on ``ax`` (log-spaced bins when ``log``).
+
+    Raises
+    ------
+    TypeError
+        If ``ax`` is not a matplotlib Axes.
+    ValueError
+        If ``values`` is not a sequence of numbers (None and non-finite ones are left out).
+    """
+    _check_axes(ax, "histogram_axes")
     v = np.asarray([x for x in values if x is not None and np.isfinite(x)], dtype=float)
     if v.size == 0:
         ax.text(0.5, 0.5, "no finite values", ha="center", va="center", transform=ax.transAxes)
@@ -181,7 +206,14 @@ def envelope_axes(
     logy: bool = True,
 ) -> None:
     """Median and 5-95 % / 25-75 % bands of ``traces`` (runs x len(t)) against ``t``; NaN (runs
-    that diverged before t) are left out of the percentiles at that time."""
+    that diverged before t) are left out of the percentiles at that time.
+
+    Raises
+    ------
+    TypeError
+        If ``ax`` is not a matplotlib Axes.
+    """
+    _check_axes(ax, "envelope_axes")
     traces = np.asarray(traces, dtype=float)
     with warnings.catch_warnings():  # all-NaN columns (every run diverged by then) stay NaN
         warnings.simplefilter("ignore", RuntimeWarning)
@@ -210,7 +242,15 @@ def montecarlo_figures(
     ``study`` is a :class:`auvtrack.montecarlo.MonteCarloResult`; the files are
     ``<prefix>histograms.<fmt>`` and ``<prefix>envelopes.<fmt>`` (``fmt`` png, pdf or svg,
     ``dpi`` the resolution, default :data:`auvtrack.plotting.DPI`).
+
+    Raises
+    ------
+    TypeError
+        If ``study`` is not a MonteCarloResult (naming the argument).
+    OSError
+        When a figure cannot be written (:func:`auvtrack.safe_io.savefig`).
     """
+    _check_study(study, "montecarlo_figures", "study")
     out = Path(out_dir)
     rows: Sequence[Mapping] = study.rows
     written = []
@@ -247,13 +287,44 @@ def montecarlo_figures(
     return written
 
 
+def _check_study(study: Any, func: str, arg: str) -> None:
+    _checks.require_attrs(
+        study,
+        ("rows", "summary", "t", "position_error", "rotation_error"),
+        func=func,
+        arg=arg,
+        allowed="a MonteCarloResult",
+    )
+    _checks.require_rows(study.rows, func=func, arg=f"{arg}.rows")
+
+
 def compare_envelopes(
     studies: Mapping[str, MonteCarloResult],
     which: str = "position",
     title: str = "",
     ax: Optional[Axes] = None,
 ) -> Figure | SubFigure:
-    """Overlays the median and 25-75 % band of several studies (label -> MonteCarloResult)."""
+    """Overlays the median and 25-75 % band of several studies (label -> MonteCarloResult).
+
+    Raises
+    ------
+    TypeError
+        If ``studies`` is not a mapping of labels to MonteCarloResult objects.
+    ValueError
+        If ``which`` is not ``"position"`` or ``"rotation"``.
+    """
+    _checks.require_mapping(
+        studies,
+        func="compare_envelopes",
+        arg="studies",
+        allowed="a mapping of label to MonteCarloResult",
+    )
+    for label, st in studies.items():
+        _check_study(st, "compare_envelopes", f"studies[{label!r}]")
+    if which not in ("position", "rotation"):
+        raise ValueError(
+            f"compare_envelopes: which must be 'position' or 'rotation', got {which!r}"
+        )
     fig: Figure | SubFigure
     if ax is None:
         fig, ax = plt.subplots(figsize=plotting.FIGSIZE, dpi=plotting.DPI)

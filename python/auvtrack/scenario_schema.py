@@ -400,6 +400,15 @@ def _python_class(path: str, where: str) -> type:
 
 
 def _make_controller(key: str, gains: Mapping, where: _Where) -> Controller:
+    if not isinstance(key, str) or not (key.startswith("python:") or key in CONTROLLERS):
+        raise ValueError(
+            f"{where('controller', 'type')}: {key!r:.60} is not a controller; one of "
+            f"{sorted(CONTROLLERS)} or python:module:Class"
+        )
+    if not isinstance(gains, Mapping):
+        raise ValueError(
+            f"{where('controller', 'gains')}: must be a mapping, got {type(gains).__name__}"
+        )
     if key.startswith("python:"):
         cls = _python_class(key[len("python:") :], where("controller", "class"))
         try:
