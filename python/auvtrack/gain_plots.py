@@ -73,7 +73,18 @@ def adaptive_gain_figures(
 
 
 def report_lines(figures: Mapping[str, str]) -> list[str]:
-    """The report's section on the adaptive gains (empty when nothing was drawn)."""
+    """The report's section on the adaptive gains (empty when nothing was drawn).
+
+    Raises
+    ------
+    TypeError
+        If ``figures`` is not the mapping of :func:`adaptive_gain_figures`.
+    ValueError
+        If it is not empty but lacks ``adaptive_gains``.
+    """
+    _checks.require_mapping(figures, func="report_lines", arg="figures")
+    if figures:
+        _checks.require_keys(figures, ("adaptive_gains",), func="report_lines", arg="figures")
     if not figures:
         return []
     name = os.path.basename(figures["adaptive_gains"])

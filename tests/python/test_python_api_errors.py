@@ -84,6 +84,7 @@ CALLS = [
     (scenario_plots.histogram_axes, lambda w: (w, [1.0], "x"), "histogram_axes: ax"),
     (scenario_plots.envelope_axes, lambda w: (w, [0.0], [[1.0]], "y"), "envelope_axes: ax"),
     (gain_plots.adaptive_gain_figures, lambda w: (w, "."), "adaptive_gain_figures: results"),
+    (gain_plots.report_lines, lambda w: (w,), "report_lines: figures"),
     (compare_figures.success_bars, lambda w: (w, "x.png"), "success_bars: result"),
     (compare_figures.effort_accuracy, lambda w: (w, "x.png"), "effort_accuracy: result"),
     (compare_figures.envelopes, lambda w: (w, "odin", "x.png"), "envelopes: result"),
