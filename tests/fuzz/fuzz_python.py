@@ -24,10 +24,13 @@ The oracle (docs/robustness.md, section 6):
   KeyboardInterrupt within ``--grace`` seconds (the interruptible runs of issue 12); one that
   does not is a finding and its worker is killed. A worker whose resident memory exceeds
   ``--max-rss-mb`` is killed too (unbounded allocation, also a finding);
-- only documented exceptions: a call may return or raise ValueError, or TypeError (pybind11's,
-  for an argument of the wrong class); anything else (RuntimeError, OverflowError,
-  MemoryError, RecursionError, OSError, a warning turned error, a KeyboardInterrupt that was not
-  asked for) is a finding. ``cli.main`` must return 0, 1 or 2 and raise nothing.
+- only documented exceptions: a call may return or raise ValueError, or TypeError (for an
+  argument of the wrong class), or an exception of a class its docstring's numpydoc ``Raises``
+  section names (or a subclass of one: FileExistsError for OSError), or let an exception of one
+  of the hostile arguments below through unchanged (the argument's own); anything else
+  (RuntimeError, OverflowError, MemoryError, RecursionError, an undocumented OSError, a warning
+  turned error, a KeyboardInterrupt that was not asked for) is a finding. ``cli.main`` must
+  return 0, 1 or 2 and raise nothing.
 
 Each finding is written to ``--out`` as ``finding-<seed>-<case>.txt``: the target, the
 arguments (repr), the traceback or the worker's last output (the sanitizer's report) and the
