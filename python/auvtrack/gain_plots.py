@@ -15,7 +15,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 
-from . import safe_io  # noqa: E402
+from . import _checks, safe_io  # noqa: E402
 
 __all__ = ["FILE", "adaptive_gain_figures", "report_lines"]
 
@@ -33,7 +33,15 @@ def adaptive_gain_figures(
 
     Runs without a recorded internal state are left out; with none at all, nothing is drawn
     and the mapping is empty.
+
+    Raises
+    ------
+    TypeError
+        If ``results`` is not a mapping of ``(controller, trajectory)`` to runs.
+    OSError
+        When the figure cannot be written (:func:`auvtrack.safe_io.savefig`).
     """
+    _checks.require_results(results, func="adaptive_gain_figures")
     panels = [
         (key, res)
         for key, res in sorted(results.items())
@@ -65,7 +73,18 @@ def adaptive_gain_figures(
 
 
 def report_lines(figures: Mapping[str, str]) -> list[str]:
-    """The report's section on the adaptive gains (empty when nothing was drawn)."""
+    """The report's section on the adaptive gains (empty when nothing was drawn).
+
+    Raises
+    ------
+    TypeError
+        If ``figures`` is not the mapping of :func:`adaptive_gain_figures`.
+    ValueError
+        If it is not empty but lacks ``adaptive_gains``.
+    """
+    _checks.require_mapping(figures, func="report_lines", arg="figures")
+    if figures:
+        _checks.require_keys(figures, ("adaptive_gains",), func="report_lines", arg="figures")
     if not figures:
         return []
     name = os.path.basename(figures["adaptive_gains"])
