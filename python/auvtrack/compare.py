@@ -32,7 +32,7 @@ from typing import Any, Callable, Optional, Union
 
 import numpy as np
 
-from . import _checks, compare_suite
+from . import _checks, _core, compare_suite
 from . import compare_metrics as cm
 from . import scenario as scn
 from .compare_controllers import ControllerSpec, parse_all
@@ -190,8 +190,10 @@ def _ideal_jobs(
     grid: np.ndarray,
     success: dict,
     settle: tuple[float, float],
+    cancel: Optional[Any] = None,
 ) -> list[_Job]:
-    """The built-in and C controllers in one ``simulate_batch``, each Python one on its own."""
+    """The built-in and C controllers in one ``simulate_batch``, each Python one on its own;
+    ``cancel`` (an ``auvtrack.CancelToken``) stops them all."""
     from .batch import simulate_batch
     from .simulation import simulate
 
@@ -215,6 +217,7 @@ def _ideal_jobs(
                 control_period=sc.control_period,
                 record_every=sc.record_every,
                 record=condition.record,
+                cancel=cancel,
             )
         except Exception as e:  # noqa: BLE001 - a user's controller may raise anything
             return [(cm.failed_run(_message(e)), None, None)]
@@ -237,6 +240,7 @@ def _ideal_jobs(
                     initial=sc.initial,
                     control_period=sc.control_period,
                     record_every=sc.record_every,
+                    cancel=cancel,
                 )
             except Exception:  # noqa: BLE001 - one bad controller: run them one by one
                 return [x for s in native for x in single(s)]
@@ -258,11 +262,13 @@ def _scenario_jobs(
     success: dict,
     settle: tuple[float, float],
     limits: Optional[dict[str, Union[float, str]]] = None,
+    cancel: Optional[Any] = None,
 ) -> list[_Job]:
     """One job per controller and run; the runs are the condition's Monte-Carlo draws.
 
     ``limits`` (a ``peak_fraction`` condition): per controller label, its thrust limit (N), or
-    the message of why it has none (its runs are then failed runs).
+    the message of why it has none (its runs are then failed runs). ``cancel`` (an
+    ``auvtrack.CancelToken``) stops the runs.
     """
     from . import montecarlo
 
@@ -288,6 +294,7 @@ def _scenario_jobs(
                 seed=draw.seed,
                 controller=s.make(run_sc.vehicle),
                 record=condition.record,
+                cancel=cancel,
             )
         except Exception as e:  # noqa: BLE001 - a user's controller may raise anything
             return [(cm.failed_run(_message(e)), None, None)]
@@ -370,6 +377,9 @@ def run(
         For a bad controller specification, suite file (naming the file, condition and key)
         or output directory. A controller that raises during a run does not raise here: the
         run is reported as failed, with the error.
+    KeyboardInterrupt
+        On Ctrl-C: the queued runs are dropped and those in flight stopped (a shared
+        ``auvtrack.CancelToken``) before it propagates; nothing is written.
     """
     from . import safe_io
 
@@ -388,6 +398,9 @@ def run(
                 c.data["montecarlo"]["runs"] = runs
                 c.runs = runs
     settle = (float(st.metrics["settle_position"]), float(st.metrics["settle_rotation"]))
+    # Shared by every run of the pool: Ctrl-C (or any exception) in this thread cancels it, so
+    # that the runs in flight stop within a poll of their loops instead of running to the end.
+    token = _core.CancelToken()
     jobs: list[_Job] = []
     meta: dict[tuple[str, str], Condition] = {}
     thrust_limits: dict[Key, float] = {}
@@ -404,7 +417,7 @@ def run(
             grid = np.linspace(0.0, sc.duration, int(st.metrics["envelope_points"]))
             args = (condition, vehicle, sc, chosen, grid, sc.success, settle)
             if condition.ideal:
-                jobs.extend(_ideal_jobs(*args))
+                jobs.extend(_ideal_jobs(*args, cancel=token))
             elif condition.peak_fraction is not None:
                 limits = _thrust_limits(condition, sc, chosen)
                 for s in chosen:
@@ -412,9 +425,9 @@ def run(
                     thrust_limits[(condition.name, vehicle_label(vehicle), s.label)] = (
                         float("nan") if isinstance(limit, str) else limit
                     )
-                jobs.extend(_scenario_jobs(*args, limits=limits))
+                jobs.extend(_scenario_jobs(*args, limits=limits, cancel=token))
             else:
-                jobs.extend(_scenario_jobs(*args))
+                jobs.extend(_scenario_jobs(*args, cancel=token))
             meta[(condition.name, vehicle_label(vehicle))] = condition
     total = sum(len(j.keys) for j in jobs)
     bar = None
@@ -426,7 +439,8 @@ def run(
     t0 = time.perf_counter()
     done = 0
     collected: list[tuple[tuple[Key, int, int], dict[str, Any], Any, Any, float]] = []
-    with cf.ThreadPoolExecutor(max_workers=max_workers or os.cpu_count() or 2) as pool:
+    pool = cf.ThreadPoolExecutor(max_workers=max_workers or os.cpu_count() or 2)
+    try:
         futures = {pool.submit(j): j for j in jobs}
         for fut in cf.as_completed(futures):
             job = futures[fut]
@@ -438,8 +452,16 @@ def run(
                 bar.update(len(job.keys))
             if callback is not None:
                 callback(done, total)
-    if bar is not None:
-        bar.close()
+    except BaseException:
+        # KeyboardInterrupt (or an error of the progress callback): the queued jobs are
+        # dropped, the running ones stopped by the token, and nothing is written.
+        token.cancel()
+        pool.shutdown(wait=True, cancel_futures=True)
+        raise
+    finally:
+        if bar is not None:
+            bar.close()
+    pool.shutdown(wait=True)
     wall = time.perf_counter() - t0
     result = _assemble(st, specs, meta, collected, wall, keep_runs)
     result.thrust_limits = thrust_limits

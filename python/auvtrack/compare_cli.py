@@ -88,7 +88,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     """Runs ``auvtrack compare`` with parsed arguments; returns the exit code (0 done, 1 a
-    failure to write, 2 invalid arguments).
+    failure to write, 2 invalid arguments, 130 interrupted by Ctrl-C: the runs in flight are
+    stopped and nothing is written).
 
     Raises
     ------
@@ -146,6 +147,9 @@ def main(args: argparse.Namespace) -> int:
     except OSError as e:
         print(f"{name}: error: cannot write to {args.out!r}: {e}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        print(f"{name}: interrupted", file=sys.stderr)
+        return 130
     written = sorted(p.name for p in Path(args.out).iterdir())
     failed = sum(r["error"] is not None for r in result.rows)
     print(

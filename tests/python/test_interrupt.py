@@ -50,6 +50,11 @@ CHILD = textwrap.dedent(
                 def step(self, t, state, reference, dt):
                     return np.zeros(6)
             auvtrack.simulate(vehicle, P(), tr.Helix(), **LONG)
+        elif kind == "compare":
+            # The standard suite: about 2 000 short runs queued on a thread pool (half a
+            # minute); Ctrl-C must drop the queue and stop the runs in flight.
+            import auvtrack.compare
+            auvtrack.compare.run(["1+", "2+", "pid"], suite="standard", progress=False)
     except KeyboardInterrupt:
         print("interrupted", time.monotonic(), flush=True)
     else:
@@ -81,7 +86,7 @@ def _interrupt(kind):
 
 
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT to a child process")
-@pytest.mark.parametrize("kind", ["simulate", "batch", "scenario", "python_controller"])
+@pytest.mark.parametrize("kind", ["simulate", "batch", "scenario", "python_controller", "compare"])
 def test_ctrl_c_raises_keyboard_interrupt_within_half_a_second(kind):
     latency = _interrupt(kind)
     print(f"{kind}: KeyboardInterrupt {latency * 1e3:.1f} ms after SIGINT")
@@ -278,3 +283,30 @@ def test_the_run_writes_the_final_controller_state_back():
     after = np.array(controller.internal_state)
     assert not np.array_equal(before, after)  # the adaptive gains moved during the run
     np.testing.assert_allclose(after, raw["internal"][raw["samples"] - 1], rtol=1e-3, atol=1e-6)
+
+
+@pytest.mark.skipif(os.name != "posix", reason="SIGINT to a child process")
+def test_ctrl_c_on_cli_compare_exits_130_and_writes_nothing(tmp_path):
+    """`auvtrack compare` interrupted 1 s into the standard suite (about half a minute of runs):
+    exit 130 within seconds, "interrupted" on stderr, the report directory left empty."""
+    out = tmp_path / "cmp"
+    child = subprocess.Popen(
+        [sys.executable, "-m", "auvtrack", "compare", "1+", "2+", "--out", str(out), "--quiet"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=tmp_path,
+    )
+    try:
+        time.sleep(1.5)  # the import, the suite's parsing, then runs
+        sent = time.monotonic()
+        child.send_signal(signal.SIGINT)
+        _, err = child.communicate(timeout=60)
+        elapsed = time.monotonic() - sent
+    finally:
+        if child.poll() is None:
+            child.kill()
+    assert child.returncode == 130, err
+    assert "auvtrack compare: interrupted" in err
+    assert elapsed < 5.0, elapsed
+    assert not out.exists() or not any(out.iterdir())
