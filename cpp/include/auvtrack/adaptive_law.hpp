@@ -19,6 +19,7 @@
 #include <cmath>
 #include <limits>
 
+#include "auvtrack/lane_ops.hpp"
 #include "auvtrack/types.hpp"
 
 namespace auvtrack {
@@ -60,10 +61,11 @@ template <typename S, int N>
                                                  const Eigen::Matrix<S, N, 1>& norms,
                                                  const Eigen::Matrix<S, N, 1>& delta,
                                                  const Vector6<S>& e) noexcept {
+  using std::max;  // (a lane batch's by argument-dependent lookup)
   const S e_norm = e.norm();
   S gain = S(0);
   for (int i = 0; i < N; ++i) {
-    gain += theta[i] * norms[i] * norms[i] / std::max(e_norm * norms[i], delta[i]);
+    gain += theta[i] * norms[i] * norms[i] / max(S(e_norm * norms[i]), delta[i]);
   }
   return gain * e;
 }
@@ -87,12 +89,15 @@ template <typename S, int N>
                                                             const Eigen::Matrix<S, N, 1>& rate,
                                                             const AdaptiveLawGains<S, N>& law,
                                                             S dt) noexcept {
+  using std::min;  // (a lane batch's by argument-dependent lookup)
   Eigen::Matrix<S, N, 1> next;
   for (int i = 0; i < N; ++i) {
     const S leak = law.leakage[i];
     S x = theta[i] + dt * rate[i];
-    if (leak > S(0)) x = (x + dt * leak * law.theta0[i]) / (S(1) + dt * leak);
-    next[i] = std::min(x, law.theta_max[i]);
+    x = lanes::choose(
+        leak > S(0), [&] { return S((x + dt * leak * law.theta0[i]) / (S(1) + dt * leak)); },
+        [&] { return x; });
+    next[i] = min(x, law.theta_max[i]);
   }
   return next;
 }
@@ -100,7 +105,14 @@ template <typename S, int N>
 /// Sgn(x) componentwise with sgn(0) = 0 (eqs. 28, 29).
 template <typename S>
 [[nodiscard]] inline Vector6<S> sgn(const Vector6<S>& x) noexcept {
-  return x.unaryExpr([](S a) { return a > S(0) ? S(1) : (a < S(0) ? S(-1) : S(0)); });
+  if constexpr (!lanes::is_lane_v<S>) {
+    return x.unaryExpr([](S a) { return a > S(0) ? S(1) : (a < S(0) ? S(-1) : S(0)); });
+  } else {
+    using lanes::select;
+    Vector6<S> r;
+    for (int i = 0; i < 6; ++i) r[i] = select(x[i] > S(0), S(1), select(x[i] < S(0), S(-1), S(0)));
+    return r;
+  }
 }
 
 }  // namespace detail

@@ -137,8 +137,9 @@ template <typename S, class Acceleration>
   const S w6 = h / S(6);
   QuaternionState<S> next;
   next.q = combine(q0, w6, k1.q, k2.q, k3.q, k4.q);
-  const S norm = std::sqrt(next.q[0] * next.q[0] + next.q[1] * next.q[1] + next.q[2] * next.q[2] +
-                           next.q[3] * next.q[3]);
+  using std::sqrt;  // (a lane batch's by argument-dependent lookup)
+  const S norm = sqrt(next.q[0] * next.q[0] + next.q[1] * next.q[1] + next.q[2] * next.q[2] +
+                      next.q[3] * next.q[3]);
   for (int i = 0; i < 4; ++i) next.q[i] /= norm;
   next.p = combine(p0, w6, k1.p, k2.p, k3.p, k4.p);
   next.V = combine(V0, w6, k1.V, k2.V, k3.V, k4.V);

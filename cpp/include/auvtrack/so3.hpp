@@ -12,6 +12,7 @@
 
 #include <Eigen/SVD>
 
+#include "auvtrack/lane_ops.hpp"
 #include "auvtrack/types.hpp"
 
 namespace auvtrack::so3 {
@@ -69,6 +70,52 @@ template <typename S>
   return Eigen::Quaternion<S>(w * inv, x * inv, y * inv, z * inv);
 }
 
+/// The quaternion of a rotation matrix by Shepperd's method (Eigen's Quaternion(R) constructor),
+/// not renormalised, with the sign of Eigen's choice. For float and double it is that
+/// constructor. For a lane batch it is the same arithmetic per lane with the branch chosen per
+/// lane: the trace > 0 case for every lane (the only one a tracking loop meets, since R_d^T R
+/// stays near I), the three largest-diagonal cases only when some lane needs them.
+template <typename S>
+[[nodiscard]] inline Eigen::Quaternion<S> shepperd(const Matrix3<S>& m) noexcept {
+  if constexpr (!lanes::is_lane_v<S>) {
+    return Eigen::Quaternion<S>(m);
+  } else {
+    using lanes::select;
+    using std::sqrt;
+    const S tr = m.trace();
+    S t = sqrt(tr + S(1));
+    Vector4<S> q;  // (x, y, z, w)
+    q[3] = S(0.5) * t;
+    t = S(0.5) / t;
+    q[0] = (m(2, 1) - m(1, 2)) * t;
+    q[1] = (m(0, 2) - m(2, 0)) * t;
+    q[2] = (m(1, 0) - m(0, 1)) * t;
+    const auto positive = tr > S(0);
+    using lanes::all;
+    if (!all(positive)) {
+      // i = the largest diagonal entry (the first one on ties, as Eigen picks it)
+      const auto pick1 = m(1, 1) > m(0, 0);
+      const S mii = select(pick1, m(1, 1), m(0, 0));
+      const auto pick2 = m(2, 2) > mii;
+      const auto is0 = !pick1 && !pick2, is1 = pick1 && !pick2;
+      Vector4<S> r[3];
+      for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3, k = (j + 1) % 3;
+        S ti = sqrt(m(i, i) - m(j, j) - m(k, k) + S(1));
+        r[i][i] = S(0.5) * ti;
+        ti = S(0.5) / ti;
+        r[i][3] = (m(k, j) - m(j, k)) * ti;
+        r[i][j] = (m(j, i) + m(i, j)) * ti;
+        r[i][k] = (m(k, i) + m(i, k)) * ti;
+      }
+      const Vector4<S> other =
+          lanes::select_vector(is0, r[0], lanes::select_vector(is1, r[1], r[2]));
+      q = lanes::select_vector(positive, q, other);
+    }
+    return Eigen::Quaternion<S>(q[3], q[0], q[1], q[2]);
+  }
+}
+
 /// The logarithm map: the rotation vector w in the closed ball |w| <= pi with exp(w) = R.
 /// Computed from the unit quaternion, so it stays accurate as the angle approaches pi
 /// (where trace-based formulas lose all precision). At exactly pi either of the two axes is
@@ -87,8 +134,9 @@ template <typename S>
 /// atan2(|vee(R - R^T)|, (tr R - 1) / 2): accurate near 0 and near pi, unlike acos of the trace.
 template <typename S>
 [[nodiscard]] inline S angle(const Matrix3<S>& R) noexcept {
+  using std::atan2;  // (a lane batch's by argument-dependent lookup)
   const Vector3<S> a(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));  // 2 sin * axis
-  return std::atan2(S(0.5) * a.norm(), S(0.5) * (R.trace() - S(1)));
+  return atan2(S(0.5) * a.norm(), S(0.5) * (R.trace() - S(1)));
 }
 
 /// The angle of the rotation R_a^T R_b that takes R_a to R_b, in [0, pi] (paper eq. 4).

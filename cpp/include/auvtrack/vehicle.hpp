@@ -85,6 +85,19 @@ class Vehicle {
                   is_diagonal(parameters.D_linear)),
         restoring_zero_(net_weight_ == S(0) && (restoring_arm_.array() == S(0)).all()) {}
 
+  /// A model of a lane batch (lane_batch.hpp: one vehicle per lane), whose M cannot be factored
+  /// as a whole: M^-1 and the shortcuts come from the lanes' own Vehicle<double> models.
+  /// Preconditions: M_inv is the inverse of parameters.M lane by lane; `diagonal` and
+  /// `restoring_free` hold for every lane (see the class comment).
+  Vehicle(const VehicleParameters<S>& parameters, const Matrix6<S>& M_inv, bool diagonal,
+          bool restoring_free) noexcept
+      : params_(parameters),
+        M_inv_(M_inv),
+        net_weight_(parameters.W - parameters.B),
+        restoring_arm_(parameters.W * parameters.r_g - parameters.B * parameters.r_b),
+        diagonal_(diagonal),
+        restoring_zero_(restoring_free) {}
+
   /// The parameters the model was built from.
   [[nodiscard]] const VehicleParameters<S>& parameters() const noexcept { return params_; }
 
@@ -197,8 +210,9 @@ class Vehicle {
   template <bool Diagonal>
   [[nodiscard]] EIGEN_ALWAYS_INLINE Vector6<S> damping_force_as(
       const Vector6<S>& V) const noexcept {
+    using std::abs;  // (a lane batch's by argument-dependent lookup)
     Vector6<S> f = times<Diagonal>(params_.D_linear, V);
-    for (int i = 0; i < 6; ++i) f[i] += params_.D_quadratic[i] * std::abs(V[i]) * V[i];
+    for (int i = 0; i < 6; ++i) f[i] += params_.D_quadratic[i] * abs(V[i]) * V[i];
     return f;
   }
 

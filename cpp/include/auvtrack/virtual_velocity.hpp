@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "auvtrack/lane_ops.hpp"
 #include "auvtrack/reference.hpp"
 #include "auvtrack/so3.hpp"
 #include "auvtrack/state.hpp"
@@ -29,31 +30,37 @@ namespace detail {
 /// em must be std::expm1(-n) (passed in so that g and its slope share one evaluation).
 template <typename S>
 [[nodiscard]] inline S saturation_ratio(S n, S em) noexcept {
-  if (n < S(1e-4)) return S(1) - n * (S(0.5) - n * (S(1) / S(6) - n / S(24)));
-  return -em / n;
+  return lanes::choose(
+      n < S(1e-4), [&] { return S(1) - n * (S(0.5) - n * (S(1) / S(6) - n / S(24))); },
+      [&] { return S(-em / n); });
 }
 
 /// g(n) = (1 - exp(-n)) / n, with g(0) = 1.
 template <typename S>
 [[nodiscard]] inline S saturation_ratio(S n) noexcept {
-  return saturation_ratio(n, S(std::expm1(-n)));
+  using std::expm1;
+  return saturation_ratio(n, S(expm1(-n)));
 }
 
 /// n g'(n) = ((1 + n) exp(-n) - 1) / n, which tends to 0 like -n/2 (series below 1e-3).
 /// em must be std::expm1(-n).
 template <typename S>
 [[nodiscard]] inline S saturation_ratio_slope(S n, S em) noexcept {
-  if (n < S(1e-3)) {
-    // sum_{k>=2} (-1)^k (1 - k) n^(k-1) / k!
-    return n * (-S(0.5) + n * (S(1) / S(3) + n * (-S(1) / S(8) + n * (S(1) / S(30) - n / S(144)))));
-  }
-  return ((S(1) + n) * em + n) / n;
+  return lanes::choose(
+      n < S(1e-3),
+      [&] {
+        // sum_{k>=2} (-1)^k (1 - k) n^(k-1) / k!
+        return S(n * (-S(0.5) +
+                      n * (S(1) / S(3) + n * (-S(1) / S(8) + n * (S(1) / S(30) - n / S(144))))));
+      },
+      [&] { return S(((S(1) + n) * em + n) / n); });
 }
 
 /// n g'(n) = ((1 + n) exp(-n) - 1) / n.
 template <typename S>
 [[nodiscard]] inline S saturation_ratio_slope(S n) noexcept {
-  return saturation_ratio_slope(n, S(std::expm1(-n)));
+  using std::expm1;
+  return saturation_ratio_slope(n, S(expm1(-n)));
 }
 
 }  // namespace detail
@@ -109,9 +116,19 @@ class VirtualVelocity {
     // e_p' = R v - R_d v_d;  d/dt (e_p g) = g e_p' + e_hat (e_hat . e_p') n g'(n)
     const Vector3<S> e_p_dot = R * v - ref.R * ref.v;
     Vector3<S> d_ep_g = t.g * e_p_dot;
-    if (t.n > S(0)) {
-      const Vector3<S> e_hat = t.e_p / t.n;
-      d_ep_g += (e_hat.dot(e_p_dot) * detail::saturation_ratio_slope(t.n, t.em)) * e_hat;
+    if constexpr (!lanes::is_lane_v<S>) {
+      if (t.n > S(0)) {
+        const Vector3<S> e_hat = t.e_p / t.n;
+        d_ep_g += (e_hat.dot(e_p_dot) * detail::saturation_ratio_slope(t.n, t.em)) * e_hat;
+      }
+    } else {
+      // The same term per lane; where n = 0 the term is 0 (e_hat is formed with n = 1 there).
+      using lanes::select;
+      const auto moved = t.n > S(0);
+      const Vector3<S> e_hat = t.e_p / select(moved, t.n, S(1));
+      const S c =
+          select(moved, e_hat.dot(e_p_dot) * detail::saturation_ratio_slope(t.n, t.em), S(0));
+      d_ep_g += c * e_hat;
     }
     // d/dt R^T x = -w x (R^T x) + R^T x'
     const Vector3<S> world_rate = ref.R * (ref.w.cross(ref.v) + ref.v_dot) - k1_ * d_ep_g;
@@ -122,7 +139,7 @@ class VirtualVelocity {
     // q_v' = (q_w w_rel + q_v x w_rel) / 2.
     const Vector3<S> qv = t.q.vec();
     const Vector3<S> w_rel = w - t.E.transpose() * ref.w;
-    const Vector3<S> rho_dot = (kRoot8 * S(0.5)) * (t.q.w() * w_rel + qv.cross(w_rel));
+    const Vector3<S> rho_dot = (root8() * S(0.5)) * (t.q.w() * w_rel + qv.cross(w_rel));
     Vector3<S> w_ff_dot = ref.w_dot;
     if (feedforward_ == Feedforward::transported) w_ff_dot = -w.cross(t.w_ff) + t.RtRd * ref.w_dot;
     out.V_r_dot.template head<3>() = v_r_dot;
@@ -140,8 +157,9 @@ class VirtualVelocity {
   }
 
  private:
-  /// 2 sqrt(2): vee(E - E^T) / sqrt(1 + cos dtheta) = 2 sqrt(2) q_v.
-  static constexpr S kRoot8 = S(2.8284271247461900976);
+  /// 2 sqrt(2): vee(E - E^T) / sqrt(1 + cos dtheta) = 2 sqrt(2) q_v. (A function, not a
+  /// constexpr member, so that S may be a lane batch, which is not a literal type.)
+  [[nodiscard]] static S root8() noexcept { return S(2.8284271247461900976); }
 
   /// What eqs. (12) and (13) compute on the way to V_r, kept for V_r'.
   struct Terms {
@@ -162,8 +180,13 @@ class VirtualVelocity {
     t.e_p = state.p - ref.p;
     t.n = t.e_p.norm();
     // Beyond ~1e154 m (1.8e19 m in float) the squared norm overflows; the scaled norm does not.
-    if (!std::isfinite(t.n)) t.n = t.e_p.stableNorm();
-    t.em = std::expm1(-t.n);  // shared by g and its slope
+    // (A lane batch keeps the overflowed norm: its loop has stopped such a run before the
+    // controller sees it, since |p - p_d| > max_position_error.)
+    if constexpr (!lanes::is_lane_v<S>) {
+      if (!std::isfinite(t.n)) t.n = t.e_p.stableNorm();
+    }
+    using std::expm1;
+    t.em = expm1(-t.n);  // shared by g and its slope
     t.g = detail::saturation_ratio(t.n, t.em);
     const Vector3<S> v_r = t.RtRd * ref.v - k1_ * t.g * (t.Rt * t.e_p);
 
@@ -171,9 +194,14 @@ class VirtualVelocity {
     t.E = t.RtRd.transpose();
     // Shepperd's method on the rotation E gives |q| = 1 to rounding, so (unlike so3::quaternion)
     // it is not renormalised: that would put a square root and a division on the critical path.
-    t.q = Eigen::Quaternion<S>(t.E);
-    if (t.q.w() < S(0)) t.q.coeffs() = -t.q.coeffs();
-    const Vector3<S> rho = kRoot8 * t.q.vec();  // vee(E - E^T) / sqrt(1 + cos dtheta)
+    t.q = so3::shepperd<S>(t.E);
+    if constexpr (!lanes::is_lane_v<S>) {
+      if (t.q.w() < S(0)) t.q.coeffs() = -t.q.coeffs();
+    } else {
+      const Vector4<S> c = t.q.coeffs();
+      t.q.coeffs() = lanes::select_vector(t.q.w() < S(0), Vector4<S>(-c), c);
+    }
+    const Vector3<S> rho = root8() * t.q.vec();  // vee(E - E^T) / sqrt(1 + cos dtheta)
     t.w_ff = feedforward_ == Feedforward::transported ? Vector3<S>(t.RtRd * ref.w) : ref.w;
     // Fixed-size halves (a comma initializer of vectors would go through dynamic blocks).
     t.V_r.template head<3>() = v_r;
