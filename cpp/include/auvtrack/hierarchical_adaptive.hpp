@@ -27,6 +27,36 @@ struct HierarchicalAdaptiveGains {
   }
 };
 
+namespace detail {
+
+/// What one step of eqs. (20), (22), (27) proposes: u and the next theta.
+template <typename S>
+struct HierarchicalAdaptiveProposal {
+  Vector6<S> u;
+  Vector5<S> theta;
+};
+
+/// Eqs. (20), (22), (27) with phi = (V_r', V, 1, e, |e| |V| e_1), e = V_r - V, from the
+/// kinematic level's output and the measured V. One implementation for HierarchicalAdaptive
+/// and the lane loops (lane_loop.hpp, where S is a lane batch).
+template <typename S>
+[[nodiscard]] EIGEN_ALWAYS_INLINE HierarchicalAdaptiveProposal<S> hierarchical_adaptive_law(
+    const AdaptiveLawGains<S, 5>& law, const Vector5<S>& theta,
+    const VirtualVelocityOutput<S>& kinematics, const Vector6<S>& V, S dt) noexcept {
+  const Vector6<S> e = kinematics.V_r - V;
+  const S e_norm = e.norm();
+  const S V_norm = V.norm();
+  Vector5<S> norms;
+  norms << kinematics.V_r_dot.norm(), V_norm, S(1), e_norm, e_norm * V_norm;
+  HierarchicalAdaptiveProposal<S> out;
+  out.u = adaptive_control<S, 5>(theta, norms, law.delta, e);
+  // eq. (22), explicit Euler (plus the optional leakage and projection)
+  out.theta = adaptive_update<S, 5>(theta, adaptive_rate<S, 5>(law.f, norms, e_norm), law, dt);
+  return out;
+}
+
+}  // namespace detail
+
 /// Controller 1+. Internal state: the adaptive gains theta (5). Each step uses theta(t) for u,
 /// then advances theta by one explicit-Euler step of eq. (22) over dt (the control period), with
 /// the optional leakage and projection of AdaptiveLawGains. Invariant: theta stays finite and in
@@ -63,15 +93,10 @@ class HierarchicalAdaptive {
         [&]() noexcept {
           StepProposal<S, Vector5<S>> out;
           last_ = kinematics_.evaluate(state, ref);
-          const Vector6<S> e = last_.V_r - state.V;
-          const S e_norm = e.norm();
-          const S V_norm = state.V.norm();
-          Vector5<S> norms;
-          norms << last_.V_r_dot.norm(), V_norm, S(1), e_norm, e_norm * V_norm;
-          out.u = detail::adaptive_control<S, 5>(theta_, norms, gains_.law.delta, e);
-          // eq. (22), explicit Euler (plus the optional leakage and projection)
-          out.next = detail::adaptive_update<S, 5>(
-              theta_, detail::adaptive_rate<S, 5>(gains_.law.f, norms, e_norm), gains_.law, dt);
+          const detail::HierarchicalAdaptiveProposal<S> law =
+              detail::hierarchical_adaptive_law<S>(gains_.law, theta_, last_, state.V, dt);
+          out.u = law.u;
+          out.next = law.theta;
           return out;
         },
         [&](const Vector5<S>& next) noexcept { theta_ = next; });

@@ -31,6 +31,38 @@ struct HierarchicalRiseGains {
   }
 };
 
+namespace detail {
+
+/// What one step of eqs. (28), (29) proposes: u, and the internal state it would move to.
+template <typename S>
+struct RiseProposal {
+  Vector6<S> u, e0, integral;
+  S beta, sign_integral;
+};
+
+/// Eqs. (28), (29) for the velocity error e = V_r - V, from the internal state (e0, integral,
+/// sign_integral); `first` (the first step after reset) makes e the new e(0). One
+/// implementation for HierarchicalRise and the lane loops (lane_loop.hpp), where S is a lane
+/// batch and every lane starts together (so `first` is one bool).
+template <typename S>
+[[nodiscard]] EIGEN_ALWAYS_INLINE RiseProposal<S> rise_law(const HierarchicalRiseGains<S>& gains,
+                                                           const Vector6<S>& e, bool first,
+                                                           const Vector6<S>& e0_before,
+                                                           const Vector6<S>& integral,
+                                                           S sign_integral, S dt) noexcept {
+  const Vector6<S> sgn_e = sgn<S>(e);
+  const Vector6<S> e0 = first ? e : e0_before;
+  RiseProposal<S> out;
+  out.beta = gains.beta0 + e.dot(sgn_e) - e0.dot(sgn<S>(e0)) + sign_integral;
+  out.u = gains.k * (e - e0) + integral;
+  out.e0 = e0;
+  out.integral = integral + dt * (gains.k * e + out.beta * sgn_e);
+  out.sign_integral = sign_integral + dt * e.dot(sgn_e);
+  return out;
+}
+
+}  // namespace detail
+
 /// Controller 2+. Internal state: e(0), the integral int (k e + beta Sgn(e)) and the integral
 /// int e^T Sgn(e); both integrals advance by one explicit-Euler step over dt after u is formed.
 /// Invariant: all of them stay finite whatever step() is fed.
@@ -73,19 +105,17 @@ class HierarchicalRise {
           last_ref_ = ref;
           stepped_ = true;
           const Vector6<S> e = kinematics_.velocity(state, ref) - state.V;
-          const Vector6<S> sgn_e = detail::sgn<S>(e);
-          const bool first = !initialized_;
-          const Vector6<S> e0 = first ? e : e0_;
-          const S beta = gains_.beta0 + e.dot(sgn_e) - e0.dot(detail::sgn<S>(e0)) + sign_integral_;
-          out.u = gains_.k * (e - e0) + integral_;
-          if (!std::isfinite(beta)) {  // beta is part of the output (eq. 29)
+          const detail::RiseProposal<S> law =
+              detail::rise_law<S>(gains_, e, !initialized_, e0_, integral_, sign_integral_, dt);
+          out.u = law.u;
+          if (!std::isfinite(law.beta)) {  // beta is part of the output (eq. 29)
             out.fault = Fault::non_finite_output;
             return out;
           }
-          out.next.e0 = e0;
-          out.next.beta = beta;
-          out.next.integral = integral_ + dt * (gains_.k * e + beta * sgn_e);
-          out.next.sign_integral = sign_integral_ + dt * e.dot(sgn_e);
+          out.next.e0 = law.e0;
+          out.next.beta = law.beta;
+          out.next.integral = law.integral;
+          out.next.sign_integral = law.sign_integral;
           return out;
         },
         [&](const Next& next) noexcept {
