@@ -56,6 +56,13 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/auvtrackConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/auvtrackConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_DATADIR}/auvtrack/cmake)
 
+# SIMD lanes for batches of runs (cpp/lanes, xsimd): x86-64 only; elsewhere, without xsimd or
+# with AUVTRACK_LANES=OFF, batches run each run on its own (the scalar path).
+option(AUVTRACK_LANES "Build the SIMD lane kernels of simulate_batch (needs xsimd, x86-64)" ON)
+if(AUVTRACK_BUILD_PYTHON OR AUVTRACK_BUILD_TESTS OR AUVTRACK_BUILD_BENCH)
+  add_subdirectory(cpp/lanes)
+endif()
+
 if(AUVTRACK_BUILD_PYTHON)
   add_subdirectory(bindings)
 endif()

@@ -7,10 +7,18 @@ file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${test_sources})
   get_filename_component(target ${source} NAME_WE)
   string(REPLACE "test_" "" name ${target})
+  if(name STREQUAL "lanes" AND NOT AUVTRACK_HAVE_LANES)
+    continue()  # no SIMD lanes in this build (cpp/lanes/CMakeLists.txt)
+  endif()
   add_executable(test_${name} ${source})
   target_link_libraries(test_${name} PRIVATE auvtrack::auvtrack auvtrack_warnings GTest::gtest GTest::gtest_main)
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+# The SIMD lanes against the scalar path, on every path the CPU supports.
+if(AUVTRACK_HAVE_LANES)
+  target_link_libraries(test_lanes PRIVATE auvtrack_lanes)
+  target_include_directories(test_lanes SYSTEM PRIVATE ${XSIMD_INCLUDE_DIR})
+endif()
 # Eigen's run-time allocation guard, used by test_no_heap to prove the hot path never allocates.
 target_compile_definitions(test_no_heap PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 
