@@ -34,6 +34,8 @@ pybind11_add_module(_core
   ${controller_sources})
 target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(Threads REQUIRED)  # bind_batch.cpp runs simulations on std::threads
-target_link_libraries(_core PRIVATE auvtrack::auvtrack auvtrack_warnings Threads::Threads)
+# The SIMD lane kernels of the batch (cpp/lanes: their own library, built without Python).
+target_link_libraries(_core PRIVATE auvtrack::auvtrack auvtrack_lanes auvtrack_warnings
+  Threads::Threads)
 target_compile_definitions(_core PRIVATE AUVTRACK_VERSION_INFO="${PROJECT_VERSION}")
 install(TARGETS _core DESTINATION auvtrack)

@@ -6,6 +6,14 @@ with a leading run axis. Built-in controllers and trajectories, ``Waypoints`` an
 controllers (``CFunction``) run in the threads without the GIL. Python controllers and
 trajectories work too: each of their calls takes the GIL, so those runs are serialised on it
 (the *Controllers* page of the documentation gives the cost).
+
+With ``simd="auto"`` (or the environment variable ``AUVTRACK_SIMD=auto``), runs of the built-in
+Controller 1+ (``HierarchicalAdaptive``) or 2+ (``HierarchicalRise``) on a built-in trajectory
+are stepped several at once, one run per SIMD lane (2 with SSE2, 4 with AVX2, 8 with AVX-512,
+chosen at run time for the CPU; ``simd_paths()`` lists what this machine supports). Their
+results equal the default one-run-at-a-time path (``simd="scalar"``, which equals
+``auvtrack.simulate`` bit for bit) to rounding: 1e-12 in the state of Controller 1+'s runs,
+the same statistics for Controller 2+'s, whose Sgn(e) may flip on rounding noise.
 """
 
 from __future__ import annotations
@@ -33,7 +41,7 @@ from .simulation import (
 )
 from .trajectories import Trajectory
 
-__all__ = ["BatchResult", "simulate_batch"]
+__all__ = ["BatchResult", "simd_paths", "simulate_batch"]
 
 _ARRAYS = ("t", "p", "R", "V", "u", "p_d", "R_d", "position_error", "rotation_error")
 _CONTROLLERS = tuple(ALL.values())
@@ -73,6 +81,9 @@ class BatchResult:
         The controller's fault of each run ("none" unless that stopped it).
     dt, control_period : float
         Integration step and control period, s.
+    simd : str
+        The SIMD path the lane groups of this batch ran on ("sse2", "avx2" or "avx512"), or
+        "scalar" when every run was stepped on its own.
     """
 
     t: np.ndarray
@@ -90,6 +101,7 @@ class BatchResult:
     fault: tuple
     dt: float
     control_period: float
+    simd: str = "scalar"
 
     def __len__(self) -> int:
         return len(self.samples)
@@ -117,6 +129,19 @@ class BatchResult:
         )
 
 
+def simd_paths() -> tuple:
+    """The SIMD paths ``simulate_batch`` can use on this machine, widest first.
+
+    The first is what ``simd="auto"`` uses; "scalar" (one run at a time) is always last.
+
+    Returns
+    -------
+    tuple of str
+        A subset of ("avx512", "avx2", "sse2"), followed by "scalar".
+    """
+    return tuple(_core._simd_paths())
+
+
 def _is_many(x: Any) -> bool:
     return isinstance(x, (list, tuple))
 
@@ -134,6 +159,7 @@ def simulate_batch(
     threads: Optional[int] = None,
     *,
     cancel: Optional[Any] = None,
+    simd: Optional[str] = None,
 ) -> BatchResult:
     """Runs many independent closed loops in C++ threads (GIL released) and stacks the results.
 
@@ -141,7 +167,8 @@ def simulate_batch(
     by every run, or a list (or tuple) with one value per run; all lists must have the same
     length, the number of runs (1 when nothing is a list). Run i gives exactly what
     ``auvtrack.simulate(vehicle_i, controller_i, trajectory_i, duration, dt, initial_i,
-    control_period, record_every)`` gives.
+    control_period, record_every)`` gives (to rounding for the runs that ``simd`` puts in SIMD
+    lanes).
 
     The controllers are copied and each copy is reset before its run: unlike ``simulate``,
     the objects passed in are left unchanged, and one object may serve several runs.
@@ -174,6 +201,13 @@ def simulate_batch(
     cancel : auvtrack.CancelToken, optional
         A token another thread may ``cancel()`` to stop every run (``RunCancelled`` is raised);
         Ctrl-C stops the batch without one.
+    simd : str, optional
+        How runs of Controller 1+ and 2+ on built-in trajectories are stepped: "auto" (the
+        widest path of ``simd_paths()``), "avx512", "avx2" or "sse2" (several runs at once, one
+        per SIMD lane; the path must be in ``simd_paths()``), or "scalar" (one run at a time,
+        each equal to ``auvtrack.simulate`` bit for bit). None (the default) reads the
+        ``AUVTRACK_SIMD`` environment variable the same way, and is "scalar" when it is unset.
+        Lane results equal the scalar path's to rounding (see the module's docstring).
 
     Returns
     -------
@@ -305,6 +339,7 @@ def simulate_batch(
         int(record_every),
         int(threads),
         **cancel_kwargs(cancel),
+        simd=simd,
     )
     return BatchResult(
         **{k: raw[k] for k in _ARRAYS},
@@ -314,4 +349,5 @@ def simulate_batch(
         fault=tuple(raw["fault"]),
         dt=dt,
         control_period=dt * control_every,
+        simd=str(raw["simd"]),
     )

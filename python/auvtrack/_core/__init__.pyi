@@ -271,6 +271,11 @@ class VirtualVelocity:
     @property
     def k2(self) -> float:
         ...
+def _simd_paths() -> tuple:
+    """
+    The SIMD paths of simulate_batch that this build and CPU support, widest first (the
+    first is what simd='auto' picks); 'scalar' is always last.
+    """
 @typing.overload
 def _simulate(vehicle: Vehicle, controller: controllers.HierarchicalAdaptive, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
     """
@@ -327,13 +332,16 @@ def _simulate(vehicle: Vehicle, controller: controllers._UserController, traject
     stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written
     back at the end; the controller is refused to other callers (RuntimeError) meanwhile.
     """
-def _simulate_batch(vehicles: list, controllers: list, trajectories: list, initials: list, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, threads: typing.SupportsIndex, *, cancel: typing.Any = None) -> dict:
+def _simulate_batch(vehicles: list, controllers: list, trajectories: list, initials: list, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, threads: typing.SupportsIndex, *, cancel: typing.Any = None, simd: typing.Any = None) -> dict:
     """
     Low-level batch of independent closed-loop runs on C++ threads (GIL released); use
     auvtrack.simulate_batch, which validates, broadcasts and wraps the result. The calling
     thread waits in 10 ms slices: Ctrl-C stops every run and raises KeyboardInterrupt,
     cancel (a CancelToken) stops them and raises RunCancelled. Each run uses its own copy
-    of its controller.
+    of its controller. Runs of Controller 1+ or 2+ on a built-in trajectory go in SIMD
+    lanes when asked for: simd='auto' (the widest path the CPU supports) or a path name
+    ('sse2', 'avx2', 'avx512'; 'scalar': none); simd=None reads AUVTRACK_SIMD, 'scalar'
+    when it is unset.
     """
 def rk4_step(vehicle: Vehicle, state: State, u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], dt: typing.SupportsFloat | typing.SupportsIndex, d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> State:
     """
