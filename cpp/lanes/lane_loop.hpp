@@ -22,6 +22,62 @@ namespace {
 
 constexpr int kReferenceSize = 27;  // R_d (9), p_d, v_d, w_d, v_d', w_d'
 
+/// The recorded quantities other than t, in the order of their columns in a Stage: the field
+/// of LaneRecord and its width.
+struct Column {
+  double* LaneRecord::*field;
+  int width;
+};
+constexpr Column kColumns[] = {{&LaneRecord::p, 3},
+                               {&LaneRecord::R, 9},
+                               {&LaneRecord::V, 6},
+                               {&LaneRecord::u, 6},
+                               {&LaneRecord::p_d, 3},
+                               {&LaneRecord::R_d, 9},
+                               {&LaneRecord::position_error, 1},
+                               {&LaneRecord::rotation_error, 1}};
+constexpr int kStageColumns = 38;  // the widths above: p 0-2, R 3-11, V 12-17, u 18-23,
+                                   // p_d 24-26, R_d 27-35, the errors 36, 37
+constexpr int column_count() {
+  int n = 0;
+  for (const Column& c : kColumns) n += c.width;
+  return n;
+}
+static_assert(column_count() == kStageColumns, "the stage holds every recorded column");
+constexpr int kStageSamples = 16;
+
+/// Samples staged in lane order (one aligned store per quantity and sample) and written to the
+/// runs' arrays kStageSamples at a time, so that each array is written in runs of consecutive
+/// samples rather than one scattered sample per lane and step.
+template <class L>
+struct Stage {
+  static constexpr int W = int(L::size);
+  alignas(64) double values[kStageColumns][kStageSamples][W];
+  double t[kStageSamples];
+  int staged = 0;
+  std::int64_t written = 0;  ///< samples already in the arrays (the same for every active lane)
+
+  void put(int column, const L& x) noexcept { x.store_aligned(values[column][staged]); }
+
+  /// Writes the staged samples of the lanes in `active` to their runs' arrays.
+  void flush(const LaneRun* runs, int count, unsigned active) noexcept {
+    for (int i = 0; i < count; ++i) {
+      if (((active >> i) & 1u) == 0) continue;
+      const LaneRecord& rec = runs[i].record;
+      for (int s = 0; s < staged; ++s) rec.t[written + s] = t[s];
+      int column = 0;
+      for (const Column& c : kColumns) {
+        double* out = rec.*(c.field) + c.width * written;
+        for (int s = 0; s < staged; ++s)
+          for (int j = 0; j < c.width; ++j) out[c.width * s + j] = values[column + j][s][i];
+        column += c.width;
+      }
+    }
+    written += staged;
+    staged = 0;
+  }
+};
+
 /// The batch whose lane i is f(i) for i < count and f(0) beyond (unused lanes repeat run 0).
 template <class L, class F>
 L gather(int count, F&& f) noexcept {
@@ -178,7 +234,6 @@ Reference<L> lane_reference(const LaneRun* runs, int count, bool shared, double 
 template <class L, Law kLaw, bool Diagonal, bool Restoring>
 void run_lanes(Feedforward feedforward, const LaneRun* runs, int count, const LaneOptions& options,
                ReferenceFn reference, StopFn stop, void* stop_context) noexcept {
-  constexpr int W = int(L::size);
   const Vehicle<L> vehicle = lane_vehicle<L>(runs, count, Diagonal, !Restoring);
   LawState<L, kLaw> law(runs, count, feedforward);
   State<L> state;
@@ -197,12 +252,13 @@ void run_lanes(Feedforward feedforward, const LaneRun* runs, int count, const La
   for (int i = 1; i < count; ++i) shared = shared && runs[i].trajectory == runs[0].trajectory;
 
   unsigned active = (1u << count) - 1u;
-  std::int64_t samples[W] = {};
+  Stage<L> stage;
   const auto finish = [&](unsigned lanes, bool diverged, double t, Fault fault, bool stopped) {
+    stage.flush(runs, count, active);
     for (int i = 0; i < count; ++i) {
       if (((lanes & active) >> i & 1u) == 0) continue;
       SimulationOutcome<double>& out = *runs[i].outcome;
-      out.samples = samples[i];
+      out.samples = stage.written;
       out.diverged = diverged;
       out.diverged_at = diverged ? t : 0.0;
       out.fault = fault;
@@ -210,13 +266,6 @@ void run_lanes(Feedforward feedforward, const LaneRun* runs, int count, const La
       out.stopped_at = stopped ? t : 0.0;
     }
     active &= ~lanes;
-  };
-  // Stores x's lanes into sample samples[i] of the active runs' field, at column c of width w.
-  const auto put = [&](double* LaneRecord::*field, int w, int c, const L& x) {
-    alignas(64) double v[W];
-    x.store_aligned(v);
-    for (int i = 0; i < count; ++i)
-      if ((active >> i) & 1u) (runs[i].record.*field)[w * samples[i] + c] = v[i];
   };
 
   const double control_dt = options.dt * static_cast<double>(options.control_every);
@@ -258,24 +307,23 @@ void run_lanes(Feedforward feedforward, const LaneRun* runs, int count, const La
     }
     --until_control;
     if (until_record == 0) {
-      const L rotation_error = so3::angle_between<L>(ref.R, state.R);
-      for (int i = 0; i < count; ++i)
-        if ((active >> i) & 1u) runs[i].record.t[samples[i]] = t;
+      // The columns of kColumns: p, R, V, u, p_d, R_d, the two errors.
+      stage.t[stage.staged] = t;
       for (int r = 0; r < 3; ++r) {
-        put(&LaneRecord::p, 3, r, state.p[r]);
-        put(&LaneRecord::p_d, 3, r, ref.p[r]);
+        stage.put(r, state.p[r]);
+        stage.put(24 + r, ref.p[r]);
         for (int c = 0; c < 3; ++c) {
-          put(&LaneRecord::R, 9, 3 * r + c, state.R(r, c));
-          put(&LaneRecord::R_d, 9, 3 * r + c, ref.R(r, c));
+          stage.put(3 + 3 * r + c, state.R(r, c));
+          stage.put(27 + 3 * r + c, ref.R(r, c));
         }
       }
       for (int j = 0; j < 6; ++j) {
-        put(&LaneRecord::V, 6, j, state.V[j]);
-        put(&LaneRecord::u, 6, j, u[j]);
+        stage.put(12 + j, state.V[j]);
+        stage.put(18 + j, u[j]);
       }
-      put(&LaneRecord::position_error, 1, 0, position_error);
-      put(&LaneRecord::rotation_error, 1, 0, rotation_error);
-      for (int i = 0; i < count; ++i) samples[i] += (active >> i) & 1u;
+      stage.put(36, position_error);
+      stage.put(37, so3::angle_between<L>(ref.R, state.R));
+      if (++stage.staged == kStageSamples) stage.flush(runs, count, active);
       until_record = options.record_every;
     }
     --until_record;
