@@ -6,7 +6,10 @@
 add_library(auvtrack_lanes STATIC dispatch.cpp)
 target_include_directories(auvtrack_lanes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(auvtrack_lanes PUBLIC auvtrack::auvtrack PRIVATE auvtrack_warnings)
-set_target_properties(auvtrack_lanes PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Hidden visibility: nothing of the kernels is exported from the extension module that links
+# them (lanes.hpp's functions are called from inside it).
+set_target_properties(auvtrack_lanes PROPERTIES POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 set(AUVTRACK_HAVE_LANES OFF PARENT_SCOPE)
 
 if(NOT AUVTRACK_LANES OR NOT CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$"
@@ -39,7 +42,8 @@ foreach(set ${lane_sets})
   target_compile_options(auvtrack_lanes_${set} PRIVATE ${lane_flags} ${lane_march_${set}})
   target_include_directories(auvtrack_lanes_${set} SYSTEM PRIVATE ${XSIMD_INCLUDE_DIR})
   target_link_libraries(auvtrack_lanes_${set} PRIVATE auvtrack::auvtrack auvtrack_warnings)
-  set_target_properties(auvtrack_lanes_${set} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(auvtrack_lanes_${set} PROPERTIES POSITION_INDEPENDENT_CODE ON
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   target_sources(auvtrack_lanes PRIVATE $<TARGET_OBJECTS:auvtrack_lanes_${set}>)
   string(TOUPPER ${set} SET)
   target_compile_definitions(auvtrack_lanes PRIVATE AUVTRACK_LANES_${SET})
