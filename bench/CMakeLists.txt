@@ -11,6 +11,9 @@ foreach(source ${bench_sources})
   target_link_libraries(${target} PRIVATE auvtrack::auvtrack auvtrack_warnings benchmark::benchmark_main)
 endforeach()
 
+# The SIMD lanes against the scalar batch (cpp/lanes).
+target_link_libraries(bench_lanes PRIVATE auvtrack_lanes)
+
 # Driver for valgrind --tool=callgrind instruction counts (see profile_closed_loop.cpp). Built
 # with debug info so that callgrind_annotate can attribute costs to source lines.
 add_executable(profile_closed_loop profile_closed_loop.cpp)

@@ -347,7 +347,7 @@ def markdown(results: list[dict]) -> str:
             lines.append(f"| {t} | {m} | {v} |")
     lines += [
         "| SIMD lanes: per core >= 4x the scalar batch on ODIN, >= 3x on a full-M vehicle | "
-        "not measured | **not built** (issue 16, item 2: no lane-batch scalar yet) |",
+        "measured by bench_lanes (section *SIMD lanes* above) | see there |",
         "| Monte-Carlo study >= 80 % of the batch's raw throughput, figures off | not measured "
         "| **not measured** |",
     ]

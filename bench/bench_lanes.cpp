@@ -1,0 +1,176 @@
+// The SIMD lanes of batches (cpp/lanes) against the scalar batch (one simulate() per run, what
+// simulate_batch does per thread without lanes): 64 perturbed starts of the helix (2 s, dt =
+// 1 ms) with Controller 1+ or 2+, on the ODIN surrogate (diagonal M, G = 0: the diagonal
+// shortcut) and on the full-M vehicle (bench_peers.py's: the general path), every sample
+// recorded into preallocated arrays (as simulate_batch records them) or every 1000th. The
+// counter `run_steps` is closed-loop steps per second of CPU (per core); /threads:2 runs two
+// batches at once, one per core, for the 2-core throughput.
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "bench_util.hpp"
+#include "lanes.hpp"
+
+namespace auvtrack::bench {
+namespace {
+
+constexpr int kRuns = 64;
+constexpr double kDuration = 2.0;
+
+VehicleParameters<double> full_m() {
+  VehicleParameters<double> p = odin_parameters<double>();
+  p.M(0, 4) = p.M(4, 0) = 2.0;
+  p.M(1, 3) = p.M(3, 1) = -2.0;
+  p.M(0, 1) = p.M(1, 0) = 3.0;
+  p.D_linear(0, 4) = p.D_linear(4, 0) = 1.0;
+  p.D_linear(2, 5) = p.D_linear(5, 2) = 0.5;
+  p.r_g << 0, 0, 0.02;
+  return p;
+}
+
+/// The recording of one run (the 39 doubles per sample of bindings/recording.hpp).
+struct Record {
+  explicit Record(std::int64_t n) : data(39 * n) {
+    double* q = data.data();
+    const auto take = [&](std::int64_t w) {
+      double* r = q;
+      q += w * n;
+      return r;
+    };
+    r = {take(1), take(3), take(9), take(6), take(6), take(3), take(9), take(1), take(1)};
+  }
+  std::vector<double> data;
+  lanes::LaneRecord r{};
+  void operator()(std::int64_t i, const Sample<double>& s) const noexcept {
+    r.t[i] = s.t;
+    for (int a = 0; a < 3; ++a) {
+      r.p[3 * i + a] = s.state.p[a];
+      r.p_d[3 * i + a] = s.reference.p[a];
+      for (int b = 0; b < 3; ++b) {
+        r.R[9 * i + 3 * a + b] = s.state.R(a, b);
+        r.R_d[9 * i + 3 * a + b] = s.reference.R(a, b);
+      }
+    }
+    for (int j = 0; j < 6; ++j) {
+      r.V[6 * i + j] = s.state.V[j];
+      r.u[6 * i + j] = s.u[j];
+    }
+    r.position_error[i] = s.position_error;
+    r.rotation_error[i] = s.rotation_error;
+  }
+};
+
+std::vector<State<double>> starts() {
+  std::mt19937 gen(16);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<State<double>> x(kRuns);
+  for (State<double>& s : x) {
+    Vector3<double> w(u(gen), u(gen), u(gen));
+    s.R = so3::exp<double>(Vector3<double>(0.5 * w));
+    s.p << 5 + u(gen), u(gen), u(gen);
+    for (int j = 0; j < 6; ++j) s.V[j] = 0.2 * u(gen);
+  }
+  return x;
+}
+
+bool never(void*) noexcept {
+  return false;
+}
+
+/// Args: vehicle (0 ODIN, 1 full-M), record_every; template: path (scalar = one simulate() per
+/// run) and controller.
+template <lanes::Path kPath, class C>
+void BM_Batch(benchmark::State& st) {
+  if (!lanes::path_supported(kPath)) {
+    st.SkipWithError("path not supported on this CPU");
+    return;
+  }
+  const Vehicle<double> vehicle(st.range(0) == 0 ? odin_parameters<double>() : full_m());
+  const Helix<double> helix;
+  SimulationOptions<double> options;
+  options.duration = kDuration;
+  options.record_every = st.range(1);
+  const std::vector<State<double>> x = starts();
+  std::vector<Record> records;
+  records.reserve(kRuns);
+  for (int i = 0; i < kRuns; ++i) records.emplace_back(options.samples());
+  std::vector<SimulationOutcome<double>> outcomes(kRuns);
+  std::vector<lanes::LaneRun> runs(kRuns);
+  for (int i = 0; i < kRuns; ++i) {
+    runs[i].vehicle = lanes::lane_vehicle(vehicle);
+    runs[i].gains = lanes::lane_gains(typename C::Gains());
+    lanes::set_initial(runs[i], x[i]);
+    runs[i].trajectory = &helix;
+    runs[i].record = records[i].r;
+    runs[i].outcome = &outcomes[i];
+  }
+  const lanes::LaneOptions lane_options{options.steps(),      options.control_every,
+                                        options.record_every, options.dt,
+                                        options.max_speed,    options.max_position_error};
+  const lanes::Law law = std::is_same_v<C, HierarchicalRise<double>>
+                             ? lanes::Law::hierarchical_rise
+                             : lanes::Law::hierarchical_adaptive;
+  const bool general = !(vehicle.diagonal() && vehicle.restoring_free());
+  const int width = lanes::path_width(kPath);
+  for (auto _ : st) {
+    if constexpr (kPath == lanes::Path::scalar) {
+      for (int i = 0; i < kRuns; ++i) {
+        C controller;
+        outcomes[i] = simulate(vehicle, controller, helix, x[i], options, records[i]);
+      }
+    } else {
+      for (int first = 0; first < kRuns; first += width)
+        lanes::run_group(kPath, law, Feedforward::paper, general, runs.data() + first, width,
+                         lane_options, &lanes::reference_of<Helix<double>>, &never, nullptr);
+    }
+    benchmark::DoNotOptimize(outcomes.data());
+    benchmark::ClobberMemory();
+  }
+  const double steps = double(kRuns) * double(options.steps() + 1);
+  st.counters["run_steps"] =
+      benchmark::Counter(steps, benchmark::Counter::kIsIterationInvariantRate);
+  st.counters["ns_per_run_step"] = benchmark::Counter(
+      steps * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void args(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"full_m", "record_every"});
+  for (int v : {0, 1})
+    for (int r : {1, 1000}) b->Args({v, r});
+  b->Unit(benchmark::kMillisecond)->MinTime(0.2)->Repetitions(5)->ReportAggregatesOnly(true);
+  b->ComputeStatistics("min", &min_of)->ComputeStatistics("max", &max_of);
+}
+
+using Rise = HierarchicalRise<double>;
+using Adaptive = HierarchicalAdaptive<double>;
+BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::scalar, Rise)->Apply(args);
+BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::sse2, Rise)->Apply(args);
+BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::avx2, Rise)->Apply(args);
+BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::avx512, Rise)->Apply(args);
+BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::scalar, Adaptive)->Apply(args);
+BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::avx2, Adaptive)->Apply(args);
+BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::avx512, Adaptive)->Apply(args);
+// Two cores: two batches at once (wall clock), Controller 2+.
+BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::scalar, Rise)
+    ->Args({0, 1000})
+    ->Args({1, 1000})
+    ->Threads(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::avx512, Rise)
+    ->Args({0, 1000})
+    ->Args({1, 1000})
+    ->Threads(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+}  // namespace
+}  // namespace auvtrack::bench
