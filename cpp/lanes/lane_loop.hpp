@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "auvtrack/lane_batch.hpp"  // before any Eigen type of a batch
+#include "lane_batch.hpp"  // before any Eigen type of a batch
 //
 #include "auvtrack/hierarchical_adaptive.hpp"
 #include "auvtrack/hierarchical_rise.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 /// @file lanes.hpp
 /// SIMD lanes for batches of closed-loop runs: one run per lane of a lane-batch scalar
-/// (auvtrack/lane_batch.hpp), with run-time dispatch between SSE2, AVX2 (+FMA) and AVX-512
+/// (lane_batch.hpp), with run-time dispatch between SSE2, AVX2 (+FMA) and AVX-512
 /// builds of the same kernels. A plain C++ interface (arrays in, arrays out; no Python), so that
 /// the kernels are compiled once, in their own library (auvtrack_lanes), whatever consumes them.
 ///

@@ -1,4 +1,4 @@
-// The SIMD lanes (cpp/lanes, auvtrack/lane_batch.hpp) against the scalar path, which is the
+// The SIMD lanes (cpp/lanes: lane_batch.hpp, lane_loop.hpp) against the scalar path, which is the
 // reference: the lane-generic core pieces lane by lane, then whole lane groups against
 // simulate() on every path this CPU supports (each forced in turn).
 //
@@ -23,7 +23,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "auvtrack/lane_batch.hpp"  // before any Eigen type of a batch
+#include "lane_batch.hpp"  // before any Eigen type of a batch
 //
 #include "auvtrack/helix.hpp"
 #include "auvtrack/hierarchical_adaptive.hpp"

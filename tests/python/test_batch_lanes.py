@@ -81,7 +81,9 @@ def test_simd_paths_lists_what_the_cpu_supports():
     paths = simd_paths()
     assert paths[-1] == "scalar"
     assert set(paths) <= {"avx512", "avx2", "sse2", "scalar"}
-    assert "sse2" in paths  # the x86-64 baseline (the wheel's own build)
+    # The x86-64 baseline (the wheel's own build) has SSE2 lanes; a build without xsimd or off
+    # x86-64 has no lanes at all.
+    assert "sse2" in paths or paths == ("scalar",)
     order = ["avx512", "avx2", "sse2", "scalar"]
     assert list(paths) == sorted(paths, key=order.index)  # widest first
 

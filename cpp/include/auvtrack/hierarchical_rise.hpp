@@ -37,7 +37,7 @@ namespace detail {
 template <typename S>
 struct RiseProposal {
   Vector6<S> u, e0, integral;
-  S beta, sign_integral;
+  S beta = S(0), sign_integral = S(0);
 };
 
 /// Eqs. (28), (29) for the velocity error e = V_r - V, from the internal state (e0, integral,

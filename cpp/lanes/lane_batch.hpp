@@ -7,8 +7,9 @@
 /// need. Arithmetic, sqrt, abs, min, max, sin, cos, atan2, expm1 and isfinite come from xsimd by
 /// argument-dependent lookup; the branches of the core headers go through lane_ops.hpp.
 ///
-/// Optional: only the lane kernels (cpp/lanes/) include it; the core headers do not need xsimd.
-/// Include it before any Eigen type of a batch is instantiated.
+/// Not a public header: only the lane kernels and their tests (cpp/lanes/, tests/cpp/test_lanes)
+/// include it, so that the public headers never need xsimd. Include it before any Eigen type of
+/// a batch is instantiated.
 
 #include <cstddef>
 
