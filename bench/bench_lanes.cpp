@@ -130,7 +130,9 @@ void BM_Batch(benchmark::State& st) {
     benchmark::DoNotOptimize(outcomes.data());
     benchmark::ClobberMemory();
   }
-  const double steps = double(kRuns) * double(options.steps() + 1);
+  // Google Benchmark sums a counter over the threads and divides by the time of all their
+  // iterations together, so each thread counts its share: the rate is then the total.
+  const double steps = double(kRuns) * double(options.steps() + 1) / double(st.threads());
   st.counters["run_steps"] =
       benchmark::Counter(steps, benchmark::Counter::kIsIterationInvariantRate);
   st.counters["ns_per_run_step"] = benchmark::Counter(
