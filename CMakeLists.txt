@@ -66,6 +66,13 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/auvtrackConfig.cmake
 option(AUVTRACK_UNITY_BUILD "Compile the Python extension's binding units in unity batches" ON)
 set(AUVTRACK_UNITY_BATCH_SIZE 10 CACHE STRING "Binding units per unity batch")
 
+# SIMD lanes for batches of runs (cpp/lanes, xsimd): x86-64 only; elsewhere, without xsimd or
+# with AUVTRACK_LANES=OFF, batches run each run on its own (the scalar path).
+option(AUVTRACK_LANES "Build the SIMD lane kernels of simulate_batch (needs xsimd, x86-64)" ON)
+if(AUVTRACK_BUILD_PYTHON OR AUVTRACK_BUILD_TESTS OR AUVTRACK_BUILD_BENCH)
+  add_subdirectory(cpp/lanes)
+endif()
+
 if(AUVTRACK_BUILD_PYTHON)
   add_subdirectory(bindings)
   if(AUVTRACK_UNITY_BUILD)

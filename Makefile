@@ -9,7 +9,7 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(PY) -m pip
-APT_PACKAGES := g++ cmake make git python3-venv libeigen3-dev libgtest-dev libbenchmark-dev clang-format ccache
+APT_PACKAGES := g++ cmake make git python3-venv libeigen3-dev libxsimd-dev libgtest-dev libbenchmark-dev clang-format ccache
 JOBS ?= 2
 # Every CMake build (the C++ tests, the sanitizers, the wheels, pip's builds of the package) goes
 # through ccache when it is installed (CMake >= 3.17 reads the launcher from the environment).
