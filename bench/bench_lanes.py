@@ -21,26 +21,8 @@ import numpy as np
 from auvtrack.batch import simd_paths
 from auvtrack.controllers import HierarchicalAdaptive, HierarchicalRise
 
-
-def full_m_vehicle() -> auvtrack.Vehicle:
-    """ODIN with off-diagonal added mass and damping and r_g != r_b (bench_peers.py's)."""
-    odin = auvtrack.Vehicle.odin()
-    M = np.array(odin.M, dtype=float)
-    M[0, 4] = M[4, 0] = 2.0
-    M[1, 3] = M[3, 1] = -2.0
-    M[0, 1] = M[1, 0] = 3.0
-    Dl = np.array(odin.D_linear, dtype=float)
-    Dl[0, 4] = Dl[4, 0] = 1.0
-    Dl[2, 5] = Dl[5, 2] = 0.5
-    return auvtrack.Vehicle(
-        M=M,
-        D_linear=Dl,
-        D_quadratic=odin.D_quadratic,
-        W=odin.W,
-        B=odin.B,
-        r_g=[0.0, 0.0, 0.02],
-        r_b=[0.0, 0.0, 0.0],
-    )
+# The full-M vehicle of the peers' benchmark (bench/ is on sys.path when this script runs).
+from bench_peers import full_m_vehicle
 
 
 def starts(n: int, seed: int = 16) -> list:
