@@ -26,6 +26,22 @@ enum class Feedforward : std::uint8_t {
 
 namespace detail {
 
+/// expm1(-n) for a norm n >= 0 (or NaN). For float and double it is std::expm1(-n). For a lane
+/// batch, n is first capped at 746, where expm1(-n) is already -1 in double: xsimd's expm1
+/// converts its scaled argument to an integer, which is undefined for an infinite or NaN
+/// argument, and a lane whose run has diverged (its results discarded) still goes through the
+/// arithmetic of its neighbours.
+template <typename S>
+[[nodiscard]] EIGEN_ALWAYS_INLINE S expm1_of_minus(const S& n) noexcept {
+  using std::expm1;
+  if constexpr (!lanes::is_lane_v<S>) {
+    return S(expm1(-n));
+  } else {
+    using lanes::select;
+    return S(expm1(-select(n < S(746), n, S(746))));
+  }
+}
+
 /// g(n) = (1 - exp(-n)) / n, with g(0) = 1; smooth and exact at n = 0 (series below 1e-4).
 /// em must be std::expm1(-n) (passed in so that g and its slope share one evaluation).
 template <typename S>
@@ -38,8 +54,7 @@ template <typename S>
 /// g(n) = (1 - exp(-n)) / n, with g(0) = 1.
 template <typename S>
 [[nodiscard]] inline S saturation_ratio(S n) noexcept {
-  using std::expm1;
-  return saturation_ratio(n, S(expm1(-n)));
+  return saturation_ratio(n, expm1_of_minus(n));
 }
 
 /// n g'(n) = ((1 + n) exp(-n) - 1) / n, which tends to 0 like -n/2 (series below 1e-3).
@@ -59,8 +74,7 @@ template <typename S>
 /// n g'(n) = ((1 + n) exp(-n) - 1) / n.
 template <typename S>
 [[nodiscard]] inline S saturation_ratio_slope(S n) noexcept {
-  using std::expm1;
-  return saturation_ratio_slope(n, S(expm1(-n)));
+  return saturation_ratio_slope(n, expm1_of_minus(n));
 }
 
 }  // namespace detail
@@ -185,8 +199,7 @@ class VirtualVelocity {
     if constexpr (!lanes::is_lane_v<S>) {
       if (!std::isfinite(t.n)) t.n = t.e_p.stableNorm();
     }
-    using std::expm1;
-    t.em = expm1(-t.n);  // shared by g and its slope
+    t.em = detail::expm1_of_minus(t.n);  // shared by g and its slope
     t.g = detail::saturation_ratio(t.n, t.em);
     const Vector3<S> v_r = t.RtRd * ref.v - k1_ * t.g * (t.Rt * t.e_p);
 
