@@ -172,14 +172,27 @@ class _Job:
     adds the job's wall time.
     """
 
-    def __init__(self, keys: list[tuple[Key, int, int]], fn: Callable[[], list[Any]]):
+    def __init__(
+        self,
+        keys: list[tuple[Key, int, int]],
+        fn: Callable[[], list[Any]],
+        cancel: Optional[Any] = None,
+    ):
         self.keys = keys  # (cell, run index, seed) of each result fn returns
         self.fn = fn
+        self.cancel = cancel  # the comparison's CancelToken
 
     def __call__(self) -> tuple[list[Any], float]:
         t0 = time.perf_counter()
-        out = self.fn()
-        return out, time.perf_counter() - t0
+        # A job that starts after Ctrl-C does nothing (its results would be dropped), and one
+        # interrupted in its run skips the metrics: the interrupt waits only for the C++ loops'
+        # next poll, not for Python work.
+        out = [] if _cancelled(self.cancel) else self.fn()
+        return ([] if _cancelled(self.cancel) else out), time.perf_counter() - t0
+
+
+def _cancelled(cancel: Optional[Any]) -> bool:
+    return cancel is not None and bool(cancel.cancelled)
 
 
 def _ideal_jobs(
@@ -246,10 +259,10 @@ def _ideal_jobs(
                 return [x for s in native for x in single(s)]
             return [measured(res.run(i)) for i in range(len(native))]
 
-        jobs.append(_Job([key(s) for s in native], batch))
+        jobs.append(_Job([key(s) for s in native], batch, cancel))
     for s in specs:
         if s not in native:
-            jobs.append(_Job([key(s)], functools.partial(single, s)))
+            jobs.append(_Job([key(s)], functools.partial(single, s), cancel))
     return jobs
 
 
@@ -298,12 +311,15 @@ def _scenario_jobs(
             )
         except Exception as e:  # noqa: BLE001 - a user's controller may raise anything
             return [(cm.failed_run(_message(e)), None, None)]
+        if _cancelled(cancel):
+            return []
         return [(cm.run_metrics(result, success, *settle), cm.error_traces(result, grid), result)]
 
     return [
         _Job(
             [((condition.name, label, s.label), d.index, d.seed)],
             functools.partial(one, s, d),
+            cancel,
         )
         for s in specs
         for d in draws

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any, Optional, Union
 import numpy as np
 import numpy.typing as npt
 
-from . import _core
+from . import _checks, _core
 
 if TYPE_CHECKING:
     from .thrusters import Thrusters
@@ -229,9 +229,15 @@ def parameters_from_mapping(data: Mapping[str, Any], where: str = "vehicle") -> 
 
     Raises
     ------
+    TypeError
+        If ``data`` is not a mapping (checked before its keys are read: an array is not
+        iterated).
     ValueError
         Naming the file and key, for unknown or missing keys and wrong shapes or values.
     """
+    _checks.require_mapping(
+        data, func="parameters_from_mapping", arg="data", allowed="a mapping (a parsed vehicle file)"
+    )
     unknown = set(data) - _TOP_KEYS
     if unknown:
         raise ValueError(f"{where}: unknown key(s) {sorted(unknown)}; allowed: {sorted(_TOP_KEYS)}")

@@ -340,3 +340,15 @@ def test_cli_dpi_beyond_the_limit_is_refused(capsys):
 def test_compare_cli_main_still_takes_a_namespace():
     ns = argparse.Namespace(copy_suite=None, controllers=[])
     assert compare_cli.main(ns) == 2  # no CONTROLLER: the usage error, not a TypeError
+
+
+@pytest.mark.parametrize("data", [np.broadcast_to(0.0, (10**12,)), 3.0, "odin", [("mass", 1.0)]])
+def test_vehicle_parameters_need_a_mapping_and_an_array_is_not_iterated(data):
+    """A broadcast array of 10**12 zeros was iterated for its keys (a hang found by the fuzzer
+    under ASan); now any non-mapping is a TypeError naming the argument, before any key is
+    read."""
+    from auvtrack import vehicles
+
+    with pytest.raises(TypeError, match=r"^parameters_from_mapping: data must be a mapping"):
+        vehicles.parameters_from_mapping(data)
+    assert "TypeError" in _raises_section(vehicles.parameters_from_mapping)
