@@ -236,7 +236,10 @@ def parameters_from_mapping(data: Mapping[str, Any], where: str = "vehicle") -> 
         Naming the file and key, for unknown or missing keys and wrong shapes or values.
     """
     _checks.require_mapping(
-        data, func="parameters_from_mapping", arg="data", allowed="a mapping (a parsed vehicle file)"
+        data,
+        func="parameters_from_mapping",
+        arg="data",
+        allowed="a mapping (a parsed vehicle file)",
     )
     unknown = set(data) - _TOP_KEYS
     if unknown:
