@@ -219,6 +219,8 @@ def _ideal_jobs(
         return cm.run_metrics(result, success, *settle), cm.error_traces(result, grid), result
 
     def single(s: ControllerSpec) -> list[Any]:
+        if _cancelled(cancel):
+            return []
         try:
             result = simulate(
                 sc.plant,
@@ -256,6 +258,8 @@ def _ideal_jobs(
                     cancel=cancel,
                 )
             except Exception:  # noqa: BLE001 - one bad controller: run them one by one
+                if _cancelled(cancel):  # (not when the batch was stopped by Ctrl-C)
+                    return []
                 return [x for s in native for x in single(s)]
             return [measured(res.run(i)) for i in range(len(native))]
 

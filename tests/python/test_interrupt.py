@@ -36,7 +36,8 @@ CHILD = textwrap.dedent(
     controller = auvtrack.controllers.HierarchicalAdaptive()
     kind = sys.argv[1]
     LONG = dict(duration=1e5, dt=1e-3, record_every=10**7)
-    print("start", flush=True)
+    if kind != "compare":  # (compare says "start" once its runs are under way)
+        print("start", flush=True)
     try:
         if kind == "simulate":
             auvtrack.simulate(vehicle, controller, tr.Helix(), **LONG)
@@ -52,9 +53,15 @@ CHILD = textwrap.dedent(
             auvtrack.simulate(vehicle, P(), tr.Helix(), **LONG)
         elif kind == "compare":
             # The standard suite: about 2 000 short runs queued on a thread pool (half a
-            # minute); Ctrl-C must drop the queue and stop the runs in flight.
+            # minute); Ctrl-C must drop the queue and stop the runs in flight. "start" once the
+            # first job is done: the suite's parsing before it is not what is measured.
             import auvtrack.compare
-            auvtrack.compare.run(["1+", "2+", "pid"], suite="standard", progress=False)
+            started = []
+            def progress(done, total):
+                if not started:
+                    started.append(done)
+                    print("start", flush=True)
+            auvtrack.compare.run(["1+", "2+", "pid"], suite="standard", progress=progress)
     except KeyboardInterrupt:
         print("interrupted", time.monotonic(), flush=True)
     else:
