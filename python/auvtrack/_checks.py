@@ -131,8 +131,13 @@ def real_array(value: Any, name: str) -> Any:
         raise ValueError(
             f"{name} must hold real numbers (an integer or floating dtype), got dtype {a.dtype}"
         )
+    beyond = f"{name} holds values beyond the float64 range"
     with np.errstate(over="raise"):
         try:
-            return a.astype(float, copy=False)
+            out = a.astype(float, copy=False)
         except FloatingPointError:  # a longdouble beyond float64
-            raise ValueError(f"{name} holds values beyond the float64 range") from None
+            raise ValueError(beyond) from None
+    # numpy < 1.24 casts a longdouble without the overflow check: the same test by hand.
+    if a.dtype.kind == "f" and a.dtype.itemsize > 8 and (np.isinf(out) & np.isfinite(a)).any():
+        raise ValueError(beyond)
+    return out
