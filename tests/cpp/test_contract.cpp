@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <limits>
 #include <string>
 
 #include "auvtrack/controller.hpp"
@@ -162,6 +163,48 @@ TEST(Contract, StepContractCommitsOnlyFiniteProposals) {
   EXPECT_EQ(fault, Fault::non_finite_input);
   EXPECT_EQ(u, Vector6<double>::Zero());
   EXPECT_EQ(committed, 3.0);  // no faulted step committed anything
+}
+
+// all_finite() (types.hpp) is what every step's finiteness checks use: the sum of x - x, which is
+// 0 exactly when no coefficient is NaN or infinite. Checked against Eigen's allFinite() for each
+// coefficient position and each kind of value, including the largest finite ones (where x - x
+// is still exactly 0) and a mix of +inf and -inf (whose sum would be NaN too).
+template <typename S>
+void check_all_finite() {
+  const S special[] = {std::numeric_limits<S>::quiet_NaN(), std::numeric_limits<S>::infinity(),
+                       -std::numeric_limits<S>::infinity()};
+  const S ordinary[] = {S(0),
+                        -S(0),
+                        S(1),
+                        -S(2.5),
+                        std::numeric_limits<S>::max(),
+                        std::numeric_limits<S>::lowest(),
+                        std::numeric_limits<S>::denorm_min()};
+  for (const S x : ordinary) {
+    Eigen::Matrix<S, 6, 1> v = Eigen::Matrix<S, 6, 1>::Constant(x);
+    EXPECT_TRUE(all_finite(v)) << x;
+    for (int i = 0; i < 6; ++i) {
+      for (const S bad : special) {
+        Eigen::Matrix<S, 6, 1> w = v;
+        w[i] = bad;
+        EXPECT_FALSE(all_finite(w)) << i << " " << bad;
+        EXPECT_EQ(all_finite(w), w.allFinite());
+      }
+    }
+  }
+  Matrix3<S> m = Matrix3<S>::Identity();
+  m(2, 1) = std::numeric_limits<S>::infinity();
+  m(0, 2) = -std::numeric_limits<S>::infinity();
+  EXPECT_FALSE(all_finite(m));
+  State<S> state;
+  EXPECT_TRUE(state.finite());
+  state.V[5] = std::numeric_limits<S>::quiet_NaN();
+  EXPECT_FALSE(state.finite());
+}
+
+TEST(Contract, AllFiniteAgreesWithEigen) {
+  check_all_finite<double>();
+  check_all_finite<float>();
 }
 
 }  // namespace

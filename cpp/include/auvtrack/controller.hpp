@@ -57,7 +57,7 @@ template <class T>
   } else if constexpr (has_finite_member<T>::value) {
     return x.finite();
   } else {
-    return x.allFinite();
+    return all_finite(x);
   }
 }
 
@@ -83,7 +83,7 @@ template <typename S, class Compute, class Commit>
     fault = proposal.fault;
     return Vector6<S>::Zero();
   }
-  if (!proposal.u.allFinite()) {
+  if (!all_finite(proposal.u)) {
     fault = Fault::non_finite_output;
     return Vector6<S>::Zero();
   }

@@ -106,7 +106,7 @@ class EulerRise {
   /// The internal state a step proposes (committed only when finite).
   struct Next {
     Vector6<S> e2_0, integral;
-    [[nodiscard]] bool finite() const noexcept { return integral.allFinite(); }
+    [[nodiscard]] bool finite() const noexcept { return all_finite(integral); }
   };
 
   Gains gains_;

@@ -19,9 +19,13 @@ class Helix final : public Trajectory<S> {
 
   [[nodiscard]] Reference<S> at(S t) const noexcept override {
     const S a = rate_ * t;
+    // One sine and one cosine serve R_d and p_d: R_z(-a) has cos(-a) = cos a and
+    // sin(-a) = -sin a (exactly: both functions are symmetric in the C library), so this is
+    // so3::rot_z(-a) bit for bit without a second sincos.
+    const S s = std::sin(a), c = std::cos(a);
     Reference<S> ref;
-    ref.R = so3::rot_z<S>(-a);
-    ref.p = Vector3<S>(radius_ * std::sin(a), radius_ * std::cos(a), climb_ * t);
+    ref.R << c, s, S(0), -s, c, S(0), S(0), S(0), S(1);
+    ref.p = Vector3<S>(radius_ * s, radius_ * c, climb_ * t);
     // p_d' = (r rate cos a, -r rate sin a, climb); R_d^T p_d' = (r rate, 0, climb).
     ref.v = Vector3<S>(radius_ * rate_, S(0), climb_);
     ref.w = Vector3<S>(S(0), S(0), -rate_);

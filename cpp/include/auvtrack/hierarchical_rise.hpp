@@ -157,7 +157,7 @@ class HierarchicalRise {
     Vector6<S> e0, integral;
     S sign_integral = S(0), beta = S(0);
     [[nodiscard]] bool finite() const noexcept {
-      return integral.allFinite() && std::isfinite(sign_integral);
+      return all_finite(integral) && std::isfinite(sign_integral);
     }
   };
 

@@ -32,8 +32,8 @@ struct Reference {
   }
   /// Whether every entry is finite.
   [[nodiscard]] bool finite() const noexcept {
-    return R.allFinite() && p.allFinite() && v.allFinite() && w.allFinite() && v_dot.allFinite() &&
-           w_dot.allFinite();
+    return all_finite(R) && all_finite(p) && all_finite(v) && all_finite(w) && all_finite(v_dot) &&
+           all_finite(w_dot);
   }
 };
 

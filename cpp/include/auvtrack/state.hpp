@@ -16,7 +16,7 @@ struct State {
 
   /// Whether every entry is finite.
   [[nodiscard]] bool finite() const noexcept {
-    return R.allFinite() && p.allFinite() && V.allFinite();
+    return all_finite(R) && all_finite(p) && all_finite(V);
   }
 };
 

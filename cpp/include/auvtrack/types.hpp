@@ -43,9 +43,16 @@ using identity_t = typename identity<T>::type;
 }  // namespace detail
 
 /// Whether every coefficient of an Eigen expression is finite (no NaN, no Inf).
+///
+/// x - x is exactly 0 for a finite coefficient and NaN for an infinite or NaN one, so the sum of
+/// x - x is 0 exactly when every coefficient is finite: one comparison and one branch, where
+/// Eigen's allFinite() compares and branches coefficient by coefficient (a few percent of a
+/// closed-loop step, which checks the state, the reference and the controller's output this
+/// way). Like allFinite(), it assumes IEEE arithmetic (no -ffast-math).
 template <typename Derived>
 [[nodiscard]] inline bool all_finite(const Eigen::MatrixBase<Derived>& x) noexcept {
-  return x.allFinite();
+  using Scalar = typename Derived::Scalar;
+  return (x.derived().array() - x.derived().array()).sum() == Scalar(0);
 }
 
 }  // namespace auvtrack
