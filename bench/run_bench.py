@@ -68,6 +68,21 @@ IR_ISSUE16 = {
     "simulate2+full": 4567,
 }
 
+# The same counts on main at bc7ea10 (SIMD lanes merged), before the scalar step's changes of
+# issue 16 item 1 (all_finite as one comparison, the virtual velocity's products and the
+# helix's sine and cosine written out).
+IR_LANES = {
+    "1+": 3197,
+    "2+": 2883,
+    "1": 4443,
+    "2": 4614,
+    "vv": 1134,
+    "rk4": 1438,
+    "simulate": 3482,
+    "simulate2+": 3168,
+    "simulate2+full": 4104,
+}
+
 
 def cpu_model() -> str:
     try:
@@ -258,17 +273,19 @@ def write_results(path: Path, meta: dict, cpp: dict, ir: dict, py: dict) -> None
         "",
         "## Instructions per step (callgrind; stable where timings are not)",
         "",
-        "| what | before (main 15e2eca) | issue 16 start (c642ebd) | now | change since c642ebd |",
-        "| --- | --- | --- | --- | --- |",
+        "| what | before (main 15e2eca) | issue 16 start (c642ebd) | lanes merged (bc7ea10) | now "
+        "| change since c642ebd | since bc7ea10 |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
     ]
     for what, label in PROFILES.items():
         now = ir.get(what)
         if now is None:
             continue
         before = IR_BEFORE.get(what, "-")
-        start = IR_ISSUE16[what]
+        start, lanes = IR_ISSUE16[what], IR_LANES[what]
         lines.append(
-            f"| {label} | {before} | {start} | {now:.0f} | {100 * (now / start - 1):+.0f}% |"
+            f"| {label} | {before} | {start} | {lanes} | {now:.0f} | "
+            f"{100 * (now / start - 1):+.0f}% | {100 * (now / lanes - 1):+.0f}% |"
         )
     lines += [
         "",
