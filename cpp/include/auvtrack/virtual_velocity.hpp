@@ -188,17 +188,8 @@ class VirtualVelocity {
   [[nodiscard]] EIGEN_ALWAYS_INLINE Terms terms(const State<S>& state,
                                                 const Reference<S>& ref) const noexcept {
     Terms t;
-    // R^T and R^T R_d coefficient by coefficient, sums in the order of the matrix product they
-    // replace (bit for bit the same): on 3x3 matrices Eigen's packet code stores partial results
-    // that the next operation reloads (see vehicle.hpp), which costs more than the arithmetic.
-    const Matrix3<S>& R = state.R;
-    const Matrix3<S>& R_d = ref.R;
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) {
-        t.Rt(i, j) = R(j, i);
-        t.RtRd(i, j) = R(0, i) * R_d(0, j) + R(1, i) * R_d(1, j) + R(2, i) * R_d(2, j);
-      }
-    }
+    t.Rt = state.R.transpose();
+    t.RtRd = t.Rt * ref.R;
     // eq. (12): v_r = R^T R_d v_d - k1 R^T e_p g(|e_p|)
     t.e_p = state.p - ref.p;
     t.n = t.e_p.norm();
@@ -210,17 +201,10 @@ class VirtualVelocity {
     }
     t.em = detail::expm1_of_minus(t.n);  // shared by g and its slope
     t.g = detail::saturation_ratio(t.n, t.em);
-    const S k1g = k1_ * t.g;
-    Vector3<S> v_r;
-    for (int i = 0; i < 3; ++i) {
-      const S along = t.RtRd(i, 0) * ref.v[0] + t.RtRd(i, 1) * ref.v[1] + t.RtRd(i, 2) * ref.v[2];
-      const S back = t.Rt(i, 0) * t.e_p[0] + t.Rt(i, 1) * t.e_p[1] + t.Rt(i, 2) * t.e_p[2];
-      v_r[i] = along - k1g * back;
-    }
+    const Vector3<S> v_r = t.RtRd * ref.v - k1_ * t.g * (t.Rt * t.e_p);
 
     // eq. (13), sign-corrected, via the quaternion of E = R_d^T R.
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) t.E(i, j) = t.RtRd(j, i);
+    t.E = t.RtRd.transpose();
     // Shepperd's method on the rotation E gives |q| = 1 to rounding, so (unlike so3::quaternion)
     // it is not renormalised: that would put a square root and a division on the critical path.
     t.q = so3::shepperd<S>(t.E);
