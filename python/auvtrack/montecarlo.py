@@ -38,6 +38,7 @@ import numpy as np
 
 from . import _checks, _core, resources, safe_io, so3
 from . import scenario as scn
+from .scenario_outputs import _summarize_run
 from .scenario_schema import check_scenario_recording
 
 __all__ = [
@@ -565,11 +566,35 @@ def run_one(spec: RunSpec, cancel: Optional[Any] = None) -> dict[str, Any]:
         If ``spec`` is not a RunSpec (from :func:`sample`).
     """
     _checks.require(spec, RunSpec, func="run_one", arg="spec", allowed="a RunSpec (see sample)")
+    return _run_spec(spec, cancel, None)
+
+
+def _template(sc: scn.Scenario) -> Optional[scn.Scenario]:
+    """The scenario every run of a study of ``sc`` is built from, parsed once: what
+    :func:`run_one` builds from a run's mapping, before the sampled sections are written in.
+    None when it cannot be built (then every run is built, and fails, on its own)."""
+    try:
+        return scn.from_mapping(sc.data, base_dir=sc.base_dir, source=sc.source)
+    except Exception:  # noqa: BLE001 - each run records the error itself
+        return None
+
+
+def _run_spec(
+    spec: RunSpec, cancel: Optional[Any], template: Optional[scn.Scenario]
+) -> dict[str, Any]:
+    """:func:`run_one` without the check of ``spec``; with a ``template`` (:func:`_template` of
+    the study's scenario) only the sampled sections of the run's mapping are built again
+    (:func:`auvtrack.scenario._with_sampled_sections`), which gives the same Scenario as
+    parsing the whole mapping (vehicle file, thrusters, memory checks) for every run."""
     cancelled = getattr(_core, "RunCancelled", None)
     try:
-        sc = scn.from_mapping(spec.data, base_dir=spec.base_dir, source=spec.source)
+        if template is None:
+            sc = scn.from_mapping(spec.data, base_dir=spec.base_dir, source=spec.source)
+        else:
+            sc = scn._with_sampled_sections(template, spec.data)
         result = scn.run(sc, seed=spec.seed, cancel=cancel)
-        summary = scn.summarize(result, sc)
+        # summarize's numbers without re-checking the arrays the core has just written
+        summary = _summarize_run(result, sc)
     except Exception as e:  # noqa: BLE001 - a failed run is recorded, the study goes on
         if cancelled is not None and isinstance(e, cancelled):
             raise
@@ -927,9 +952,13 @@ def run(
     futures: dict[cf.Future, RunSpec] = {}
     interrupted = False
     try:
+        # The default executor's threads share this process's objects: the scenario is parsed
+        # once for every run. Other executors get run_one(spec) (a process or a cluster parses
+        # the spec's plain data; the rows are the same).
+        template = _template(sc) if own_threads else None
         for spec in specs:
             if token is not None:
-                futures[pool.submit(run_one, spec, token)] = spec
+                futures[pool.submit(_run_spec, spec, token, template)] = spec
             else:
                 futures[pool.submit(run_one, spec)] = spec
         for fut in cf.as_completed(futures):

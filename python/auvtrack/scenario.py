@@ -289,6 +289,43 @@ def from_mapping(
     return scenario
 
 
+#: The sections a Monte-Carlo run samples into its copy of the scenario's mapping
+#: (:func:`auvtrack.montecarlo.sample`), in the order :func:`from_mapping` builds them.
+_SAMPLED_SECTIONS = ("initial", "current", "noise", "mismatch")
+
+
+def _with_sampled_sections(template: Scenario, data: Mapping) -> Scenario:
+    """``from_mapping(data, template.base_dir, template.source)`` for a ``data`` whose sections
+    other than :data:`_SAMPLED_SECTIONS` are those of ``template.data`` (a Monte-Carlo run's
+    mapping: :func:`auvtrack.montecarlo.sample` writes only into those).
+
+    Only the sampled sections are validated and built again, by the functions and in the order
+    of :func:`from_mapping` (so a bad sampled value raises the same ``ValueError``); the vehicle
+    file, trajectory, controller gains, thrusters and the memory checks of ``[simulation]`` are
+    those of ``template``, already validated, instead of being parsed again for every run.
+    """
+    where = _Where(template.source)
+    tables = {s: _table(data, s, where) for s in _SAMPLED_SECTIONS}
+    initial = _initial(tables["initial"], where)
+    current = _current(tables["current"], where)
+    noise = _noise(tables["noise"], where)
+    mismatch = _mismatch(tables["mismatch"], where)
+    try:
+        plant = mismatch.apply(template.vehicle)
+    except ValueError as e:  # as in from_mapping
+        raise ValueError(f"{where('mismatch')}: {e}") from None
+    out = copy.copy(template)
+    out.data = dict(data)
+    out.initial, out.current, out.noise, out.mismatch, out.plant = (
+        initial,
+        current,
+        noise,
+        mismatch,
+        plant,
+    )
+    return out
+
+
 def _run_raw(
     sc: Scenario,
     *,
