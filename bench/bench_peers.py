@@ -9,8 +9,14 @@ times, interleaved in rounds (A, B, C, ..., A, B, C, ...):
 
 - ``auvtrack.simulate``, every step recorded, and with record_every = 25 000;
 - Numba @njit, general 6x6 model, recording every step; Numba, diagonal-M shortcut (ODIN only);
-- ``auvtrack.simulate_batch`` (1 thread, record_every = 25 000) and JAX jit + vmap, both over
-  the same batch of perturbed starts.
+- ``auvtrack.simulate_batch`` (record_every = 25 000) on the scalar path and in SIMD lanes
+  (``simd="auto"``), each on 1 and 2 threads, and JAX jit + vmap, all over the same batch of
+  perturbed starts (the lanes' final states are checked against the scalar batch's);
+- on ODIN, the scenario loop, and ``auvtrack.montecarlo.run`` of a study of the same 64 runs
+  (2 workers, no figures): plain, and with a random current and sensor noise. The batch's starts
+  are the study's: drawn by ``montecarlo.sample`` from its ``[montecarlo.initial]``
+  distributions, so the study and the batch run the same 64 closed loops (checked: the study's
+  position error at t = 25 s against the scalar batch's).
 
 It prints medians, paired ratios (the median over rounds of the ratio within a round, which
 cancels most of a shared machine's drift) and the load average, and writes a "Peers" section
@@ -31,7 +37,9 @@ from pathlib import Path
 
 import auvtrack
 import numpy as np
-from auvtrack import State, Vehicle, simulate, simulate_batch
+from auvtrack import State, Vehicle, montecarlo, simulate, simulate_batch
+from auvtrack import scenario as scn
+from auvtrack.batch import simd_paths
 from auvtrack.controllers import HierarchicalRise
 from auvtrack.trajectories import Helix
 
@@ -45,6 +53,15 @@ BEGIN, END = "<!-- peers:begin -->", "<!-- peers:end -->"
 # the loops do the same arithmetic in the same order up to a few reassociations, so they differ
 # by rounding amplified along 25 000 steps.
 AGREE_STATE, AGREE_U = 1e-8, 1e-5
+# The SIMD lanes against the scalar batch, on the final p and V of every run (absolute, m and
+# m/s): they do the same arithmetic in another order (FMA, vector sin/cos), so they agree to
+# rounding, except that Controller 2+'s Sgn(e) may flip on rounding noise near e = 0
+# (tests/python/test_batch_lanes.py asserts its runs' statistics to 1e-6 relative); measured
+# differences are about 1e-15, so the peers' 1e-8 is kept.
+AGREE_LANES = 1e-8
+# The Monte-Carlo study: recorded every 25 steps (1 001 samples, what its metrics and its 400
+# envelope points are computed from), 2 workers, figures off.
+STUDY_RECORD_EVERY, STUDY_WORKERS = 25, 2
 
 
 def full_m_vehicle() -> Vehicle:
@@ -74,15 +91,53 @@ def load() -> str:
     return f"{os.getloadavg()[0]:.2f}"
 
 
+def load_range(result: dict) -> str:
+    """The range of the 1-minute load average over a vehicle's rounds, as text."""
+    loads = result.get("load_rounds") or [float(result["load_start"])]
+    return f"{min(loads):.2f}-{max(loads):.2f}"
+
+
+def study_data(noisy: bool, runs: int) -> dict:
+    """The closed loop as a Monte-Carlo study: ODIN, Controller 2+, the helix, 25 s at 1 ms,
+    p0 = (5, 0, 0) + U(-0.5, 0.5)^3 m and V0 = U(-0.1, 0.1)^6 drawn per run (seed 16); with
+    ``noisy`` also the scenario rows' random current and sensor noise."""
+    data = {
+        "name": "bench_peers study" + (" (current, noise)" if noisy else ""),
+        "vehicle": {"builtin": "odin"},
+        "trajectory": {"type": "helix"},
+        "controller": {"type": "2+"},
+        "initial": {"position": [5.0, 0.0, 0.0]},
+        "simulation": {
+            "duration": DURATION,
+            "dt": DT,
+            "record_every": STUDY_RECORD_EVERY,
+            "seed": 7,
+        },
+        "montecarlo": {
+            "runs": runs,
+            "seed": 16,
+            "initial": {
+                "position_offset": {"uniform": [-0.5, 0.5]},
+                "velocity": {"uniform": [-0.1, 0.1]},
+            },
+        },
+    }
+    if noisy:
+        data.update(disturbances())
+    return data
+
+
 def starts(runs: int) -> tuple[np.ndarray, np.ndarray]:
-    """Perturbed paper starts: p0 = (5, 0, 0) + U(-0.5, 0.5)^3 m, V0 = U(-0.1, 0.1)^6 (seed 16)."""
-    rng = np.random.default_rng(16)
-    p0 = np.array([5.0, 0.0, 0.0]) + rng.uniform(-0.5, 0.5, (runs, 3))
-    V0 = rng.uniform(-0.1, 0.1, (runs, 6))
+    """The study's perturbed starts (``montecarlo.sample`` of :func:`study_data`): p0 (runs, 3)
+    and V0 (runs, 6); R0 = I (the study samples no attitude)."""
+    specs = montecarlo.sample(scn.from_mapping(study_data(False, runs)))
+    p0 = np.array([sp.data["initial"]["position"] for sp in specs])
+    V0 = np.array([sp.data["initial"]["velocity"] for sp in specs])
+    assert all(np.array_equal(sp.data["initial"]["R"], np.eye(3)) for sp in specs)
     return p0, V0
 
 
-def check_agreement(vehicle, general, diagonal, par_g, par_d, jax_fn, p0, V0) -> dict:
+def check_agreement(vehicle, general, diagonal, par_g, par_d, jax_fn, p0, V0, study: bool) -> dict:
     """Runs every peer once and compares it with auvtrack; raises when one disagrees."""
     start_p = np.array([5.0, 0.0, 0.0])
     ref = simulate(vehicle, HierarchicalRise(), Helix(), DURATION, dt=DT)
@@ -100,18 +155,43 @@ def check_agreement(vehicle, general, diagonal, par_g, par_d, jax_fn, p0, V0) ->
         diffs["numba_diagonal p(T)"] = np.max(np.abs(p - ref.p[-1]))
         diffs["numba_diagonal V(T)"] = np.max(np.abs(V - ref.V[-1]))
     batch = run_batch(vehicle, p0, V0)
+    for threads in (1, 2):
+        lanes = run_batch(vehicle, p0, V0, threads=threads, simd="auto")
+        key = f"lanes ({lanes.simd}, {threads} thread{'s' if threads > 1 else ''})"
+        diffs[f"{key} p(T)"] = float(np.max(np.abs(lanes.p[:, -1] - batch.p[:, -1])))
+        diffs[f"{key} V(T)"] = float(np.max(np.abs(lanes.V[:, -1] - batch.V[:, -1])))
+        if not (np.array_equal(lanes.samples, batch.samples) and not lanes.diverged.any()):
+            raise SystemExit(f"{vehicle.name}: {key}: runs diverged or stopped early")
+    if study:
+        result = montecarlo.run(
+            scn.from_mapping(study_data(False, len(p0))),
+            max_workers=STUDY_WORKERS,
+            progress=False,
+        )
+        if any(r["status"] != "ok" for r in result.rows):
+            raise SystemExit(f"{vehicle.name}: a run of the study did not finish")
+        # The trace's last point is the sample at t = 25 s (montecarlo.trace_grid).
+        diffs["montecarlo study |e_p|(T)"] = float(
+            np.max(np.abs(result.position_error[:, -1] - batch.position_error[:, -1]))
+        )
     if jax_fn is not None:
         _, pj, Vj = jax_fn(p0, V0)
         diffs["jax p(T)"] = float(np.max(np.abs(np.asarray(pj) - batch.p[:, -1])))
         diffs["jax V(T)"] = float(np.max(np.abs(np.asarray(Vj) - batch.V[:, -1])))
     for name, d in diffs.items():
-        tol = AGREE_U if name.endswith(" u") else AGREE_STATE
+        tol = (
+            AGREE_U
+            if name.endswith(" u")
+            else AGREE_LANES
+            if name.startswith("lanes")
+            else AGREE_STATE
+        )
         if not d <= tol:
             raise SystemExit(f"{vehicle.name}: {name} differs from auvtrack by {d:.3g} > {tol}")
     return {k: float(v) for k, v in diffs.items()}
 
 
-def run_batch(vehicle, p0, V0, threads: int = 1):
+def run_batch(vehicle, p0, V0, threads: int = 1, simd: str = "scalar"):
     """simulate_batch over the perturbed starts, first and last samples only."""
     initial = [State(R=np.eye(3), p=p, V=v) for p, v in zip(p0, V0)]
     return simulate_batch(
@@ -123,14 +203,13 @@ def run_batch(vehicle, p0, V0, threads: int = 1):
         initial=initial,
         record_every=STEPS,
         threads=threads,
+        simd=simd,
     )
 
 
 def scenario(noisy: bool):
     """The same closed loop as a scenario (ODIN, 2+, helix): plain, or with a random current
     (Gauss-Markov, sigma 0.03 m/s, T = 30 s) and sensor noise on every measured quantity."""
-    from auvtrack import scenario as sc_mod
-
     data = {
         "vehicle": {"builtin": "odin"},
         "trajectory": {"type": "helix"},
@@ -139,15 +218,28 @@ def scenario(noisy: bool):
         "simulation": {"duration": DURATION, "dt": DT, "record_every": STEPS, "seed": 7},
     }
     if noisy:
-        data["current"] = {"mean": [0.2, 0.05, 0.0], "sigma": 0.03, "time_constant": 30.0}
-        data["noise"] = {
+        data.update(disturbances())
+    built = scn.from_mapping(data)
+    return lambda: scn.run(built)
+
+
+def disturbances() -> dict:
+    """The random current (Gauss-Markov, sigma 0.03 m/s, T = 30 s) and the sensor noise."""
+    return {
+        "current": {"mean": [0.2, 0.05, 0.0], "sigma": 0.03, "time_constant": 30.0},
+        "noise": {
             "position": 0.01,
             "attitude": 0.002,
             "linear_velocity": 0.005,
             "angular_velocity": 0.001,
-        }
-    built = sc_mod.from_mapping(data)
-    return lambda: sc_mod.run(built)
+        },
+    }
+
+
+def study(noisy: bool, runs: int):
+    """montecarlo.run of :func:`study_data`: 2 workers, no progress bar, no figures."""
+    sc = scn.from_mapping(study_data(noisy, runs))
+    return lambda: montecarlo.run(sc, max_workers=STUDY_WORKERS, progress=False)
 
 
 def bench_vehicle(vehicle, diagonal_ok: bool, rounds: int, runs: int) -> dict:
@@ -163,7 +255,9 @@ def bench_vehicle(vehicle, diagonal_ok: bool, rounds: int, runs: int) -> dict:
         jax_fn = peer_loops.build_jax(arrays, STEPS, DT)
     except ImportError:
         jax_fn = None
-    agreement = check_agreement(vehicle, general, diagonal, par_g, par_d, jax_fn, p0, V0)
+    agreement = check_agreement(
+        vehicle, general, diagonal, par_g, par_d, jax_fn, p0, V0, study=diagonal_ok
+    )
     rec = np.empty((STEPS + 1, peer_loops.RECORD_WIDTH))
     start_p, zero6 = np.array([5.0, 0.0, 0.0]), np.zeros(6)
     steps_single, steps_batch = STEPS, STEPS * runs
@@ -200,6 +294,15 @@ def bench_vehicle(vehicle, diagonal_ok: bool, rounds: int, runs: int) -> dict:
         lambda: run_batch(vehicle, p0, V0, threads=2),
         steps_batch,
     )
+    lanes = simd_paths()[0]
+    for threads in (1, 2):
+        cases[
+            f'auvtrack.simulate_batch, simd="auto" ({lanes}), {runs} runs, {threads} '
+            f"thread{'s' if threads > 1 else ''}, per run-step"
+        ] = (
+            lambda threads=threads: run_batch(vehicle, p0, V0, threads=threads, simd="auto"),
+            steps_batch,
+        )
     if jax_fn is not None:
         cases[f"JAX jit + vmap over {runs} runs, per run-step"] = (
             lambda: [np.asarray(x) for x in jax_fn(p0, V0)],
@@ -214,13 +317,23 @@ def bench_vehicle(vehicle, diagonal_ok: bool, rounds: int, runs: int) -> dict:
             scenario(True),
             steps_single,
         )
+        cases[
+            f"montecarlo.run, {runs} runs, {STUDY_WORKERS} workers, no random process, "
+            f"record_every = {STUDY_RECORD_EVERY}, per run-step"
+        ] = (study(False, runs), steps_batch)
+        cases[
+            f"montecarlo.run, {runs} runs, {STUDY_WORKERS} workers, random current + sensor "
+            f"noise, record_every = {STUDY_RECORD_EVERY}, per run-step"
+        ] = (study(True, runs), steps_batch)
     times: dict[str, list[float]] = {name: [] for name in cases}
     load_start = load()
+    load_rounds = []
     for _ in range(rounds):
         for name, (fn, steps) in cases.items():
             t0 = time.perf_counter()
             fn()
             times[name].append((time.perf_counter() - t0) / steps * 1e9)
+        load_rounds.append(os.getloadavg()[0])
     load_end = load()
     base = times["auvtrack.simulate (records every step)"]
     rows = {}
@@ -237,6 +350,7 @@ def bench_vehicle(vehicle, diagonal_ok: bool, rounds: int, runs: int) -> dict:
         "runs": runs,
         "load_start": load_start,
         "load_end": load_end,
+        "load_rounds": load_rounds,
         "agreement": agreement,
         "rows": rows,
         "times": times,
@@ -249,27 +363,45 @@ def paired(result: dict, a: str, b: str) -> float:
     return statistics.median(x / y for x, y in zip(ta, tb))
 
 
+def _key(result: dict, start: str, *parts: str, exclude: str = "\0") -> str | None:
+    """The row whose name starts with ``start``, contains every part and not ``exclude``."""
+    return next(
+        (
+            k
+            for k in result["times"]
+            if k.startswith(start) and all(p in k for p in parts) and exclude not in k
+        ),
+        None,
+    )
+
+
+def _verdict(ok: bool, missed: str) -> str:
+    return "met" if ok else f"**missed** by {missed}"
+
+
 def targets(result: dict) -> list[tuple[str, str, str]]:
     """The issue's peer targets for one vehicle: (target, measured, verdict)."""
+    v = result["vehicle"]
     sim = "auvtrack.simulate (records every step)"
     gen = "Numba @njit, general 6x6 model, recording"
     diag = "Numba @njit, diagonal-M shortcut, no recording"
+    load_text = f"load average {load_range(result)}"
     out = []
     r = paired(result, sim, gen)
     out.append(
         (
-            f"{result['vehicle']}: simulate <= 0.7x the Numba general loop",
+            f"{v}: simulate <= 0.7x the Numba general loop",
             f"{r:.2f}x",
-            "met" if r <= 0.7 else f"**missed** by {r / 0.7:.2f}x",
+            _verdict(r <= 0.7, f"{r / 0.7:.2f}x"),
         )
     )
     if diag in result["times"]:
         r = paired(result, sim, diag)
         out.append(
             (
-                f"{result['vehicle']}: simulate <= 1.0x the Numba diagonal loop",
+                f"{v}: simulate <= 1.0x the Numba diagonal loop",
                 f"{r:.2f}x",
-                "met" if r <= 1.0 else f"**missed** by {r:.2f}x",
+                _verdict(r <= 1.0, f"{r:.2f}x"),
             )
         )
     noisy = "scenario loop, random current + sensor noise, record_every = 25 000"
@@ -278,31 +410,73 @@ def targets(result: dict) -> list[tuple[str, str, str]]:
         r = paired(result, noisy, plain)
         out.append(
             (
-                f"{result['vehicle']}: scenario with noise and current <= 1.5x the plain loop "
+                f"{v}: scenario with noise and current <= 1.5x the plain loop "
                 "(simulate, same recording)",
                 f"{r:.2f}x",
-                "met" if r <= 1.5 else f"**missed** by {r / 1.5:.2f}x",
+                _verdict(r <= 1.5, f"{r / 1.5:.2f}x"),
             )
         )
-    two = next((k for k in result["times"] if "2 threads" in k), None)
-    if two:
-        mps = 1e3 / statistics.median(result["times"][two])
+    scalar1 = _key(result, "auvtrack.simulate_batch,", "1 thread", exclude="simd=")
+    scalar2 = _key(result, "auvtrack.simulate_batch,", "2 threads", exclude="simd=")
+    lanes1 = _key(result, 'auvtrack.simulate_batch, simd="auto"', "1 thread")
+    lanes2 = _key(result, 'auvtrack.simulate_batch, simd="auto"', "2 threads")
+    jaxk = _key(result, "JAX")
+    if lanes1 and scalar1:
+        r = paired(result, scalar1, lanes1)
+        need = 4.0 if "full-M" not in v else 3.0
         out.append(
             (
-                f"{result['vehicle']}: >= 20 M closed-loop steps/s on 2 cores (batch)",
-                f"{mps:.1f} M steps/s (scalar batch, 2 threads, loaded machine)",
-                "met" if mps >= 20 else f"**missed** by {20 / mps:.1f}x (no SIMD lanes yet)",
-            )
-        )
-    batch = next((k for k in result["times"] if k.startswith("auvtrack.simulate_batch")), None)
-    jaxk = next((k for k in result["times"] if k.startswith("JAX")), None)
-    if batch and jaxk:
-        r = paired(result, jaxk, batch)
-        out.append(
-            (
-                f"{result['vehicle']}: simulate_batch >= 4x JAX vmap (same batch, 1 thread)",
+                f"{v}: SIMD lanes per core >= {need:g}x the scalar batch (1 thread)",
                 f"{r:.2f}x",
-                "met" if r >= 4.0 else f"**missed** by {4.0 / r:.2f}x",
+                _verdict(r >= need, f"{need / r:.2f}x"),
+            )
+        )
+    if lanes2 and scalar2:
+        mps = 1e3 / statistics.median(result["times"][lanes2])
+        mps_scalar = 1e3 / statistics.median(result["times"][scalar2])
+        out.append(
+            (
+                f"{v}: >= 20 M closed-loop steps/s on 2 cores (batch)",
+                f"{mps:.1f} M steps/s (SIMD lanes, 2 threads; scalar batch {mps_scalar:.1f}), "
+                + load_text,
+                _verdict(mps >= 20, f"{20 / mps:.1f}x"),
+            )
+        )
+    if lanes1 and jaxk:
+        r = paired(result, jaxk, lanes1)
+        r_scalar = paired(result, jaxk, scalar1) if scalar1 else float("nan")
+        out.append(
+            (
+                f"{v}: SIMD lanes >= 4x JAX vmap (same batch, 1 thread)",
+                f"{r:.2f}x (scalar batch {r_scalar:.2f}x)",
+                _verdict(r >= 4.0, f"{4.0 / r:.2f}x"),
+            )
+        )
+    plain = _key(result, "montecarlo.run", "no random process")
+    noisy_mc = _key(result, "montecarlo.run", "random current")
+    if plain and scalar2:
+        r = paired(result, scalar2, plain)
+        r_lanes = paired(result, lanes2, plain) if lanes2 else float("nan")
+        mps = 1e3 / statistics.median(result["times"][plain])
+        out.append(
+            (
+                f"{v}: Monte-Carlo study >= 80 % of the batch's raw throughput, figures off "
+                f"(the same {result['runs']} runs, {STUDY_WORKERS} workers against the scalar "
+                "batch on 2 threads)",
+                f"{100 * r:.0f} % ({mps:.2f} M steps/s; {100 * r_lanes:.0f} % of the SIMD "
+                f"lanes on 2 threads), {load_text}",
+                _verdict(r >= 0.8, f"{0.8 / r:.2f}x"),
+            )
+        )
+    if noisy_mc and scalar2:
+        r = paired(result, scalar2, noisy_mc)
+        mps = 1e3 / statistics.median(result["times"][noisy_mc])
+        out.append(
+            (
+                f"{v}: the same study with a random current and sensor noise (reported, not a "
+                "target)",
+                f"{100 * r:.0f} % of the scalar batch ({mps:.2f} M steps/s)",
+                "reported",
             )
         )
     return out
@@ -314,30 +488,35 @@ def markdown(results: list[dict]) -> str:
         BEGIN,
         "## Peers (bench/bench_peers.py)",
         "",
-        "Controller 2+, 25 s helix, dt = 1 ms, paper start (batch: perturbed starts, seed 16). "
-        "Interleaved rounds; `ratio` is the median over rounds of the ratio to "
-        "`auvtrack.simulate` in the same round. The peers' results are checked against "
-        "auvtrack's before timing (largest absolute differences below). Command: "
+        "Controller 2+, 25 s helix, dt = 1 ms, paper start (batch and study: 64 perturbed "
+        "starts drawn by `montecarlo.sample`, seed 16). Interleaved rounds; `ratio` is the "
+        "median over rounds of the ratio to `auvtrack.simulate` in the same round, the "
+        "targets' figures are such paired medians. The peers' and the SIMD lanes' results are "
+        f"checked against auvtrack's scalar path before timing (lanes: final p and V within "
+        f"{AGREE_LANES:g}; largest absolute differences below). The Monte-Carlo rows are "
+        f"`montecarlo.run` end to end ({STUDY_WORKERS} workers, progress off, no figures, "
+        f"record_every = {STUDY_RECORD_EVERY}, 400 envelope points). Command: "
         "`.venv/bin/python bench/bench_peers.py`.",
         "",
-        f"Taken {time.strftime('%Y-%m-%dT%H:%M:%S%z')}. With a load average above 1 (given per "
-        "table) other processes share the 2 cores: absolute figures are inflated and the "
-        "paired ratios scatter by tens of percent between runs; rerun when `uptime` shows a "
-        "load well below 1.",
+        f"Taken {time.strftime('%Y-%m-%dT%H:%M:%S%z')} on {os.cpu_count()} CPUs. The load "
+        "average is given per table (1-minute average at the start, at the end and the "
+        "range over the rounds); above 1, other processes shared the cores: absolute figures "
+        "are inflated, the 2-thread rows most, and the paired ratios scatter between runs.",
         "",
     ]
     for res in results:
         lines += [
             f"### {res['vehicle']}: {res['rounds']} rounds, load average {res['load_start']} "
-            f"at the start, {res['load_end']} at the end",
+            f"at the start, {res['load_end']} at the end ({load_range(res)} over the rounds)",
             "",
-            "| implementation | ns per step (median) | min | ratio to `simulate` |",
-            "| --- | --- | --- | --- |",
+            "| implementation | ns per step (median) | min | M steps/s (median) | ratio to "
+            "`simulate` |",
+            "| --- | --- | --- | --- | --- |",
         ]
         for name, row in res["rows"].items():
             lines.append(
                 f"| {name} | {row['median_ns']:.0f} | {row['min_ns']:.0f} | "
-                f"{row['ratio_to_simulate']:.2f} |"
+                f"{1e3 / row['median_ns']:.2f} | {row['ratio_to_simulate']:.2f} |"
             )
         agree = ", ".join(f"{k} {v:.1e}" for k, v in res["agreement"].items())
         lines += ["", f"Agreement with auvtrack (max abs difference): {agree}.", ""]
@@ -345,12 +524,6 @@ def markdown(results: list[dict]) -> str:
     for res in results:
         for t, m, v in targets(res):
             lines.append(f"| {t} | {m} | {v} |")
-    lines += [
-        "| SIMD lanes: per core >= 4x the scalar batch on ODIN, >= 3x on a full-M vehicle | "
-        "measured by bench_lanes (section *SIMD lanes* above) | see there |",
-        "| Monte-Carlo study >= 80 % of the batch's raw throughput, figures off | not measured "
-        "| **not measured** |",
-    ]
     lines += ["", END]
     return "\n".join(lines) + "\n"
 
