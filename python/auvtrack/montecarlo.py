@@ -877,7 +877,8 @@ def run(
     executor : concurrent.futures.Executor, optional
         Where the runs go (``submit(run_one, spec)``): e.g. a ``ProcessPoolExecutor`` or a
         Dask/Ray executor. Default: a ``ThreadPoolExecutor`` of ``max_workers`` threads (the C++
-        loop releases the GIL, so threads run in parallel), shut down at the end.
+        loop releases the GIL, so threads run in parallel), shut down at the end; its runs share
+        the scenario parsed once, the others parse each run's spec (the rows are the same).
     max_workers : int, optional
         Threads of the default executor (default: the number of CPUs).
     progress : bool or callable

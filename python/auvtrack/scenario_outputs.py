@@ -91,7 +91,7 @@ def _summarize_run(result: ScenarioResult, sc: Scenario) -> dict[str, Any]:
     files), six times per :func:`summarize`: about 1.8 ms, an eighth of a 25 000-step run. The
     arrays of a ``ScenarioResult`` the core has just written pass those checks by construction,
     so this computes the same expressions (the same masks, reductions and order as
-    :mod:`auvtrack.metrics`) directly; tests/python/test_montecarlo_fast.py holds the two equal.
+    :mod:`auvtrack.metrics`) directly; the test suite holds the two equal, bit for bit.
     """
     s = sc.success
     t = result.t
