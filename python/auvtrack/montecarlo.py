@@ -38,7 +38,6 @@ import numpy as np
 
 from . import _checks, _core, resources, safe_io, so3
 from . import scenario as scn
-from .scenario_outputs import _summarize_run
 from .scenario_schema import check_scenario_recording
 
 __all__ = [
@@ -593,8 +592,7 @@ def _run_spec(
         else:
             sc = scn._with_sampled_sections(template, spec.data)
         result = scn.run(sc, seed=spec.seed, cancel=cancel)
-        # summarize's numbers without re-checking the arrays the core has just written
-        summary = _summarize_run(result, sc)
+        summary = scn.summarize(result, sc)
     except Exception as e:  # noqa: BLE001 - a failed run is recorded, the study goes on
         if cancelled is not None and isinstance(e, cancelled):
             raise

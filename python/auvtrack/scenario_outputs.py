@@ -7,7 +7,7 @@ import json
 import math
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Optional, Union
+from typing import TYPE_CHECKING, Any, Union
 
 import numpy as np
 
@@ -78,65 +78,6 @@ def summarize(result: ScenarioResult, sc: Scenario) -> dict[str, Any]:
         "saturated_time": result.saturated_time,
         "saturated_fraction": result.saturated_time / sc.duration if sc.duration > 0 else 0.0,
         "control_energy": metrics.control_energy(result),
-        "duration": covered,
-    }
-
-
-def _summarize_run(result: ScenarioResult, sc: Scenario) -> dict[str, Any]:
-    """:func:`summarize` of a result straight from :func:`auvtrack.scenario.run`, for the
-    Monte-Carlo runner: the same numbers, bit for bit, without checking the arrays again.
-
-    Each :mod:`auvtrack.metrics` function checks its result's arrays (dtype, shapes, finite and
-    increasing ``t``) and the memory its statistics may allocate (reading /proc and the cgroup
-    files), six times per :func:`summarize`: about 1.8 ms, an eighth of a 25 000-step run. The
-    arrays of a ``ScenarioResult`` the core has just written pass those checks by construction,
-    so this computes the same expressions (the same masks, reductions and order as
-    :mod:`auvtrack.metrics`) directly; the test suite holds the two equal, bit for bit.
-    """
-    s = sc.success
-    t = result.t
-    if t.size == 0:
-        return _no_sample_summary(result, sc)
-    pos, rot, u = result.position_error, result.rotation_error, result.u
-    everything = np.ones(t.shape, dtype=bool)  # metrics.window_mask(t, None)
-    last = t >= t[-1] - float(s["window"])  # metrics.final_errors
-    final_p = float(np.mean(pos[last]))
-    final_r = float(np.mean(rot[last]))
-    absu = np.abs(u[everything])  # metrics.input_amplitudes
-    # metrics.settling_time
-    settling: Optional[float]
-    above = ~(pos < float(s["position"]))
-    if bool(result.diverged) or above[-1]:
-        settling = None
-    else:
-        idx = np.flatnonzero(above)
-        settling = float(t[0]) if idx.size == 0 else float(t[idx[-1] + 1])
-    # metrics.control_energy
-    te = t[everything]
-    q = np.sum(u[everything] ** 2, axis=1)
-    energy = 0.0 if te.size < 2 else float(np.sum(0.5 * (q[1:] + q[:-1]) * np.diff(te)))
-    covered = float(t[-1] - t[0]) if t.size > 1 else 0.0
-    ok = (not result.diverged) and final_p < s["position"] and final_r < s["rotation"]
-    return {
-        "success": bool(ok),
-        "diverged": bool(result.diverged),
-        "diverged_at": result.diverged_at,
-        "fault": result.fault,
-        "final_position_error": final_p,
-        "final_rotation_error": final_r,
-        "rms_position_error": float(np.sqrt(np.mean(pos[everything] ** 2))),
-        "rms_rotation_error": float(np.sqrt(np.mean(rot[everything] ** 2))),
-        "max_position_error": float(np.max(pos[everything])),
-        "max_rotation_error": float(np.max(rot[everything])),
-        "settling_time": settling,
-        "max_abs_u": absu.max(axis=0).tolist(),
-        "mean_abs_u": absu.mean(axis=0).tolist(),
-        "max_abs_u_command": np.abs(result.u_command).max(axis=0).tolist(),
-        "peak_thrust": result.peak_thrust,
-        "peak_command": result.peak_command,
-        "saturated_time": result.saturated_time,
-        "saturated_fraction": result.saturated_time / sc.duration if sc.duration > 0 else 0.0,
-        "control_energy": energy,
         "duration": covered,
     }
 

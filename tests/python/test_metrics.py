@@ -214,3 +214,44 @@ def test_window_mask():
     assert metrics.window_mask(t, (1.0, 2.0)).tolist() == [False, True, True, False]
     with pytest.raises(ValueError, match="window"):
         metrics.window_mask(t, (3.5, 4.0))
+
+
+# --------------------------------------------------------------------------- memory of a statistic
+
+
+def test_a_result_beyond_the_memory_is_refused_before_any_statistic(monkeypatch):
+    # A broadcast view of 10**9 samples passes every shape check; its statistics would need
+    # 32 GB of temporaries. With a 1 GiB bound the metric refuses it, naming the samples.
+    from auvtrack import resources
+
+    monkeypatch.setattr(
+        resources, "READERS", [lambda: [resources.MemoryLimit(2**30, "cgroup v2 memory.max")]]
+    )
+    n = 10**9
+    huge = SimpleNamespace(
+        t=np.broadcast_to(np.float64(0.0), (n,)),
+        u=np.broadcast_to(np.float64(0.0), (n, 6)),
+        position_error=np.broadcast_to(np.float64(0.0), (n,)),
+        rotation_error=np.broadcast_to(np.float64(0.0), (n,)),
+        diverged=False,
+        diverged_at=None,
+    )
+    with pytest.raises(ValueError, match=r"result\.t of 1000000000 samples.*memory\.max"):
+        metrics.rms_errors(huge)
+
+
+def test_a_short_result_does_not_read_the_memory_limits(monkeypatch):
+    # Reading /proc and the cgroup files costs more than the statistics of a short run (a
+    # Monte-Carlo summary computes six): below metrics._MEMORY_CHECK_SAMPLES they are not read.
+    from auvtrack import resources
+
+    reads = []
+    monkeypatch.setattr(resources, "READERS", [lambda: reads.append(1) or []])
+    t = np.linspace(0.0, 10.0, metrics._MEMORY_CHECK_SAMPLES)
+    result = make_result(t, position_error=np.exp(-t))
+    metrics.rms_errors(result)
+    metrics.final_errors(result)
+    assert reads == []
+    longer = make_result(np.linspace(0.0, 10.0, metrics._MEMORY_CHECK_SAMPLES + 1))
+    metrics.rms_errors(longer)
+    assert reads == [1]

@@ -1,8 +1,7 @@
 """The Monte-Carlo runner's fast path gives the rows of the per-run path it replaced, bit for bit.
 
 ``montecarlo.run`` with its default (thread) executor parses the scenario once and builds only
-each run's sampled sections (``scenario._with_sampled_sections``), and every run is summarized
-by ``scenario_outputs._summarize_run`` (summarize's arithmetic without re-checking the arrays).
+each run's sampled sections (``scenario._with_sampled_sections``).
 The reference below is ``run_one`` as it was before: the run's whole mapping parsed by
 ``scenario.from_mapping`` and the result summarized by ``scenario.summarize``.
 """
@@ -12,7 +11,6 @@ import math
 import numpy as np
 import pytest
 from auvtrack import cli, data_files, montecarlo, scenario
-from auvtrack.scenario_outputs import _summarize_run
 
 STUDY = """
 name = "every distribution"
@@ -159,31 +157,6 @@ def test_shipped_scenarios(name, tmp_path):
     sc = scenario.from_mapping(data, base_dir=str(data_files.scenario_path(name).parent))
     study = montecarlo.run(sc, runs=6, seed=5, max_workers=2, progress=False)
     assert_rows_equal(study, montecarlo.sample(sc, runs=6, seed=5))
-
-
-def test_summarize_run_equals_summarize(tmp_path):
-    sc = load(tmp_path, STUDY)
-    specs = montecarlo.sample(sc, runs=4)
-    results = []
-    for spec in specs:
-        run_sc = scenario.from_mapping(spec.data, base_dir=spec.base_dir, source=spec.source)
-        results.append((scenario.run(run_sc, seed=spec.seed), run_sc))
-    # diverged mid-run (a constant push past max_position_error, 1e4 m, after about 12 s), and
-    # a run with a single sample
-    pushed = dict(sc.data, disturbance={"constant": [5e7, 0.0, 0.0, 0.0, 0.0, 0.0]})
-    pushed["simulation"] = dict(sc.data["simulation"], duration=15.0, record_every=100)
-    pushed_sc = scenario.from_mapping(pushed, base_dir=sc.base_dir)
-    results.append((scenario.run(pushed_sc, seed=1), pushed_sc))
-    assert results[-1][0].diverged and results[-1][0].t.size > 1
-    one = dict(sc.data, simulation=dict(sc.data["simulation"], record_every=10**6))
-    one_sc = scenario.from_mapping(one, base_dir=sc.base_dir)
-    results.append((scenario.run(one_sc, seed=1), one_sc))
-    assert results[-1][0].t.size == 1
-    for result, run_sc in results:
-        got, want = _summarize_run(result, run_sc), scenario.summarize(result, run_sc)
-        assert list(got) == list(want)
-        for k in want:
-            assert same(got[k], want[k]), (k, got[k], want[k])
 
 
 def test_the_default_executor_and_the_cli_take_the_fast_path(tmp_path, monkeypatch):
