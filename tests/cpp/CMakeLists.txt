@@ -42,3 +42,11 @@ target_link_libraries(own_controller_example PRIVATE auvtrack::auvtrack auvtrack
 add_test(NAME own_controller_example COMMAND own_controller_example)
 # It tracks the helix to well under a millimetre after 40 s.
 set_tests_properties(own_controller_example PROPERTIES PASS_REGULAR_EXPRESSION "diverged=0 final position error 0\\.000[0-9]+ m")
+
+# The ziggurat tables of normal_random.hpp are what tools/generate_normal_tables.py computes
+# (decimal arithmetic, standard library only); test_normal_random recomputes them in C++.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME normal_tables_generated
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/generate_normal_tables.py --check)
+endif()
