@@ -202,6 +202,12 @@ template <typename T>
 template <typename T>
 inline constexpr ZigguratTables<T> kZiggurat = make_ziggurat_tables<T>();
 
+/// +1 and -1, indexed by a draw's sign bit: the sign is applied by an exact multiplication with a
+/// loaded factor, because a branch on a random bit is mispredicted half the time (and compilers
+/// turn `negative ? -x : x` into one).
+template <typename T>
+inline constexpr T kSign[2] = {T(1), T(-1)};
+
 /// Checks that Gen produces full-range 64-bit integers, as every draw of this file assumes.
 template <class Gen>
 inline constexpr bool is_full_range_64 =
@@ -246,16 +252,13 @@ template <typename T, class Gen>
   for (;;) {
     const std::uint64_t w = gen();
     const auto i = static_cast<unsigned>(w & 0xffu);
-    const bool negative = ((w >> 8) & 1u) != 0u;
+    const T sign = detail::kSign<T>[(w >> 8) & 1u];
     const T x = detail::uniform_from_bits<T>(w) * z.x[i];
-    if (x < z.x[i + 1]) return negative ? -x : x;  // inside the layer below the curve
-    if (i == 0) {
-      const T t = detail::normal_tail<T>(gen);
-      return negative ? -t : t;
-    }
+    if (x < z.x[i + 1]) return sign * x;  // inside the layer, below the curve
+    if (i == 0) return sign * detail::normal_tail<T>(gen);
     // The wedge between X[i + 1] and X[i]: a uniform height in [F[i], F[i + 1]] under f(x)?
     const T y = z.f[i] + (z.f[i + 1] - z.f[i]) * detail::uniform_from_bits<T>(gen());
-    if (y < std::exp(T(-0.5) * x * x)) return negative ? -x : x;
+    if (y < std::exp(T(-0.5) * x * x)) return sign * x;
   }
 }
 
