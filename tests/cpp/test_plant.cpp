@@ -144,12 +144,12 @@ TEST(Disturbances, NormalVariatesAreDeterministicAndStandard) {
   double sum = 0, sum2 = 0;
   const int n = 200000;
   for (int i = 0; i < n; ++i) {
-    const double x = detail::standard_normal(a);
-    EXPECT_EQ(x, detail::standard_normal(b));
+    const double x = standard_normal<double>(a);
+    EXPECT_EQ(x, standard_normal<double>(b));
     sum += x;
     sum2 += x * x;
   }
-  EXPECT_NE(detail::standard_normal(a), detail::standard_normal(c));
+  EXPECT_NE(standard_normal<double>(a), standard_normal<double>(c));
   EXPECT_NEAR(sum / n, 0.0, 0.01);
   EXPECT_NEAR(sum2 / n, 1.0, 0.01);
 }

@@ -10,18 +10,19 @@
 /// - model mismatch: the plant's parameters scaled from the nominal ones (the model-free
 ///   controllers never see them).
 ///
-/// Every random draw comes from a generator the caller passes in (any 64-bit
+/// Every random draw comes from a generator the caller passes in (any full-range 64-bit
 /// UniformRandomBitGenerator, e.g. std::mt19937_64, whose output the C++ standard fixes), and
-/// the normal variates are produced here by Box-Muller rather than std::normal_distribution,
-/// whose algorithm differs between standard libraries: the same seed gives the same run on
-/// every platform. Both variates of each Box-Muller pair are used (standard_normal_vector). Nothing
-/// here allocates or throws in a step.
+/// the normal variates are produced by normal_random.hpp's ziggurat with literal tables rather
+/// than std::normal_distribution, whose algorithm differs between standard libraries: the same
+/// seed gives the same run on every platform. (Versions before issue 16 used Box-Muller, so their
+/// seeds give other, equally distributed runs.) Nothing here allocates or throws in a step.
 
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <type_traits>
 
+#include "auvtrack/normal_random.hpp"
 #include "auvtrack/so3.hpp"
 #include "auvtrack/state.hpp"
 #include "auvtrack/vehicle.hpp"
@@ -30,48 +31,38 @@ namespace auvtrack {
 
 namespace detail {
 
-/// A uniform variate in (0, 1] from the top 53 bits of a 64-bit generator (never 0, so its
-/// logarithm is finite).
-template <class Gen>
-[[nodiscard]] inline double uniform_open0(Gen& gen) noexcept {
-  static_assert(Gen::min() == 0 && Gen::max() == std::numeric_limits<std::uint64_t>::max(),
-                "the generator must produce full-range 64-bit integers (e.g. std::mt19937_64)");
-  return (static_cast<double>(gen() >> 11) + 1.0) * 0x1.0p-53;
-}
-
-/// A standard normal variate by the Box-Muller transform (one of the pair; two draws per call).
-template <class Gen>
-[[nodiscard]] inline double standard_normal(Gen& gen) noexcept {
-  const double u1 = uniform_open0(gen), u2 = uniform_open0(gen);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.14159265358979323846 * u2);
-}
-
-/// Both variates of one Box-Muller transform, r cos(2 pi u2) and r sin(2 pi u2) with
-/// r = sqrt(-2 log u1): independent standard normals from two uniform draws, one log, one sqrt
-/// and one sincos (the first equals standard_normal() on the same draws).
-template <class Gen>
-inline void standard_normal_pair(Gen& gen, double& n0, double& n1) noexcept {
-  const double u1 = uniform_open0(gen), u2 = uniform_open0(gen);
-  const double r = std::sqrt(-2.0 * std::log(u1)), a = 2.0 * 3.14159265358979323846 * u2;
-  n0 = r * std::cos(a);
-  n1 = r * std::sin(a);
-}
-
-/// A vector of independent standard normal variates in index order, two per Box-Muller
-/// transform (standard_normal_pair: entries 2j and 2j + 1 share one; an odd Dim discards the
-/// last pair's second). Using both variates of a pair (issue 16) halves the uniform draws and
-/// the transcendental calls of a noisy run; it also means that a seed gives a different random
-/// stream from earlier versions, which used one variate per pair.
+/// A vector of independent standard normal variates, entry i the i-th variate drawn from gen in
+/// index order (normal_random.hpp's ziggurat in the scalar S: one 64-bit draw per entry on its
+/// fast path). Until issue 16 these came from Box-Muller pairs; the ziggurat (a quarter of
+/// the instructions per variate besides the generator's, no sine, cosine or logarithm on its fast
+/// path) means that a seed gives a different, equally distributed random stream from earlier
+/// versions (docs/scenarios.md).
 template <typename S, int Dim, class Gen>
 [[nodiscard]] inline Eigen::Matrix<S, Dim, 1> standard_normal_vector(Gen& gen) noexcept {
   Eigen::Matrix<S, Dim, 1> n;
-  for (int i = 0; i < Dim; i += 2) {
-    double n0 = 0.0, n1 = 0.0;  // both written by standard_normal_pair
-    standard_normal_pair(gen, n0, n1);
-    n[i] = static_cast<S>(n0);
-    if (i + 1 < Dim) n[i + 1] = static_cast<S>(n1);
-  }
+  for (int i = 0; i < Dim; ++i) n[i] = standard_normal<S>(gen);
   return n;
+}
+
+/// exp(w) for a rotation vector w (rad), as so3::exp, with the coefficients a = sin(theta) / theta
+/// and b = (1 - cos theta) / theta^2 of exp(w) = I + a s(w) + b s(w)^2 taken from their Taylor
+/// series when theta = |w| < 0.1 (the terms kept reach theta^8; the first left out is below
+/// 3e-18 relative): the attitude noise of a sensor is a small angle, and this is its cost at
+/// every control step without the two sines of so3::exp.
+template <typename S>
+[[nodiscard]] inline Matrix3<S> noise_rotation(const Vector3<S>& w) noexcept {
+  const S t2 = w.squaredNorm();
+  if (!(t2 < S(0.01))) return so3::exp<S>(w);
+  // Horner forms of 1 - t2/6 + t2^2/120 - t2^3/5040 + t2^4/362880 and
+  // 1/2 - t2/24 + t2^2/720 - t2^3/40320 + t2^4/3628800 (t2 = theta^2).
+  const S a =
+      S(1) - t2 * S(1.0 / 6) *
+                 (S(1) - t2 * S(1.0 / 20) * (S(1) - t2 * S(1.0 / 42) * (S(1) - t2 * S(1.0 / 72))));
+  const S b = S(0.5) -
+              t2 * S(1.0 / 24) *
+                  (S(1) - t2 * S(1.0 / 30) * (S(1) - t2 * S(1.0 / 56) * (S(1) - t2 * S(1.0 / 90))));
+  const Matrix3<S> W = so3::hat<S>(w);
+  return Matrix3<S>::Identity() + a * W + b * W * W;
 }
 
 }  // namespace detail
@@ -227,16 +218,15 @@ struct SensorNoise {
     return position > S(0) || attitude > S(0) || linear_velocity > S(0) || angular_velocity > S(0);
   }
 
-  /// The measured state. Draws 12 normals (position, attitude, v, w, in that order; six
-  /// Box-Muller pairs) when any() and none otherwise, so a noise-free run consumes no random
-  /// numbers.
+  /// The measured state. Draws 12 normals (position, attitude, v, w, in that order) when any()
+  /// and none otherwise, so a noise-free run consumes no random numbers.
   template <class Gen>
   [[nodiscard]] State<S> measure(const State<S>& x, Gen& gen) const noexcept {
     if (!any()) return x;
     const Eigen::Matrix<S, 12, 1> n = detail::standard_normal_vector<S, 12>(gen);
     State<S> m = x;
     m.p += position * n.template segment<3>(0);
-    m.R = x.R * so3::exp<S>(Vector3<S>(attitude * n.template segment<3>(3)));
+    m.R = x.R * detail::noise_rotation<S>(Vector3<S>(attitude * n.template segment<3>(3)));
     m.V.template head<3>() += linear_velocity * n.template segment<3>(6);
     m.V.template tail<3>() += angular_velocity * n.template segment<3>(9);
     return m;
