@@ -36,7 +36,10 @@ class Plant {
   explicit Plant(const Vehicle<S>& vehicle) noexcept : vehicle_(&vehicle) {}
 
   /// The world-frame (NED) water velocity v_c, m/s, held until the next call.
-  void set_current(const Vector3<S>& v_c) noexcept { current_ = v_c; }
+  void set_current(const Vector3<S>& v_c) noexcept {
+    current_ = v_c;
+    still_water_ = (v_c.array() == S(0)).all();
+  }
   [[nodiscard]] const Vector3<S>& current() const noexcept { return current_; }
   [[nodiscard]] const Vehicle<S>& vehicle() const noexcept { return *vehicle_; }
 
@@ -51,25 +54,59 @@ class Plant {
   /// V' = M^-1 (tau - C(nu_r) nu_r - D(nu_r) nu_r - g(R) - d) + (-w x (R^T v_c), 0).
   [[nodiscard]] Vector6<S> acceleration(const Matrix3<S>& R, const Vector6<S>& V,
                                         const Vector6<S>& tau, const Vector6<S>& d) const noexcept {
+    const Vehicle<S>& v = *vehicle_;
+    if (v.diagonal()) {
+      return v.restoring_free() ? acceleration_as<true, false>(R, V, tau, d)
+                                : acceleration_as<true, true>(R, V, tau, d);
+    }
+    return v.restoring_free() ? acceleration_as<false, false>(R, V, tau, d)
+                              : acceleration_as<false, true>(R, V, tau, d);
+  }
+
+  /// acceleration() with the vehicle's shortcuts fixed at compile time (the preconditions of
+  /// Vehicle::acceleration_as). In still water (v_c = 0) the current's terms are left out: they
+  /// are exact zeros there, so the result is the same.
+  template <bool Diagonal, bool Restoring>
+  [[nodiscard]] EIGEN_ALWAYS_INLINE Vector6<S> acceleration_as(const Matrix3<S>& R,
+                                                               const Vector6<S>& V,
+                                                               const Vector6<S>& tau,
+                                                               const Vector6<S>& d) const noexcept {
+    if (still_water_) return vehicle_->template acceleration_as<Diagonal, Restoring>(R, V, tau, d);
     const Vector3<S> vc_body = R.transpose() * current_;
     Vector6<S> nu_r = V;
     nu_r.template head<3>() -= vc_body;
-    Vector6<S> a = vehicle_->acceleration(R, nu_r, tau, d);
+    Vector6<S> a = vehicle_->template acceleration_as<Diagonal, Restoring>(R, nu_r, tau, d);
     a.template head<3>() -= V.template tail<3>().cross(vc_body);
     return a;
   }
 
-  /// One RK4 step of dt seconds; forcing(s) -> Forcing<S> gives tau and d at s in [0, dt]
-  /// after the start of the step (e.g. a thruster lag or a time-varying disturbance).
-  /// The same arithmetic as rk4_step(), so with no current and a constant forcing a plant step
-  /// equals an rk4_step of the vehicle bit for bit.
+  /// One RK4 step of dt seconds; forcing(s) -> Forcing<S> (or a reference to one) gives tau and
+  /// d at s in [0, dt] after the start of the step (e.g. a thruster lag or a time-varying
+  /// disturbance; called at s = 0, dt/2, dt/2, dt). The same arithmetic as rk4_step(), so with no
+  /// current and a constant forcing a plant step equals an rk4_step of the vehicle bit for bit.
+  /// The vehicle's shortcuts are chosen once per step, as rk4_step() does.
   template <class ForcingFn>
   [[nodiscard]] QuaternionState<S> step(const QuaternionState<S>& x, S dt,
                                         ForcingFn&& forcing) const noexcept {
-    return rk4_step_with<S>(x, dt, [&](S s, const Matrix3<S>& R, const Vector6<S>& V) {
-      const Forcing<S> f = forcing(s);
-      return acceleration(R, V, f.tau, f.d);
-    });
+    const Vehicle<S>& v = *vehicle_;
+    if (v.diagonal()) {
+      return v.restoring_free() ? step_as<true, false>(x, dt, forcing)
+                                : step_as<true, true>(x, dt, forcing);
+    }
+    return v.restoring_free() ? step_as<false, false>(x, dt, forcing)
+                              : step_as<false, true>(x, dt, forcing);
+  }
+
+  /// step() with the vehicle's shortcuts fixed at compile time (the preconditions of
+  /// Vehicle::acceleration_as).
+  template <bool Diagonal, bool Restoring, class ForcingFn>
+  [[nodiscard]] QuaternionState<S> step_as(const QuaternionState<S>& x, S dt,
+                                           ForcingFn& forcing) const noexcept {
+    return rk4_step_with<S>(
+        x, dt, [&](S s, const Matrix3<S>& R, const Vector6<S>& V) AUVTRACK_INLINE_LAMBDA {
+          const auto& f = forcing(s);
+          return acceleration_as<Diagonal, Restoring>(R, V, f.tau, f.d);
+        });
   }
 
   /// step() on a State (converts R to a quaternion and back; loops should carry the
@@ -88,6 +125,7 @@ class Plant {
  private:
   const Vehicle<S>* vehicle_;
   Vector3<S> current_ = Vector3<S>::Zero();
+  bool still_water_ = true;  ///< current_ == 0 (the current's terms vanish)
 };
 
 }  // namespace auvtrack

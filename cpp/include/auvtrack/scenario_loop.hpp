@@ -92,12 +92,18 @@ struct ScenarioLoop {
   GaussMarkov<S, 3> current;
   GaussMarkov<S, 6> wrench_noise;
   bool random_wrench = false;
+  // Fixed for the run: whether d(t) has a sinusoid (otherwise its deterministic part is the
+  // constant), and the thruster lag's decay factors over dt/2 and dt (dt is fixed).
+  bool wrench_varies = false;
+  S decay_half = S(1), decay_full = S(1);
   State<S> measured, next;
   QuaternionState<S> plant_state;  // carried like simulate()
   Vector6<S> u_command = Vector6<S>::Zero();
   VectorN f_command = VectorN::Zero();
   bool limited = false;
   Vector6<S> wrench_random = Vector6<S>::Zero();
+  // advance()'s forcing at dt/2 and dt when it varies within a step.
+  Forcing<S> forcing_mid = {}, forcing_end = {};
 
   [[nodiscard]] const State<S>& measure(const State<S>& state) {
     measured = conditions.noise.measure(state, gen);
@@ -125,18 +131,37 @@ struct ScenarioLoop {
         f_applied, limited, plant.current(), d,   position_error, rotation_error};
     record_fn(index, sample);
   }
+  /// The forcing at t + s: tau = B f(s) from the thrusters' lag (its decay factor e over s
+  /// given) and d(t + s).
+  [[nodiscard]] Forcing<S> forcing(S t, S s, S e) const noexcept {
+    Forcing<S> f;
+    f.tau = actuators.wrench(actuators.force_after(e));
+    f.d = (wrench_varies ? conditions.wrench.deterministic(t + s) : conditions.wrench.constant) +
+          wrench_random;
+    return f;
+  }
   [[nodiscard]] const State<S>& advance(S t, const Vector6<S>&) {
-    plant_state = plant.step(plant_state, dt, [&](S s) {
-      Forcing<S> f;
-      f.tau = actuators.wrench_at(s);
-      f.d = conditions.wrench.deterministic(t + s) + wrench_random;
-      return f;
+    // RK4 evaluates the forcing at s = 0, dt/2, dt/2 and dt: it is formed once per distinct
+    // time, and once per step when it is constant (thrusters without lag or at their target,
+    // d(t) without sinusoids), with the same numbers as forming it at every stage.
+    const S h2 = S(0.5) * dt;
+    const Forcing<S> f0 = forcing(t, S(0), S(1));
+    const Forcing<S>* mid = &f0;
+    const Forcing<S>* end = &f0;
+    if (wrench_varies || !actuators.steady()) {
+      forcing_mid = forcing(t, h2, decay_half);
+      forcing_end = forcing(t, dt, decay_full);
+      mid = &forcing_mid;
+      end = &forcing_end;
+    }
+    plant_state = plant.step(plant_state, dt, [&](S s) -> const Forcing<S>& {
+      return s == S(0) ? f0 : (s == h2 ? *mid : *end);
     });
     next.R = Eigen::Quaternion<S>(plant_state.q).toRotationMatrix();
     next.p = plant_state.p;
     next.V = plant_state.V;
     if (limited) outcome.saturated_time += dt;
-    actuators.advance(dt);
+    actuators.advance_by(decay_full);
     current.step(dt, gen);
     wrench_noise.step(dt, gen);
     return next;
@@ -176,6 +201,9 @@ ScenarioOutcome<S> run_scenario(const Vehicle<S>& plant_vehicle, Controller& con
       conditions.current.process(),
       wrench_noise,
       random_wrench,
+      (conditions.wrench.amplitude.array() != S(0)).any(),
+      actuators.decay(S(0.5) * options.dt),
+      actuators.decay(options.dt),
       initial,
       initial,
       QuaternionState<S>::from(initial)};

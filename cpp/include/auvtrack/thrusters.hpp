@@ -110,6 +110,7 @@ class Thrusters {
   explicit Thrusters(const Parameters& parameters) noexcept : params_(parameters) {
     const Matrix6<S> BBt = params_.B * params_.B.transpose();
     pinv_ = params_.B.transpose() * Eigen::LLT<Matrix6<S>>(BBt).solve(Matrix6<S>::Identity());
+    if constexpr (N == 6) direct_ = params_.B == Matrix6<S>::Identity() && pinv_ == params_.B;
     reset();
   }
 
@@ -120,11 +121,26 @@ class Thrusters {
   /// The pseudo-inverse B^+ = B^T (B B^T)^-1 (N x 6).
   [[nodiscard]] const Eigen::Matrix<S, N, 6>& pseudo_inverse() const noexcept { return pinv_; }
 
+  /// Whether B (and so B^+) is exactly the 6 x 6 identity: "no thrusters", the wrench applied as
+  /// commanded (limits per axis). allocate() and wrench() then return their argument, which for
+  /// finite values is what the products with the identity give.
+  [[nodiscard]] bool direct() const noexcept { return direct_; }
+
   /// The minimum-norm forces with B f = u: f = B^+ u (exact when unsaturated, since rank B = 6).
-  [[nodiscard]] VectorN allocate(const Vector6<S>& u) const noexcept { return pinv_ * u; }
+  [[nodiscard]] VectorN allocate(const Vector6<S>& u) const noexcept {
+    if constexpr (N == 6) {
+      if (direct_) return u;
+    }
+    return pinv_ * u;
+  }
 
   /// The body-frame wrench B f of the forces f.
-  [[nodiscard]] Vector6<S> wrench(const VectorN& f) const noexcept { return params_.B * f; }
+  [[nodiscard]] Vector6<S> wrench(const VectorN& f) const noexcept {
+    if constexpr (N == 6) {
+      if (direct_) return f;
+    }
+    return params_.B * f;
+  }
 
   /// The forces f brought within the limits by the configured Saturation; *limited (if given)
   /// tells whether anything changed. Non-finite forces are returned unchanged.
@@ -173,16 +189,35 @@ class Thrusters {
 
   /// The forces produced s seconds after the last advance (0 <= s): the exact solution of
   /// T f' = f_s - f with f_s held, f(s) = f_s + (f(0) - f_s) exp(-s / T).
-  [[nodiscard]] VectorN force_at(S s) const noexcept {
+  [[nodiscard]] VectorN force_at(S s) const noexcept { return force_after(decay(s)); }
+
+  /// The lag's decay factor over s seconds, exp(-s / T) (1 without thruster dynamics). A loop
+  /// with a fixed step forms it once per run and passes it to force_after() and advance_by().
+  [[nodiscard]] S decay(S s) const noexcept {
+    return params_.time_constant == S(0) ? S(1) : std::exp(-s / params_.time_constant);
+  }
+
+  /// force_at(s) for the decay factor e = decay(s): f_s + e (f(0) - f_s), or f_s without
+  /// thruster dynamics.
+  [[nodiscard]] VectorN force_after(S e) const noexcept {
     if (params_.time_constant == S(0)) return target_;
-    return target_ + std::exp(-s / params_.time_constant) * (force_ - target_);
+    return target_ + e * (force_ - target_);
+  }
+
+  /// Whether the forces stay at the held target whatever the time (no thruster dynamics, or the
+  /// forces already equal to it): force_at(s) == target() for every s.
+  [[nodiscard]] bool steady() const noexcept {
+    return params_.time_constant == S(0) || force_ == target_;
   }
 
   /// The wrench B f(s) produced s seconds after the last advance.
-  [[nodiscard]] Vector6<S> wrench_at(S s) const noexcept { return params_.B * force_at(s); }
+  [[nodiscard]] Vector6<S> wrench_at(S s) const noexcept { return wrench(force_at(s)); }
 
   /// Advances the thruster state by dt seconds (exactly; the target is held).
   void advance(S dt) noexcept { force_ = force_at(dt); }
+
+  /// advance(dt) for the decay factor e = decay(dt).
+  void advance_by(S e) noexcept { force_ = force_after(e); }
 
   /// The forces the thrusters produce now, N.
   [[nodiscard]] const VectorN& force() const noexcept { return force_; }
@@ -199,6 +234,7 @@ class Thrusters {
   Parameters params_;
   Eigen::Matrix<S, N, 6> pinv_;
   VectorN force_, target_;
+  bool direct_ = false;  ///< B == B^+ == I (N == 6 only)
 };
 
 #if defined(__cpp_exceptions)
