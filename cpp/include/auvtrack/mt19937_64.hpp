@@ -6,12 +6,13 @@
 ///
 /// Why: a random scenario draws about 16 64-bit numbers per step (normal_random.hpp), and
 /// libstdc++'s std::mt19937_64 (GCC 12 at -O3) refills its state with a conditional jump on the
-/// low bit of every word, which is random, so half of those jumps are mispredicted: about 8 cycles
-/// per draw spent on nothing, as much as the rest of the draw. Here the twist's
-/// (y & 1) ? a : 0 is the mask -(y & 1) & a. The output is fixed by the standard (the 10000th draw
-/// of a default-seeded engine is 9981545732273789042), so a loop may use this engine wherever it
-/// used std::mt19937_64 without changing a single random stream; tests/cpp/test_mt19937_64.cpp
-/// compares the two draw by draw. No heap, no exceptions (2.5 KB of state inside the object).
+/// low bit of every word, which is random, so half of those jumps are mispredicted (cachegrind's
+/// branch simulation over 10^7 draws: 0.51 mispredictions and 40.6 instructions per draw, against
+/// 0.01 and 34.0 here). Here the twist's (y & 1) ? a : 0 is the mask -(y & 1) & a. The output is
+/// fixed by the standard (the 10000th draw of a default-seeded engine is 9981545732273789042), so a
+/// loop may use this engine wherever it used std::mt19937_64 without changing a single random
+/// stream; tests/cpp/test_mt19937_64.cpp compares the two draw by draw. No heap, no exceptions: the
+/// state (312 words) is part of the object.
 
 #include <cstdint>
 #include <limits>
