@@ -62,6 +62,43 @@ TEST(Plant, GenericRk4MatchesRk4StepWithoutCurrent) {
   }
 }
 
+TEST(Plant, ShortcutsGiveTheGeneralStepExactly) {
+  // The step chooses the vehicle's shortcuts per step and leaves the current's terms out in still
+  // water; both skip exact zeros only, so the result equals the general path (no shortcut,
+  // Plant::step_as<false, true>) and, without current, rk4_step, value for value.
+  test::Random<double> rng(21u);
+  VehicleParameters<double> heavy = odin_surrogate<double>();
+  heavy.W = 1250.0;  // restoring forces present
+  heavy.r_g << 0.0, 0.0, 0.02;
+  for (const VehicleParameters<double>& params : {odin_surrogate<double>(), heavy}) {
+    const Vehicled vehicle(params);
+    for (const bool current : {false, true}) {
+      Plant<double> plant(vehicle);
+      if (current) plant.set_current(Vector3<double>(0.3, -0.2, 0.1));
+      for (int i = 0; i < 20; ++i) {
+        QuaternionState<double> x = QuaternionState<double>::from(Stated{});
+        x.q = so3::quaternion<double>(rng.rotation()).coeffs();
+        x.V = rng.vector6(1);
+        Forcing<double> f;
+        f.tau = rng.vector6(100);
+        f.d = rng.vector6(10);
+        auto forcing = [&](double) -> const Forcing<double>& { return f; };
+        const QuaternionState<double> a = plant.step(x, 1e-2, forcing);
+        const QuaternionState<double> b = plant.step_as<false, true>(x, 1e-2, forcing);
+        EXPECT_EQ(a.q, b.q);
+        EXPECT_EQ(a.p, b.p);
+        EXPECT_EQ(a.V, b.V);
+        if (!current) {
+          const QuaternionState<double> c = rk4_step(vehicle, x, f.tau, 1e-2, f.d);
+          EXPECT_EQ(a.q, c.q);
+          EXPECT_EQ(a.p, c.p);
+          EXPECT_EQ(a.V, c.V);
+        }
+      }
+    }
+  }
+}
+
 TEST(Plant, Rk4WithTimeVaryingForcingIsFourthOrder) {
   // One degree of freedom at a time: V' = M^-1 (tau(s) - ...) with tau(s) = cos(3 s); the error
   // of one step against a fine reference falls like dt^5.

@@ -206,5 +206,51 @@ TEST(Thrusters, IdentityConfigurationPassesTheWrenchThroughExactly) {
   }
 }
 
+TEST(Thrusters, DirectShortcutIsTheProductWithTheIdentity) {
+  ThrusterParameters<double, 6> p;
+  p.B.setIdentity();
+  p.saturation = Saturation::none;
+  const Thrusters<double, 6> direct(p);
+  EXPECT_TRUE(direct.direct());
+  test::Random<double> rng(17u);
+  for (int i = 0; i < 20; ++i) {
+    const Vector6<double> u = rng.vector6(1e3);
+    EXPECT_EQ(direct.allocate(u), (direct.pseudo_inverse() * u).eval());
+    EXPECT_EQ(direct.wrench(u), (direct.allocation() * u).eval());
+  }
+  p.B.col(0).swap(p.B.col(1));  // a permutation: not the identity, no shortcut
+  const Thrusters<double, 6> permuted(p);
+  EXPECT_FALSE(permuted.direct());
+}
+
+TEST(Thrusters, DecayFactorsGiveTheForcesOfForceAt) {
+  // A loop with a fixed step forms exp(-s / T) once (decay) and reuses it: the same forces as
+  // force_at and advance, bit for bit; steady() says when the forces cannot change.
+  ThrusterParameters<double, 6> p;
+  p.B.setIdentity();
+  p.time_constant = 0.05;
+  Thrusters<double, 6> a(p), b(p);
+  EXPECT_TRUE(a.steady());  // at rest at a zero target
+  test::Random<double> rng(19u);
+  for (int k = 0; k < 50; ++k) {
+    if (k % 5 == 0) {
+      const Vector6<double> u = rng.vector6(50);
+      (void)a.command(u);
+      (void)b.command(u);
+      EXPECT_FALSE(a.steady());
+    }
+    for (double s : {0.0, 0.0005, 0.001}) EXPECT_EQ(a.force_after(a.decay(s)), a.force_at(s));
+    a.advance(0.001);
+    b.advance_by(b.decay(0.001));
+    ASSERT_EQ(a.force(), b.force()) << k;
+  }
+  p.time_constant = 0;
+  Thrusters<double, 6> instant(p);
+  (void)instant.command(rng.vector6(50));
+  EXPECT_TRUE(instant.steady());
+  EXPECT_EQ(instant.decay(0.001), 1.0);
+  EXPECT_EQ(instant.force_after(0.3), instant.target());
+}
+
 }  // namespace
 }  // namespace auvtrack
