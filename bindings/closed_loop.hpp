@@ -17,6 +17,7 @@
 #include <variant>
 #include <vector>
 
+#include "auvtrack/mt19937_64.hpp"
 #include "auvtrack/registry.hpp"
 #include "auvtrack/scenario_loop.hpp"
 #include "auvtrack/simulate.hpp"
@@ -246,7 +247,8 @@ py::dict run_scenario_loop(const Vehicle<double>& vehicle, C& controller,
   ScenarioConditions<double> conditions{current, wrench, noise};
   check_or_raise(conditions.check());
   const AnyTrajectory traj = trajectory_arg(trajectory, "trajectory");
-  std::mt19937_64 gen(seed_arg(seed, "seed"));
+  // std::mt19937_64's numbers, from the engine without its data-dependent branch (mt19937_64.hpp)
+  Mt19937_64 gen(seed_arg(seed, "seed"));
   StopState stop_state;
   RunStop stop(stop_state, cancel_arg(cancel), /*check_signals=*/true);
   require_not_in_use(&controller, "scenario run");

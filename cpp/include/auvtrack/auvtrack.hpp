@@ -14,6 +14,8 @@
 #include "auvtrack/helix.hpp"
 #include "auvtrack/hierarchical_adaptive.hpp"
 #include "auvtrack/hierarchical_rise.hpp"
+#include "auvtrack/mt19937_64.hpp"
+#include "auvtrack/normal_random.hpp"
 #include "auvtrack/pid_se3.hpp"
 #include "auvtrack/pitch_loop.hpp"
 #include "auvtrack/plant.hpp"
