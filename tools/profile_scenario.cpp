@@ -27,15 +27,6 @@
 namespace auvtrack {
 namespace {
 
-VehicleParameters<double> odin() {
-  VehicleParameters<double> p;
-  p.M.diagonal() << 189, 189, 189, 5.3, 5.3, 5.3;
-  p.D_linear.diagonal() << 35, 35, 35, 20, 20, 20;
-  p.D_quadratic << 77, 77, 77, 5, 5, 5;
-  p.W = p.B = 1226.25;
-  return p;
-}
-
 State<double> initial() {
   State<double> x;
   x.p << 5, 0, 0;
@@ -51,7 +42,7 @@ SimulationOptions<double> options(std::int64_t steps) {
 }
 
 __attribute__((noinline)) double measured_simulate(std::int64_t steps) {
-  const Vehicle<double> vehicle(odin());
+  const Vehicle<double> vehicle(odin_surrogate<double>());
   const Helix<double> helix;  // the final type, as the bindings' simulate() calls it
   HierarchicalRise<double> controller;
   double sum = 0;
@@ -62,7 +53,7 @@ __attribute__((noinline)) double measured_simulate(std::int64_t steps) {
 
 template <class Gen>
 double scenario(std::int64_t steps, bool noisy) {
-  const Vehicle<double> vehicle(odin());
+  const Vehicle<double> vehicle(odin_surrogate<double>());
   const Helix<double> helix;
   const Trajectory<double>& trajectory = helix;
   HierarchicalRise<double> controller;
