@@ -70,11 +70,6 @@ def _real(value: Any, name: str) -> npt.NDArray[np.float64]:
     return out
 
 
-#: Results longer than this (samples) have the memory of a statistic's temporaries checked
-#: (32 bytes per sample: 8 MiB at this size) before it is computed.
-_MEMORY_CHECK_SAMPLES = 1 << 18
-
-
 def _arrays(
     result: Any, need_u: bool = False, need_errors: bool = False
 ) -> dict[str, npt.NDArray[np.float64]]:
@@ -84,11 +79,9 @@ def _arrays(
     except AttributeError:
         raise ValueError("result has no attribute 't' (expected a SimulationResult)") from None
     # The statistics allocate a few arrays of len(t) (e.g. np.diff); a huge broadcast view
-    # would pass every shape check and then exhaust memory. Below _MEMORY_CHECK_SAMPLES the
-    # temporaries are a few MiB, and reading the limits (/proc, the cgroup files) would cost
-    # more than the statistic itself: a summary of a short run checks six times.
-    if t.size > _MEMORY_CHECK_SAMPLES:
-        resources.check_memory(4.0 * 8.0 * t.size, f"result.t of {t.size} samples")
+    # would pass every shape check and then exhaust memory. (Up to resources.SMALL_ALLOCATION,
+    # 2^18 samples, the limits are not read: a summary of a short run checks six times.)
+    resources.check_memory(4.0 * 8.0 * t.size, f"result.t of {t.size} samples")
     if t.ndim != 1:
         raise ValueError(f"result.t must be a non-empty 1-D array, got shape {t.shape}")
     if t.size == 0:

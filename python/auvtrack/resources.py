@@ -31,6 +31,7 @@ from typing import Optional
 __all__ = [
     "MAX_STEPS",
     "MemoryLimit",
+    "SMALL_ALLOCATION",
     "check_memory",
     "memory_limits",
     "step_count",
@@ -210,8 +211,17 @@ def _gib(n: float) -> str:
     return f"{n / 2**30:.3g} GiB"
 
 
+#: Allocations of at most this many bytes (8 MiB) are not checked: reading the limits (/proc and
+#: the cgroup files, about 0.15 ms) would cost more than a short run, and a process that cannot
+#: find 8 MiB fails in Python itself before such a check could help.
+SMALL_ALLOCATION = 8 * 2**20
+
+
 def check_memory(nbytes: float, what: str, hint: str = "") -> None:
     """Refuses an allocation of ``nbytes`` that does not fit in :func:`usable_memory`.
+
+    An allocation of at most :data:`SMALL_ALLOCATION` bytes is accepted without reading the
+    limits.
 
     Parameters
     ----------
@@ -229,6 +239,8 @@ def check_memory(nbytes: float, what: str, hint: str = "") -> None:
     ValueError
         ``what ... would need X GiB, but this process may use only Y GiB (source) of memory``.
     """
+    if nbytes <= SMALL_ALLOCATION:
+        return
     limit = usable_memory()
     if limit is None or nbytes <= limit.bytes:
         return

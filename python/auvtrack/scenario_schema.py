@@ -545,6 +545,8 @@ def check_scenario_recording(steps: int, record_every: int, runs: int, what: str
     """Refuses ``runs`` scenario runs whose recorded samples would not fit in the memory this
     process may use (:func:`auvtrack.resources.check_memory`); ``what`` names file and key."""
     samples = steps // record_every + 1
+    if float(runs) * samples * SCENARIO_SAMPLE_BYTES <= resources.SMALL_ALLOCATION:
+        return  # accepted by check_memory without reading the limits (nor the hint's)
     limit = resources.usable_memory()
     need = math.ceil(float(runs) * steps * SCENARIO_SAMPLE_BYTES / limit.bytes) if limit else 1
     resources.check_memory(

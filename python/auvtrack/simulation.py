@@ -169,6 +169,8 @@ def check_recording(steps: int, record_every: int, runs: int, what: str, per_sam
     """
     samples = steps // record_every + 1
     total = float(runs) * float(samples) * per_sample
+    if total <= resources.SMALL_ALLOCATION:
+        return  # accepted by check_memory without reading the limits (nor the hint's)
     limit = resources.usable_memory()
     need = math.ceil(float(runs) * steps * per_sample / limit.bytes) if limit else 1
     resources.check_memory(

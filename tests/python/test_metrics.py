@@ -242,16 +242,18 @@ def test_a_result_beyond_the_memory_is_refused_before_any_statistic(monkeypatch)
 
 def test_a_short_result_does_not_read_the_memory_limits(monkeypatch):
     # Reading /proc and the cgroup files costs more than the statistics of a short run (a
-    # Monte-Carlo summary computes six): below metrics._MEMORY_CHECK_SAMPLES they are not read.
+    # Monte-Carlo summary computes six): up to resources.SMALL_ALLOCATION of temporaries (32
+    # bytes per sample) they are not read.
     from auvtrack import resources
 
     reads = []
     monkeypatch.setattr(resources, "READERS", [lambda: reads.append(1) or []])
-    t = np.linspace(0.0, 10.0, metrics._MEMORY_CHECK_SAMPLES)
+    samples = resources.SMALL_ALLOCATION // 32
+    t = np.linspace(0.0, 10.0, samples)
     result = make_result(t, position_error=np.exp(-t))
     metrics.rms_errors(result)
     metrics.final_errors(result)
     assert reads == []
-    longer = make_result(np.linspace(0.0, 10.0, metrics._MEMORY_CHECK_SAMPLES + 1))
+    longer = make_result(np.linspace(0.0, 10.0, samples + 1))
     metrics.rms_errors(longer)
     assert reads == [1]

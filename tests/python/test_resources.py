@@ -223,3 +223,18 @@ def test_memory_figures_are_plausible_on_this_machine():
     phys = [m for m in limits if m.source == "physical memory"]
     assert phys and resources.usable_memory().bytes <= phys[0].bytes
     assert np.isfinite(float(resources.usable_memory().bytes))
+
+
+def test_small_allocations_do_not_read_the_limits(monkeypatch):
+    # Reading /proc and the cgroup files costs about 0.15 ms: up to SMALL_ALLOCATION bytes
+    # check_memory accepts without it, and so does a short simulate() (its recording check).
+    reads = []
+    monkeypatch.setattr(
+        resources, "READERS", [lambda: reads.append(1) or [resources.MemoryLimit(1, "tiny")]]
+    )
+    resources.check_memory(resources.SMALL_ALLOCATION, "small")
+    simulate(Vehicle.odin(), HierarchicalAdaptive(), Helix(), 1.0, dt=1e-3)
+    assert reads == []
+    with pytest.raises(ValueError, match="tiny"):
+        resources.check_memory(resources.SMALL_ALLOCATION + 1, "one byte more")
+    assert reads
