@@ -222,7 +222,9 @@ def _interrupt_child(tmp_path, text, runs, wait_for):
         proc.send_signal(signal.SIGINT)
         lines = proc.stdout.read().splitlines()
         code = proc.wait(timeout=120)
-    last = [ln for ln in lines if ln.startswith("interrupted")]
+    # The SIGINT may land inside the child's print("done", ...), between its text and its
+    # newline: then "interrupted ..." follows on the same line ("done 3interrupted ...").
+    last = [ln[ln.index("interrupted") :] for ln in lines if "interrupted" in ln]
     assert code == 130 and last, lines
     _, caught, rows = last[0].split()
     return float(caught) - sent, int(rows), out
