@@ -234,10 +234,7 @@ def from_mapping(
     outputs = _outputs(tables["outputs"], where)
     success = _success(tables["success"], where)
     montecarlo = dict(tables["montecarlo"]) if "montecarlo" in data else None
-    try:
-        plant = mismatch.apply(vehicle)
-    except ValueError as e:  # finite factors whose product with the model overflows
-        raise ValueError(f"{where('mismatch')}: {e}") from None
+    plant = _plant(mismatch, vehicle, where)
     thrusters, has_thrusters, peak_fraction = _thrusters(
         tables["thrusters"], "thrusters" in data, vehicle, where
     )
@@ -289,6 +286,15 @@ def from_mapping(
     return scenario
 
 
+def _plant(mismatch: Any, vehicle: Any, where: _Where) -> Any:
+    """The true plant: ``vehicle`` under ``mismatch``, its ValueError (finite factors whose
+    product with the model overflows) named by the ``[mismatch]`` section."""
+    try:
+        return mismatch.apply(vehicle)
+    except ValueError as e:
+        raise ValueError(f"{where('mismatch')}: {e}") from None
+
+
 #: The sections a Monte-Carlo run samples into its copy of the scenario's mapping
 #: (:func:`auvtrack.montecarlo.sample`), in the order :func:`from_mapping` builds them.
 _SAMPLED_SECTIONS = ("initial", "current", "noise", "mismatch")
@@ -310,10 +316,7 @@ def _with_sampled_sections(template: Scenario, data: Mapping) -> Scenario:
     current = _current(tables["current"], where)
     noise = _noise(tables["noise"], where)
     mismatch = _mismatch(tables["mismatch"], where)
-    try:
-        plant = mismatch.apply(template.vehicle)
-    except ValueError as e:  # as in from_mapping
-        raise ValueError(f"{where('mismatch')}: {e}") from None
+    plant = _plant(mismatch, template.vehicle, where)
     out = copy.copy(template)
     out.data = dict(data)
     out.initial, out.current, out.noise, out.mismatch, out.plant = (
