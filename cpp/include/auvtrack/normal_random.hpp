@@ -238,6 +238,27 @@ template <typename T, class Gen>
   }
 }
 
+/// standard_normal()'s rare paths (about 1 % of the draws), out of line so that the fast path
+/// stays small enough to inline where normals are drawn: layer i's draw x = u X[i] fell outside
+/// the rectangle below the curve; the base layer (i = 0) samples the tail beyond r, any other
+/// layer tests its wedge between X[i + 1] and X[i] and on rejection draws again, with the same
+/// sequence of generator calls as a single loop would make.
+template <typename T, class Gen>
+[[gnu::noinline, gnu::cold]] T normal_off_layer(Gen& gen, unsigned i, T sign, T x) noexcept {
+  const ZigguratTables<T>& z = kZiggurat<T>;
+  for (;;) {
+    if (i == 0) return sign * normal_tail<T>(gen);
+    // The wedge between X[i + 1] and X[i]: a uniform height in [F[i], F[i + 1]] under f(x)?
+    const T y = z.f[i] + (z.f[i + 1] - z.f[i]) * uniform_from_bits<T>(gen());
+    if (y < std::exp(T(-0.5) * x * x)) return sign * x;
+    const std::uint64_t w = gen();
+    i = static_cast<unsigned>(w & 0xffu);
+    sign = kSign<T>[(w >> 8) & 1u];
+    x = uniform_from_bits<T>(w) * z.x[i];
+    if (x < z.x[i + 1]) return sign * x;
+  }
+}
+
 }  // namespace detail
 
 /// A standard normal variate N(0, 1) in T (float or double) by the ziggurat method (see the file
@@ -249,17 +270,12 @@ template <typename T, class Gen>
   static_assert(detail::is_full_range_64<Gen>,
                 "the generator must produce full-range 64-bit integers (e.g. std::mt19937_64)");
   const detail::ZigguratTables<T>& z = detail::kZiggurat<T>;
-  for (;;) {
-    const std::uint64_t w = gen();
-    const auto i = static_cast<unsigned>(w & 0xffu);
-    const T sign = detail::kSign<T>[(w >> 8) & 1u];
-    const T x = detail::uniform_from_bits<T>(w) * z.x[i];
-    if (x < z.x[i + 1]) return sign * x;  // inside the layer, below the curve
-    if (i == 0) return sign * detail::normal_tail<T>(gen);
-    // The wedge between X[i + 1] and X[i]: a uniform height in [F[i], F[i + 1]] under f(x)?
-    const T y = z.f[i] + (z.f[i + 1] - z.f[i]) * detail::uniform_from_bits<T>(gen());
-    if (y < std::exp(T(-0.5) * x * x)) return sign * x;
-  }
+  const std::uint64_t w = gen();
+  const auto i = static_cast<unsigned>(w & 0xffu);
+  const T sign = detail::kSign<T>[(w >> 8) & 1u];
+  const T x = detail::uniform_from_bits<T>(w) * z.x[i];
+  if (x < z.x[i + 1]) return sign * x;  // inside the layer, below the curve (about 99 %)
+  return detail::normal_off_layer<T>(gen, i, sign, x);
 }
 
 }  // namespace auvtrack
