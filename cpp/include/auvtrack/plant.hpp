@@ -54,13 +54,10 @@ class Plant {
   /// V' = M^-1 (tau - C(nu_r) nu_r - D(nu_r) nu_r - g(R) - d) + (-w x (R^T v_c), 0).
   [[nodiscard]] Vector6<S> acceleration(const Matrix3<S>& R, const Vector6<S>& V,
                                         const Vector6<S>& tau, const Vector6<S>& d) const noexcept {
-    const Vehicle<S>& v = *vehicle_;
-    if (v.diagonal()) {
-      return v.restoring_free() ? acceleration_as<true, false>(R, V, tau, d)
-                                : acceleration_as<true, true>(R, V, tau, d);
-    }
-    return v.restoring_free() ? acceleration_as<false, false>(R, V, tau, d)
-                              : acceleration_as<false, true>(R, V, tau, d);
+    return vehicle_->with_shortcuts([&](auto diagonal, auto restoring) {
+      return this->template acceleration_as<decltype(diagonal)::value, decltype(restoring)::value>(
+          R, V, tau, d);
+    });
   }
 
   /// acceleration() with the vehicle's shortcuts fixed at compile time (the preconditions of
@@ -88,13 +85,19 @@ class Plant {
   template <class ForcingFn>
   [[nodiscard]] QuaternionState<S> step(const QuaternionState<S>& x, S dt,
                                         ForcingFn&& forcing) const noexcept {
-    const Vehicle<S>& v = *vehicle_;
-    if (v.diagonal()) {
-      return v.restoring_free() ? step_as<true, false>(x, dt, forcing)
-                                : step_as<true, true>(x, dt, forcing);
-    }
-    return v.restoring_free() ? step_as<false, false>(x, dt, forcing)
-                              : step_as<false, true>(x, dt, forcing);
+    return vehicle_->with_shortcuts([&](auto diagonal, auto restoring) {
+      return this->template step_as<decltype(diagonal)::value, decltype(restoring)::value>(x, dt,
+                                                                                           forcing);
+    });
+  }
+
+  /// step() under a forcing f held over the whole step. In still water that is the vehicle's
+  /// own rk4_step() with tau and d (the same arithmetic, so the same numbers), which saves the
+  /// current's test and the forcing's lookup at every stage.
+  [[nodiscard]] QuaternionState<S> step_held(const QuaternionState<S>& x, S dt,
+                                             const Forcing<S>& f) const noexcept {
+    if (still_water_) return rk4_step(*vehicle_, x, f.tau, dt, f.d);
+    return step(x, dt, [&f](S) -> const Forcing<S>& { return f; });
   }
 
   /// step() with the vehicle's shortcuts fixed at compile time (the preconditions of

@@ -106,6 +106,12 @@ struct ScenarioLoop {
   Forcing<S> forcing_mid = {}, forcing_end = {};
 
   [[nodiscard]] const State<S>& measure(const State<S>& state) {
+    if (!conditions.noise.any()) {
+      // The controller reads the state itself, not the copy kept for the recording: its loads
+      // then do not wait on the copy's stores.
+      measured = state;
+      return state;
+    }
     measured = conditions.noise.measure(state, gen);
     return measured;
   }
@@ -144,19 +150,17 @@ struct ScenarioLoop {
     // RK4 evaluates the forcing at s = 0, dt/2, dt/2 and dt: it is formed once per distinct
     // time, and once per step when it is constant (thrusters without lag or at their target,
     // d(t) without sinusoids), with the same numbers as forming it at every stage.
-    const S h2 = S(0.5) * dt;
     const Forcing<S> f0 = forcing(t, S(0), S(1));
-    const Forcing<S>* mid = &f0;
-    const Forcing<S>* end = &f0;
     if (wrench_varies || !actuators.steady()) {
+      const S h2 = S(0.5) * dt;
       forcing_mid = forcing(t, h2, decay_half);
       forcing_end = forcing(t, dt, decay_full);
-      mid = &forcing_mid;
-      end = &forcing_end;
+      plant_state = plant.step(plant_state, dt, [&](S s) -> const Forcing<S>& {
+        return s == S(0) ? f0 : (s == h2 ? forcing_mid : forcing_end);
+      });
+    } else {
+      plant_state = plant.step_held(plant_state, dt, f0);
     }
-    plant_state = plant.step(plant_state, dt, [&](S s) -> const Forcing<S>& {
-      return s == S(0) ? f0 : (s == h2 ? *mid : *end);
-    });
     next.R = Eigen::Quaternion<S>(plant_state.q).toRotationMatrix();
     next.p = plant_state.p;
     next.V = plant_state.V;

@@ -6,6 +6,7 @@
 /// force (N) and torque (N m), and d an external disturbance wrench in the body frame.
 
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -110,6 +111,23 @@ class Vehicle {
   /// Whether G(R) is identically zero: W = B and W r_g = B r_b exactly.
   [[nodiscard]] bool restoring_free() const noexcept { return restoring_zero_; }
 
+  /// Calls f(std::bool_constant<diagonal()>, std::bool_constant<!restoring_free()>) and returns
+  /// its result: the shortcuts as compile-time constants, for code that chooses them once (per
+  /// RK4 step, per evaluation) and runs acceleration_as<Diagonal, Restoring>. f must return the
+  /// same type for all four pairs.
+  template <class F>
+  EIGEN_ALWAYS_INLINE decltype(auto) with_shortcuts(F&& f) const
+      noexcept(noexcept(f(std::true_type{}, std::true_type{}))) {
+    using Yes = std::true_type;
+    using No = std::false_type;
+    if (diagonal_) {
+      if (restoring_zero_) return f(Yes{}, No{});
+      return f(Yes{}, Yes{});
+    }
+    if (restoring_zero_) return f(No{}, No{});
+    return f(No{}, Yes{});
+  }
+
   /// C(V), Fossen's m2c: with a = M11 v + M12 w and b = M21 v + M22 w,
   /// C = [[0, -s(a)], [-s(a), -s(b)]]. C is skew-symmetric, so V^T C(V) V = 0.
   [[nodiscard]] Matrix6<S> coriolis(const Vector6<S>& V) const noexcept {
@@ -158,12 +176,10 @@ class Vehicle {
   [[nodiscard]] Vector6<S> acceleration(const Matrix3<S>& R, const Vector6<S>& V,
                                         const Vector6<S>& u,
                                         const Vector6<S>& d = Vector6<S>::Zero()) const noexcept {
-    if (diagonal_) {
-      return restoring_zero_ ? acceleration_as<true, false>(R, V, u, d)
-                             : acceleration_as<true, true>(R, V, u, d);
-    }
-    return restoring_zero_ ? acceleration_as<false, false>(R, V, u, d)
-                           : acceleration_as<false, true>(R, V, u, d);
+    return with_shortcuts([&](auto diagonal, auto restoring) {
+      return this->template acceleration_as<decltype(diagonal)::value, decltype(restoring)::value>(
+          R, V, u, d);
+    });
   }
 
   /// acceleration() with its shortcuts chosen at compile time, for integrators that choose once
