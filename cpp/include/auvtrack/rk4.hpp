@@ -39,11 +39,9 @@ struct QuaternionState {
 namespace detail {
 
 /// The rotation matrix of the unit quaternion q / |q| for any non-zero q = (x, y, z, w): the
-/// usual formula with 2 / |q|^2 in place of 2, so q needs no normalisation first. Always
-/// inlined: it runs at every stage, and GCC's heuristics left it out of line in some callers
-/// (22 more instructions per RK4 step under callgrind).
+/// usual formula with 2 / |q|^2 in place of 2, so q needs no normalisation first.
 template <typename S>
-[[nodiscard]] EIGEN_ALWAYS_INLINE Matrix3<S> rotation_of_quaternion(const Vector4<S>& q) noexcept {
+[[nodiscard]] inline Matrix3<S> rotation_of_quaternion(const Vector4<S>& q) noexcept {
   const S s = S(2) / q.squaredNorm();
   const S x = q[0], y = q[1], z = q[2], w = q[3];
   const S xs = x * s, ys = y * s, zs = z * s;
@@ -173,10 +171,16 @@ template <typename S>
     detail::identity_t<S> dt,
     const detail::identity_t<Vector6<S>>& d = Vector6<S>::Zero()) noexcept {
   // The vehicle's shortcuts (see vehicle.hpp) are chosen once per step, not once per stage.
-  return vehicle.with_shortcuts([&](auto diagonal, auto restoring) {
-    return detail::rk4_step_as<S, decltype(diagonal)::value, decltype(restoring)::value>(vehicle, x,
-                                                                                         u, dt, d);
-  });
+  // Written out rather than through Vehicle::with_shortcuts: its lambda's extra level of
+  // inlining made GCC 12 call rotation_of_quaternion() out of line at every stage (22 more
+  // instructions per step), and forcing that inline slowed the AVX-512 lanes by a fifth.
+  using detail::rk4_step_as;
+  if (vehicle.diagonal()) {
+    return vehicle.restoring_free() ? rk4_step_as<S, true, false>(vehicle, x, u, dt, d)
+                                    : rk4_step_as<S, true, true>(vehicle, x, u, dt, d);
+  }
+  return vehicle.restoring_free() ? rk4_step_as<S, false, false>(vehicle, x, u, dt, d)
+                                  : rk4_step_as<S, false, true>(vehicle, x, u, dt, d);
 }
 
 /// Advances `state` by dt seconds under the constant body-frame wrench u (and disturbance d).
