@@ -65,7 +65,8 @@ TEST(Plant, GenericRk4MatchesRk4StepWithoutCurrent) {
 TEST(Plant, ShortcutsGiveTheGeneralStepExactly) {
   // The step chooses the vehicle's shortcuts per step and leaves the current's terms out in still
   // water; both skip exact zeros only, so the result equals the general path (no shortcut,
-  // Plant::step_as<false, true>) and, without current, rk4_step, value for value.
+  // Plant::step_as<false, true>), step_held with the same forcing and, without current,
+  // rk4_step, value for value.
   test::Random<double> rng(21u);
   VehicleParameters<double> heavy = odin_surrogate<double>();
   heavy.W = 1250.0;  // restoring forces present
@@ -88,6 +89,11 @@ TEST(Plant, ShortcutsGiveTheGeneralStepExactly) {
         EXPECT_EQ(a.q, b.q);
         EXPECT_EQ(a.p, b.p);
         EXPECT_EQ(a.V, b.V);
+        // The held-forcing step (rk4_step in still water, step() in a current): the same.
+        const QuaternionState<double> h = plant.step_held(x, 1e-2, f);
+        EXPECT_EQ(a.q, h.q);
+        EXPECT_EQ(a.p, h.p);
+        EXPECT_EQ(a.V, h.V);
         if (!current) {
           const QuaternionState<double> c = rk4_step(vehicle, x, f.tau, 1e-2, f.d);
           EXPECT_EQ(a.q, c.q);

@@ -62,6 +62,30 @@ TEST(Vehicle, AccelerationSolvesEquationThree) {
   }
 }
 
+TEST(Vehicle, WithShortcutsPassesTheVehiclesShortcutsAsConstants) {
+  // Four vehicles, one per pair of shortcuts: with_shortcuts must call f with
+  // (diagonal(), !restoring_free()) and return what f returns.
+  VehicleParameters<double> coupled = odin_surrogate<double>();
+  coupled.M(0, 4) = coupled.M(4, 0) = 2.0;  // surge-pitch added mass: not diagonal
+  VehicleParameters<double> heavy = odin_surrogate<double>();
+  heavy.W += 50.0;  // net weight: restoring forces present
+  VehicleParameters<double> coupled_heavy = coupled;
+  coupled_heavy.W += 50.0;
+  for (const VehicleParameters<double>& p :
+       {odin_surrogate<double>(), coupled, heavy, coupled_heavy}) {
+    ASSERT_EQ(p.check(), nullptr);
+    const Vehicled vehicle(p);
+    const int got = vehicle.with_shortcuts([](auto diagonal, auto restoring) {
+      return 2 * int{decltype(diagonal)::value} + int{decltype(restoring)::value};
+    });
+    EXPECT_EQ(got, 2 * int{vehicle.diagonal()} + int{!vehicle.restoring_free()});
+  }
+  EXPECT_TRUE(Vehicled(odin_surrogate<double>()).diagonal());
+  EXPECT_TRUE(Vehicled(odin_surrogate<double>()).restoring_free());
+  EXPECT_FALSE(Vehicled(coupled).diagonal());
+  EXPECT_FALSE(Vehicled(heavy).restoring_free());
+}
+
 TEST(Vehicle, CheckRejectsBadParameters) {
   auto expect_error = [](VehicleParameters<double> p, const char* fragment) {
     const char* e = p.check();
