@@ -238,24 +238,39 @@ template <typename T, class Gen>
   }
 }
 
+/// One draw of the ziggurat from a 64-bit word w: layer i (the low 8 bits), the sign (bit 8) and
+/// x = u X[i] from the top bits; `inside` when x lies in the layer's rectangle below the curve.
+template <typename T>
+struct LayerDraw {
+  unsigned i;
+  T sign;
+  T x;
+  bool inside;
+};
+
+template <typename T>
+[[nodiscard]] inline LayerDraw<T> draw_layer(std::uint64_t w) noexcept {
+  const ZigguratTables<T>& z = kZiggurat<T>;
+  const auto i = static_cast<unsigned>(w & 0xffu);
+  const T x = uniform_from_bits<T>(w) * z.x[i];
+  return {i, kSign<T>[(w >> 8) & 1u], x, x < z.x[i + 1]};
+}
+
 /// standard_normal()'s rare paths (about 1 % of the draws), out of line so that the fast path
-/// stays small enough to inline where normals are drawn: layer i's draw x = u X[i] fell outside
-/// the rectangle below the curve; the base layer (i = 0) samples the tail beyond r, any other
-/// layer tests its wedge between X[i + 1] and X[i] and on rejection draws again, with the same
-/// sequence of generator calls as a single loop would make.
+/// stays small enough to inline where normals are drawn: draw d fell outside its layer's
+/// rectangle; the base layer (i = 0) samples the tail beyond r, any other layer tests its wedge
+/// between X[i + 1] and X[i] and on rejection draws again, with the same sequence of generator
+/// calls as a single loop would make.
 template <typename T, class Gen>
-[[gnu::noinline, gnu::cold]] T normal_off_layer(Gen& gen, unsigned i, T sign, T x) noexcept {
+[[gnu::noinline, gnu::cold]] T normal_off_layer(Gen& gen, LayerDraw<T> d) noexcept {
   const ZigguratTables<T>& z = kZiggurat<T>;
   for (;;) {
-    if (i == 0) return sign * normal_tail<T>(gen);
+    if (d.i == 0) return d.sign * normal_tail<T>(gen);
     // The wedge between X[i + 1] and X[i]: a uniform height in [F[i], F[i + 1]] under f(x)?
-    const T y = z.f[i] + (z.f[i + 1] - z.f[i]) * uniform_from_bits<T>(gen());
-    if (y < std::exp(T(-0.5) * x * x)) return sign * x;
-    const std::uint64_t w = gen();
-    i = static_cast<unsigned>(w & 0xffu);
-    sign = kSign<T>[(w >> 8) & 1u];
-    x = uniform_from_bits<T>(w) * z.x[i];
-    if (x < z.x[i + 1]) return sign * x;
+    const T y = z.f[d.i] + (z.f[d.i + 1] - z.f[d.i]) * uniform_from_bits<T>(gen());
+    if (y < std::exp(T(-0.5) * d.x * d.x)) return d.sign * d.x;
+    d = draw_layer<T>(gen());
+    if (d.inside) return d.sign * d.x;
   }
 }
 
@@ -269,13 +284,9 @@ template <typename T, class Gen>
 [[nodiscard]] inline T standard_normal(Gen& gen) noexcept {
   static_assert(detail::is_full_range_64<Gen>,
                 "the generator must produce full-range 64-bit integers (e.g. std::mt19937_64)");
-  const detail::ZigguratTables<T>& z = detail::kZiggurat<T>;
-  const std::uint64_t w = gen();
-  const auto i = static_cast<unsigned>(w & 0xffu);
-  const T sign = detail::kSign<T>[(w >> 8) & 1u];
-  const T x = detail::uniform_from_bits<T>(w) * z.x[i];
-  if (x < z.x[i + 1]) return sign * x;  // inside the layer, below the curve (about 99 %)
-  return detail::normal_off_layer<T>(gen, i, sign, x);
+  const detail::LayerDraw<T> d = detail::draw_layer<T>(gen());
+  if (d.inside) return d.sign * d.x;  // inside the layer, below the curve (about 99 %)
+  return detail::normal_off_layer<T>(gen, d);
 }
 
 }  // namespace auvtrack
