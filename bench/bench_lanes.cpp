@@ -34,34 +34,15 @@ VehicleParameters<double> full_m() {
 
 /// The recording of one run (the 39 doubles per sample of bindings/recording.hpp).
 struct Record {
-  explicit Record(std::int64_t n) : data(39 * n) {
+  explicit Record(std::int64_t n) : data(kSampleWidth * n) {
     double* q = data.data();
-    const auto take = [&](std::int64_t w) {
-      double* r = q;
-      q += w * n;
-      return r;
-    };
-    r = {take(1), take(3), take(9), take(6), take(6), take(3), take(9), take(1), take(1)};
+    for (const SampleField<double>& f : kSampleFields<double>) {
+      r.*(f.array) = q;
+      q += f.width * n;
+    }
   }
   std::vector<double> data;
-  lanes::LaneRecord r{};
-  void operator()(std::int64_t i, const Sample<double>& s) const noexcept {
-    r.t[i] = s.t;
-    for (int a = 0; a < 3; ++a) {
-      r.p[3 * i + a] = s.state.p[a];
-      r.p_d[3 * i + a] = s.reference.p[a];
-      for (int b = 0; b < 3; ++b) {
-        r.R[9 * i + 3 * a + b] = s.state.R(a, b);
-        r.R_d[9 * i + 3 * a + b] = s.reference.R(a, b);
-      }
-    }
-    for (int j = 0; j < 6; ++j) {
-      r.V[6 * i + j] = s.state.V[j];
-      r.u[6 * i + j] = s.u[j];
-    }
-    r.position_error[i] = s.position_error;
-    r.rotation_error[i] = s.rotation_error;
-  }
+  lanes::LaneRecord r;  // also simulate()'s recorder on the scalar path
 };
 
 std::vector<State<double>> starts() {
@@ -120,7 +101,7 @@ void BM_Batch(benchmark::State& st) {
     if constexpr (kPath == lanes::Path::scalar) {
       for (int i = 0; i < kRuns; ++i) {
         C controller;
-        outcomes[i] = simulate(vehicle, controller, helix, x[i], options, records[i]);
+        outcomes[i] = simulate(vehicle, controller, helix, x[i], options, records[i].r);
       }
     } else {
       for (int first = 0; first < kRuns; first += width)

@@ -176,8 +176,7 @@ WorkPlan plan_work(const std::vector<std::unique_ptr<BatchJob>>& jobs, lanes::Pa
       plan.single.push_back(i);
       continue;
     }
-    const SampleWriter& w = writers[i];
-    c.run.record = {w.t, w.p, w.R, w.V, w.u, w.p_d, w.R_d, w.position_error, w.rotation_error};
+    c.run.record = writers[i];
     c.run.outcome = &outcomes[i];
     bool placed = false;
     for (auto& key : keys) {
@@ -274,7 +273,8 @@ void run_jobs(std::size_t runs, std::size_t workers, StopState& stop_state,
 py::dict run_batch(const py::list& vehicles, const py::list& controllers,
                    const py::list& trajectories, const py::list& initials, const Real& duration,
                    const Real& dt, const Integer& control_every, const Integer& record_every,
-                   const Integer& threads, const py::object& cancel, const py::object& simd) {
+                   const Integer& threads, const py::object& cancel, const py::object& simd,
+                   const py::object& fields) {
   const SimulationOptions<double> options = loop_options(duration, dt, control_every, record_every);
   // An int below 1 keeps the wording of the earlier check ("threads must be >= 1").
   if (PyLong_Check(threads.obj.ptr()) && !PyBool_Check(threads.obj.ptr()) &&
@@ -283,6 +283,7 @@ py::dict run_batch(const py::list& vehicles, const py::list& controllers,
   const std::int64_t thread_count = integer_arg(threads, "threads", 1, 4096);
   const std::shared_ptr<CancelToken> token = cancel_arg(cancel);
   const lanes::Path path = simd_arg(simd);
+  const FieldSet field_set = fields_arg(fields);
   const std::size_t runs = vehicles.size();
   if (runs == 0) fail("a batch needs at least one run");
   if (controllers.size() != runs || trajectories.size() != runs || initials.size() != runs)
@@ -296,7 +297,7 @@ py::dict run_batch(const py::list& vehicles, const py::list& controllers,
                 trajectories[i], value_arg<State<double>>(initials[i], "initials", "State", i), i));
   }
   const std::int64_t samples = options.samples();
-  Recording rec(static_cast<std::int64_t>(runs), samples);
+  Recording rec(static_cast<std::int64_t>(runs), samples, field_set);
   std::vector<SampleWriter> writers;
   writers.reserve(runs);
   for (std::size_t i = 0; i < runs; ++i)
@@ -361,7 +362,7 @@ void register_batch_controller(const py::type& type, BatchJobFactory factory) {
 void bind_batch(py::module_& m) {
   m.def("_simulate_batch", &run_batch, "vehicles"_a, "controllers"_a, "trajectories"_a,
         "initials"_a, "duration"_a, "dt"_a, "control_every"_a, "record_every"_a, "threads"_a,
-        py::kw_only(), "cancel"_a = py::none(), "simd"_a = py::none(),
+        py::kw_only(), "cancel"_a = py::none(), "simd"_a = py::none(), "fields"_a = py::none(),
         "Low-level batch of independent closed-loop runs on C++ threads (GIL released); use\n"
         "auvtrack.simulate_batch, which validates, broadcasts and wraps the result. The calling\n"
         "thread waits in 10 ms slices: Ctrl-C stops every run and raises KeyboardInterrupt,\n"
@@ -369,7 +370,8 @@ void bind_batch(py::module_& m) {
         "of its controller. Runs of Controller 1+ or 2+ on a built-in trajectory go in SIMD\n"
         "lanes when asked for: simd='auto' (the widest path the CPU supports) or a path name\n"
         "('sse2', 'avx2', 'avx512'; 'scalar': none); simd=None reads AUVTRACK_SIMD, 'scalar'\n"
-        "when it is unset.");
+        "when it is unset. fields: None (every quantity) or the names of those to record (t\n"
+        "always).");
   m.def(
       "_simd_paths",
       []() {

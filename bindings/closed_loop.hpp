@@ -187,6 +187,21 @@ void store_outcome(py::dict& d, const Outcome& out) {
   d["fault"] = describe(out.fault);
 }
 
+/// simulate()'s recorder in the bindings: the arrays asked for, then the optional recordings.
+template <class C>
+struct SimulateRecorder {
+  const SampleWriter& writer;
+  const Extras<C>& extras;
+  const C& controller;
+  void operator()(std::int64_t i, const Sample<double>& s) const noexcept {
+    writer(i, s);
+    extras.write(i, controller);
+  }
+  [[nodiscard]] bool records_rotation_error() const noexcept {
+    return writer.records_rotation_error();
+  }
+};
+
 /// simulate() of one run; the controller is reset first. The run uses a copy of the controller
 /// (written back when the run ends, also when it is stopped) and marks the original in use
 /// (in_use.hpp), so another thread cannot change it mid-run. Stopped by Ctrl-C or `cancel`
@@ -195,13 +210,15 @@ template <class C>
 py::dict run_simulate(const Vehicle<double>& vehicle, C& controller, const py::object& trajectory,
                       const State<double>& initial, const Real& duration, const Real& dt,
                       const Integer& control_every, const Integer& record_every,
-                      const std::vector<std::string>& record, const py::object& cancel) {
+                      const std::vector<std::string>& record, const py::object& fields,
+                      const py::object& cancel) {
   const SimulationOptions<double> options = loop_options(duration, dt, control_every, record_every);
   const AnyTrajectory traj = trajectory_arg(trajectory, "trajectory");
+  const FieldSet field_set = fields_arg(fields);
   StopState stop_state;
   RunStop stop(stop_state, cancel_arg(cancel), /*check_signals=*/true);
   require_not_in_use(&controller, "simulate");
-  Recording rec(/*runs=*/0, options.samples());
+  Recording rec(/*runs=*/0, options.samples(), field_set);
   const SampleWriter writer = rec.writer();
   const Extras<C> extras(record, options.samples(), used_internal_size(controller));
   const InUse in_use(&controller);
@@ -213,13 +230,8 @@ py::dict run_simulate(const Vehicle<double>& vehicle, C& controller, const py::o
     py::gil_scoped_release release;
     std::visit(
         [&](const auto& t) {
-          out = simulate(
-              vehicle, run_controller, t, initial, options,
-              [&](std::int64_t i, const Sample<double>& s) {
-                writer(i, s);
-                extras.write(i, run_controller);
-              },
-              stop);
+          out = simulate(vehicle, run_controller, t, initial, options,
+                         SimulateRecorder<C>{writer, extras, run_controller}, stop);
         },
         traj);
   }
@@ -355,15 +367,17 @@ void def_closed_loops(py::module_& m, const py::type& type) {
       [](const Vehicle<double>& vehicle, Bound& controller, const py::object& trajectory,
          const State<double>& initial, const Real& duration, const Real& dt,
          const Integer& control_every, const Integer& record_every,
-         const std::vector<std::string>& record, const py::object& cancel) {
+         const std::vector<std::string>& record, const py::object& fields,
+         const py::object& cancel) {
         C& c = controller_ref<C>(controller);
         return run_simulate(vehicle, c, trajectory, initial, duration, dt, control_every,
-                            record_every, record, cancel);
+                            record_every, record, fields, cancel);
       },
       "vehicle"_a, "controller"_a, "trajectory"_a, "initial"_a, "duration"_a, "dt"_a,
       "control_every"_a, "record_every"_a, "record"_a = std::vector<std::string>(), py::kw_only(),
-      "cancel"_a = py::none(),
+      "fields"_a = py::none(), "cancel"_a = py::none(),
       "Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.\n"
+      "fields: None (every quantity) or the names of those to record (t always).\n"
       "Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt; cancel (a CancelToken)\n"
       "stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written\n"
       "back at the end; the controller is refused to other callers (RuntimeError) meanwhile.");

@@ -1,128 +1,122 @@
 #pragma once
-// The recorder shared by the closed-loop bindings (bind_simulate.cpp, bind_batch.cpp): preallocated
-// float64 numpy arrays, and a writer that copies each Sample of auvtrack::simulate into them.
-// One writer serves one run, so the runs of a batch can be recorded from several threads at once
-// (each thread writes only its own rows and never touches a Python object).
+// The recorder shared by the closed-loop bindings (bind_simulate.cpp, bind_batch.cpp): float64
+// numpy arrays allocated before the run, for the quantities asked for (fields=), and one
+// SampleArrays (auvtrack/sample_arrays.hpp) per run that writes each Sample of
+// auvtrack::simulate into them. One writer serves one run, so the runs of a batch can be
+// recorded from several threads at once (each thread writes only its own rows and never touches
+// a Python object).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <array>
 #include <cstdint>
-#include <limits>
+#include <string>
 #include <utility>
 #include <vector>
 
-#include "auvtrack/simulate.hpp"
+#include "auvtrack/sample_arrays.hpp"
+#include "convert.hpp"
 
 namespace auvtrack::bindings {
 
 namespace py = pybind11;
 
-/// Raw pointers to the first row of one run in each output array, and the recorder of that run.
-struct SampleWriter {
-  double *t, *p, *R, *V, *u, *p_d, *R_d, *position_error, *rotation_error;
+using SampleWriter = SampleArrays<double>;
 
-  /// Stores sample i: the state, the reference pose, u and the errors, row-major (numpy) layout.
-  void operator()(std::int64_t i, const Sample<double>& s) const noexcept {
-    t[i] = s.t;
-    for (int r = 0; r < 3; ++r) {
-      p[3 * i + r] = s.state.p[r];
-      p_d[3 * i + r] = s.reference.p[r];
-      for (int c = 0; c < 3; ++c) {
-        R[9 * i + 3 * r + c] = s.state.R(r, c);
-        R_d[9 * i + 3 * r + c] = s.reference.R(r, c);
+/// A set of the quantities of kSampleFields: bit k for kSampleFields[k] (bit 0, t, always set).
+using FieldSet = unsigned;
+inline constexpr FieldSet kAllFields = (1u << kSampleFieldCount) - 1u;
+
+/// The fields= argument of the bindings: None for every quantity, or a list of their names (t
+/// is recorded whether it is named or not). Unknown names and non-strings raise ValueError.
+inline FieldSet fields_arg(const py::object& fields) {
+  if (fields.is_none()) return kAllFields;
+  if (py::isinstance<py::str>(fields) || !py::isinstance<py::sequence>(fields))
+    fail("fields must be None or a list of names, got " + type_name(fields));
+  FieldSet set = 1u;
+  for (const py::handle item : fields) {
+    if (!py::isinstance<py::str>(item))
+      fail("fields must hold names (str), got " + type_name(item));
+    const std::string name = item.cast<std::string>();
+    bool known = false;
+    for (int k = 0; k < kSampleFieldCount; ++k) {
+      if (name == kSampleFields<double>[k].name) {
+        set |= 1u << k;
+        known = true;
       }
     }
-    for (int j = 0; j < 6; ++j) {
-      V[6 * i + j] = s.state.V[j];
-      u[6 * i + j] = s.u[j];
-    }
-    position_error[i] = s.position_error;
-    rotation_error[i] = s.rotation_error;
+    if (!known)
+      fail("fields: unknown name '" + name.substr(0, 40) +
+           "' (allowed: t, p, R, V, u, p_d, R_d, position_error, rotation_error)");
   }
+  return set;
+}
 
-  /// Sets samples [from, to) to NaN (the padding after a run that diverged in a batch).
-  void fill_nan(std::int64_t from, std::int64_t to) const noexcept {
-    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-    const auto fill = [](double* a, std::int64_t width, std::int64_t b, std::int64_t e) {
-      for (std::int64_t k = b * width; k < e * width; ++k) a[k] = nan;
-    };
-    fill(t, 1, from, to);
-    fill(p, 3, from, to);
-    fill(R, 9, from, to);
-    fill(V, 6, from, to);
-    fill(u, 6, from, to);
-    fill(p_d, 3, from, to);
-    fill(R_d, 9, from, to);
-    fill(position_error, 1, from, to);
-    fill(rotation_error, 1, from, to);
-  }
-};
-
-/// The output arrays of `runs` runs of `samples` samples each: shapes (samples, ...) for a single
-/// run (runs == 0) or (runs, samples, ...) for a batch. Allocated uninitialised, with the GIL held,
-/// as views of one block: one large allocation, which numpy backs with huge pages where the system
-/// offers them, costs a handful of page faults where nine separate arrays cost one per 4 KiB page
-/// (about 1 900 for the 25 s helix, a third of the run's time).
+/// The output arrays of `runs` runs of `samples` samples each, for the quantities in `fields`:
+/// shapes (samples, ...) for a single run (runs == 0) or (runs, samples, ...) for a batch.
+/// Allocated uninitialised, with the GIL held, as views of one block: one large allocation,
+/// which numpy backs with huge pages where the system offers them, costs a handful of page
+/// faults where nine separate arrays cost one per 4 KiB page (about 1 900 for the 25 s helix, a
+/// third of the run's time).
 class Recording {
  public:
-  Recording(std::int64_t runs, std::int64_t samples)
-      : samples_(samples),
-        rows_((runs > 0 ? runs : 1) * samples),
-        block_(static_cast<py::ssize_t>(39 * rows_)) {
+  Recording(std::int64_t runs, std::int64_t samples, FieldSet fields = kAllFields)
+      : fields_(fields | 1u), samples_(samples), rows_((runs > 0 ? runs : 1) * samples) {
+    std::int64_t width = 0;
+    for (int k = 0; k < kSampleFieldCount; ++k)
+      if (recorded(k)) width += kSampleFields<double>[k].width;
+    block_ = py::array_t<double>(static_cast<py::ssize_t>(width * rows_));
     double* next = block_.mutable_data();
-    const auto take = [&](std::vector<py::ssize_t> tail, std::int64_t width) {
-      py::array_t<double> a(shape(runs, samples, std::move(tail)), next, block_);
-      next += width * rows_;
-      return a;
-    };
-    t = take({}, 1);
-    p = take({3}, 3);
-    R = take({3, 3}, 9);
-    V = take({6}, 6);
-    u = take({6}, 6);
-    p_d = take({3}, 3);
-    R_d = take({3, 3}, 9);
-    position_error = take({}, 1);
-    rotation_error = take({}, 1);
+    for (int k = 0; k < kSampleFieldCount; ++k) {
+      if (!recorded(k)) continue;
+      const int w = kSampleFields<double>[k].width;
+      arrays_[k] = py::array_t<double>(shape(runs, samples, w), next, block_);
+      next += w * rows_;
+    }
   }
 
-  /// The writer of run `run` (0 for a single run); safe to use without the GIL.
+  /// The writer of run `run` (0 for a single run); safe to use without the GIL. Its pointers
+  /// for the quantities not recorded are null.
   [[nodiscard]] SampleWriter writer(std::int64_t run = 0) {
     const std::int64_t row = run * samples_;
-    return SampleWriter{t.mutable_data() + row,
-                        p.mutable_data() + 3 * row,
-                        R.mutable_data() + 9 * row,
-                        V.mutable_data() + 6 * row,
-                        u.mutable_data() + 6 * row,
-                        p_d.mutable_data() + 3 * row,
-                        R_d.mutable_data() + 9 * row,
-                        position_error.mutable_data() + row,
-                        rotation_error.mutable_data() + row};
+    SampleWriter w;
+    for (int k = 0; k < kSampleFieldCount; ++k) {
+      if (!recorded(k)) continue;
+      const SampleField<double>& f = kSampleFields<double>[k];
+      w.*(f.array) = arrays_[k].mutable_data() + f.width * row;
+    }
+    return w;
   }
 
-  /// The arrays as a dict with the names of SimulationResult's fields.
+  /// The recorded arrays as a dict with the names of SimulationResult's fields.
   [[nodiscard]] py::dict arrays() const {
-    using namespace pybind11::literals;
-    return py::dict("t"_a = t, "p"_a = p, "R"_a = R, "V"_a = V, "u"_a = u, "p_d"_a = p_d,
-                    "R_d"_a = R_d, "position_error"_a = position_error,
-                    "rotation_error"_a = rotation_error);
+    py::dict d;
+    for (int k = 0; k < kSampleFieldCount; ++k)
+      if (recorded(k)) d[kSampleFields<double>[k].name] = arrays_[k];
+    return d;
   }
 
  private:
-  static std::vector<py::ssize_t> shape(std::int64_t runs, std::int64_t samples,
-                                        std::vector<py::ssize_t> tail) {
+  [[nodiscard]] bool recorded(int k) const noexcept { return ((fields_ >> k) & 1u) != 0; }
+
+  /// (runs, samples) or (samples), then (3), (3, 3) or (6) by the quantity's width.
+  static std::vector<py::ssize_t> shape(std::int64_t runs, std::int64_t samples, int width) {
     std::vector<py::ssize_t> s;
     if (runs > 0) s.push_back(static_cast<py::ssize_t>(runs));
     s.push_back(static_cast<py::ssize_t>(samples));
-    s.insert(s.end(), tail.begin(), tail.end());
+    if (width == 9) {
+      s.push_back(3);
+      s.push_back(3);
+    } else if (width > 1) {
+      s.push_back(width);
+    }
     return s;
   }
 
+  FieldSet fields_;
   std::int64_t samples_, rows_;
-  py::array_t<double> block_;  // the memory of all nine arrays (39 doubles per sample)
-
- public:
-  py::array_t<double> t, p, R, V, u, p_d, R_d, position_error, rotation_error;
+  py::array_t<double> block_;  // the memory of all the recorded arrays
+  std::array<py::array_t<double>, kSampleFieldCount> arrays_;
 };
 
 }  // namespace auvtrack::bindings

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "lane_batch.hpp"  // before any Eigen type of a batch
 //
@@ -22,28 +23,12 @@ namespace {
 
 constexpr int kReferenceSize = 27;  // R_d (9), p_d, v_d, w_d, v_d', w_d'
 
-/// The recorded quantities other than t, in the order of their columns in a Stage: the field
-/// of LaneRecord and its width.
-struct Column {
-  double* LaneRecord::*field;
-  int width;
-};
-constexpr Column kColumns[] = {{&LaneRecord::p, 3},
-                               {&LaneRecord::R, 9},
-                               {&LaneRecord::V, 6},
-                               {&LaneRecord::u, 6},
-                               {&LaneRecord::p_d, 3},
-                               {&LaneRecord::R_d, 9},
-                               {&LaneRecord::position_error, 1},
-                               {&LaneRecord::rotation_error, 1}};
-constexpr int kStageColumns = 38;  // the widths above: p 0-2, R 3-11, V 12-17, u 18-23,
-                                   // p_d 24-26, R_d 27-35, the errors 36, 37
-constexpr int column_count() {
-  int n = 0;
-  for (const Column& c : kColumns) n += c.width;
-  return n;
-}
-static_assert(column_count() == kStageColumns, "the stage holds every recorded column");
+/// The recorded quantities other than t (kSampleFields without its first entry), in the order
+/// of their columns in a Stage: p 0-2, R 3-11, V 12-17, u 18-23, p_d 24-26, R_d 27-35, the
+/// errors 36, 37.
+constexpr const SampleField<double>* kColumnsBegin = kSampleFields<double> + 1;
+constexpr const SampleField<double>* kColumnsEnd = kSampleFields<double> + kSampleFieldCount;
+constexpr int kStageColumns = kSampleWidth - 1;
 constexpr int kStageSamples = 16;
 
 /// Samples staged in lane order (one aligned store per quantity and sample) and written to the
@@ -64,13 +49,16 @@ struct Stage {
     for (int i = 0; i < count; ++i) {
       if (((active >> i) & 1u) == 0) continue;
       const LaneRecord& rec = runs[i].record;
-      for (int s = 0; s < staged; ++s) rec.t[written + s] = t[s];
+      if (rec.t != nullptr)
+        for (int s = 0; s < staged; ++s) rec.t[written + s] = t[s];
       int column = 0;
-      for (const Column& c : kColumns) {
-        double* out = rec.*(c.field) + c.width * written;
-        for (int s = 0; s < staged; ++s)
-          for (int j = 0; j < c.width; ++j) out[c.width * s + j] = values[column + j][s][i];
-        column += c.width;
+      for (const SampleField<double>* c = kColumnsBegin; c != kColumnsEnd; ++c) {
+        if (double* const array = rec.*(c->array); array != nullptr) {
+          double* out = array + c->width * written;
+          for (int s = 0; s < staged; ++s)
+            for (int j = 0; j < c->width; ++j) out[c->width * s + j] = values[column + j][s][i];
+        }
+        column += c->width;
       }
     }
     written += staged;
@@ -250,6 +238,9 @@ void run_lanes(Feedforward feedforward, const LaneRun* runs, int count, const La
 
   bool shared = true;
   for (int i = 1; i < count; ++i) shared = shared && runs[i].trajectory == runs[0].trajectory;
+  bool rotation_error = false;  // computed when a run records it (an atan2 per sample)
+  for (int i = 0; i < count; ++i)
+    rotation_error = rotation_error || runs[i].record.rotation_error != nullptr;
 
   unsigned active = (1u << count) - 1u;
   Stage<L> stage;
@@ -307,7 +298,7 @@ void run_lanes(Feedforward feedforward, const LaneRun* runs, int count, const La
     }
     --until_control;
     if (until_record == 0) {
-      // The columns of kColumns: p, R, V, u, p_d, R_d, the two errors.
+      // The Stage's columns: p, R, V, u, p_d, R_d, the two errors.
       stage.t[stage.staged] = t;
       for (int r = 0; r < 3; ++r) {
         stage.put(r, state.p[r]);
@@ -322,7 +313,8 @@ void run_lanes(Feedforward feedforward, const LaneRun* runs, int count, const La
         stage.put(18 + j, u[j]);
       }
       stage.put(36, position_error);
-      stage.put(37, so3::angle_between<L>(ref.R, state.R));
+      stage.put(37, rotation_error ? so3::angle_between<L>(ref.R, state.R)
+                                   : L(std::numeric_limits<double>::quiet_NaN()));
       if (++stage.staged == kStageSamples) stage.flush(runs, count, active);
       until_record = options.record_every;
     }

@@ -22,6 +22,7 @@
 #include "auvtrack/fault.hpp"
 #include "auvtrack/hierarchical_adaptive.hpp"
 #include "auvtrack/hierarchical_rise.hpp"
+#include "auvtrack/sample_arrays.hpp"
 #include "auvtrack/simulate.hpp"
 #include "auvtrack/virtual_velocity.hpp"
 
@@ -63,11 +64,9 @@ struct LaneGains {
   double f[5], delta[5], theta0[5], leakage[5], theta_max[5];  ///< Controller 1+
 };
 
-/// Where one run's samples go: the layout of bindings/recording.hpp's SampleWriter (row-major,
-/// sample i of a width-w quantity at [w i, w i + w)).
-struct LaneRecord {
-  double *t, *p, *R, *V, *u, *p_d, *R_d, *position_error, *rotation_error;
-};
+/// Where one run's samples go: the arrays of sample_arrays.hpp, those left null not written.
+/// The rotation error is computed when a run of the group has an array for it.
+using LaneRecord = SampleArrays<double>;
 
 /// The reference at time t of a trajectory, written as 27 doubles: R_d (9, row-major), p_d,
 /// v_d, w_d, v_d', w_d'.

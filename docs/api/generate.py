@@ -17,6 +17,7 @@ HERE = Path(__file__).resolve().parent
 MODULES = [
     ("auvtrack.simulation", "One closed-loop run in C++: simulate, SimulationResult"),
     ("auvtrack.batch", "Many runs on threads: simulate_batch, BatchResult"),
+    ("auvtrack.recorded_fields", "Recording only some quantities: fields=, NotRecorded"),
     ("auvtrack.controllers", "The registered controllers (C++) and your own (Python, C ABI)"),
     ("auvtrack.trajectories", "Helix, pitch loop, waypoints, sampled, your own (C++)"),
     ("auvtrack.so3", "SO(3) operations (C++)"),

@@ -31,8 +31,8 @@ from . import _core, resources
 from . import controllers as _controllers
 from . import trajectories as _trajectories
 from .controllers import ALL
+from .recorded_fields import FIELDS, fields_arg, placeholders, sample_bytes
 from .simulation import (
-    _SAMPLE_BYTES,
     SimulationResult,
     _positive,
     cancel_kwargs,
@@ -43,7 +43,6 @@ from .trajectories import Trajectory
 
 __all__ = ["BatchResult", "simd_paths", "simulate_batch"]
 
-_ARRAYS = ("t", "p", "R", "V", "u", "p_d", "R_d", "position_error", "rotation_error")
 _CONTROLLERS = tuple(ALL.values())
 MAX_STEPS = resources.MAX_STEPS
 
@@ -84,6 +83,9 @@ class BatchResult:
     simd : str
         The SIMD path the lane groups of this batch ran on ("sse2", "avx2" or "avx512"), or
         "scalar" when every run was stepped on its own.
+    fields : tuple of str
+        The recorded quantities (all nine unless ``fields=`` asked for fewer); the others are
+        :class:`auvtrack.recorded_fields.NotRecorded`, whose use raises ``AttributeError``.
     """
 
     t: np.ndarray
@@ -102,6 +104,7 @@ class BatchResult:
     dt: float
     control_period: float
     simd: str = "scalar"
+    fields: tuple = FIELDS
 
     def __len__(self) -> int:
         return len(self.samples)
@@ -110,22 +113,26 @@ class BatchResult:
         """Sizes and outcomes, not the arrays."""
         runs, n = self.t.shape[:2] if self.t.ndim == 2 else (len(self.samples), 0)
         end = float(np.nanmax(self.t)) if self.t.size else 0.0
+        recorded = "" if self.fields == FIELDS else f", fields {', '.join(self.fields)}"
         return (
-            f"BatchResult({runs} runs of up to {n} samples over {end:.4g} s, dt = {self.dt:g} s; "
-            f"{int(np.count_nonzero(self.diverged))} diverged)"
+            f"BatchResult({runs} runs of up to {n} samples over {end:.4g} s, dt = {self.dt:g} s"
+            f"{recorded}; {int(np.count_nonzero(self.diverged))} diverged)"
         )
 
     def run(self, i: int) -> SimulationResult:
         """Run i as a ``SimulationResult`` (views of this batch's arrays, no copy)."""
         n = int(self.samples[i])
         at = float(self.diverged_at[i])
+        arrays: dict[str, Any] = {k: getattr(self, k)[i, :n] for k in self.fields}
+        arrays.update(placeholders(self.fields))
         return SimulationResult(
-            **{k: getattr(self, k)[i, :n] for k in _ARRAYS},
+            **arrays,
             diverged=bool(self.diverged[i]),
             diverged_at=None if math.isnan(at) else at,
             fault=self.fault[i],
             dt=self.dt,
             control_period=self.control_period,
+            fields=self.fields,
         )
 
 
@@ -160,6 +167,7 @@ def simulate_batch(
     *,
     cancel: Optional[Any] = None,
     simd: Optional[str] = None,
+    fields: Optional[Any] = None,
 ) -> BatchResult:
     """Runs many independent closed loops in C++ threads (GIL released) and stacks the results.
 
@@ -193,7 +201,7 @@ def simulate_batch(
         Controller period, s: a positive integer multiple of dt (dt if omitted).
     record_every : int
         Keep every ``record_every``-th step (>= 1): memory is runs * duration / (dt record_every)
-        samples of 39 doubles.
+        samples of 39 doubles (fewer with ``fields``).
     gains : list of dict, optional
         One dict of constructor keyword arguments per run: run i uses ``controller(**gains[i])``.
     threads : int, optional
@@ -208,6 +216,9 @@ def simulate_batch(
         each equal to ``auvtrack.simulate`` bit for bit). None (the default) reads the
         ``AUVTRACK_SIMD`` environment variable the same way, and is "scalar" when it is unset.
         Lane results equal the scalar path's to rounding (see the module's docstring).
+    fields : str or sequence of str, optional
+        The quantities to record, as for ``auvtrack.simulate`` (None: all nine; t always).
+        The others are neither written nor kept, on every path.
 
     Returns
     -------
@@ -296,7 +307,8 @@ def simulate_batch(
         )
     runs = next(iter(lengths.values()), 1)
     # The results are allocated as (runs, samples) arrays before the first step.
-    check_recording(steps, int(record_every), runs, "duration", _SAMPLE_BYTES)
+    recorded = fields_arg(fields)
+    check_recording(steps, int(record_every), runs, "duration", sample_bytes(recorded))
     per_run = {name: (list(x) if _is_many(x) else [x] * runs) for name, x in args.items()}
 
     for name, values in per_run.items():
@@ -340,9 +352,12 @@ def simulate_batch(
         int(threads),
         **cancel_kwargs(cancel),
         simd=simd,
+        fields=None if recorded == FIELDS else list(recorded),
     )
+    arrays: dict[str, Any] = {k: raw[k] for k in recorded}
+    arrays.update(placeholders(recorded))
     return BatchResult(
-        **{k: raw[k] for k in _ARRAYS},
+        **arrays,
         samples=raw["samples"],
         diverged=raw["diverged"],
         diverged_at=raw["diverged_at"],
@@ -350,4 +365,5 @@ def simulate_batch(
         dt=dt,
         control_period=dt * control_every,
         simd=str(raw["simd"]),
+        fields=recorded,
     )

@@ -13,6 +13,7 @@ from . import _core, resources
 from . import controllers as _controllers
 from . import trajectories as _trajectories
 from .controllers import AnyController
+from .recorded_fields import FIELDS, fields_arg, placeholders, sample_bytes
 from .trajectories import Trajectory
 
 __all__ = ["SimulationResult", "paper_initial_state", "simulate"]
@@ -65,6 +66,10 @@ class SimulationResult:
         Recorded with ``record=("internal",)``: the controller's internal state after the
         control step at or before t (``controller.internal_state``: theta of 1+, the RISE
         integrals and beta of 2+, ...).
+    fields : tuple of str
+        The quantities among t, p, R, V, u, p_d, R_d, position_error and rotation_error that
+        were recorded (all of them unless ``fields=`` asked for fewer); each of the others is a
+        :class:`auvtrack.recorded_fields.NotRecorded`, whose use raises ``AttributeError``.
     """
 
     t: np.ndarray
@@ -87,6 +92,7 @@ class SimulationResult:
     V_r: Optional[np.ndarray] = None
     V_r_dot: Optional[np.ndarray] = None
     internal: Optional[np.ndarray] = None
+    fields: tuple = FIELDS
 
     def __repr__(self) -> str:
         """Sizes, duration and outcome, not the arrays."""
@@ -98,15 +104,18 @@ class SimulationResult:
                 f" ({self.fault})" if self.fault != "none" else ""
             )
         elif n:
-            outcome = (
-                f"final errors {float(self.position_error[-1]):.3g} m, "
-                f"{float(self.rotation_error[-1]):.3g} rad"
-            )
+            errors = [
+                f"{float(getattr(self, name)[-1]):.3g} {unit}"
+                for name, unit in (("position_error", "m"), ("rotation_error", "rad"))
+                if name in self.fields
+            ]
+            outcome = f"final errors {', '.join(errors)}" if errors else "completed"
         else:
             outcome = "no samples"
+        recorded = "" if self.fields == FIELDS else f", fields {', '.join(self.fields)}"
         return (
             f"SimulationResult({n} samples over {end:.4g} s, dt = {self.dt:g} s, "
-            f"control period {self.control_period:g} s; {outcome})"
+            f"control period {self.control_period:g} s{recorded}; {outcome})"
         )
 
 
@@ -158,7 +167,7 @@ def _thrusters_arg(thrusters: Any, vehicle: _core.Vehicle) -> Any:
 MAX_STEPS = resources.MAX_STEPS
 
 #: Bytes of one recorded sample (t, p, R, V, u, p_d, R_d and the two errors: 39 float64).
-_SAMPLE_BYTES = 39 * 8
+_SAMPLE_BYTES = sample_bytes(FIELDS)
 
 
 def check_recording(steps: int, record_every: int, runs: int, what: str, per_sample: int) -> None:
@@ -225,6 +234,7 @@ def simulate(
     *,
     thrusters: Union[None, str, Any] = None,
     record: Any = (),
+    fields: Optional[Any] = None,
     cancel: Optional[Any] = None,
 ) -> SimulationResult:
     """Runs the closed loop in C++ and returns the recorded samples.
@@ -253,7 +263,7 @@ def simulate(
         Controller period, s: a positive integer multiple of dt (dt if omitted).
     record_every : int
         Keep every ``record_every``-th step (>= 1): memory is ``duration / (dt record_every)``
-        samples of 39 doubles.
+        samples of 39 doubles (fewer with ``fields``).
     thrusters : None, 'vehicle' or Thrusters6/Thrusters8
         The actuators, chosen explicitly: None applies u as it is (ideal actuators, whatever the
         vehicle declares: ``result.actuators`` says "ideal"); 'vehicle' the vehicle file's own
@@ -263,6 +273,12 @@ def simulate(
     record : tuple of str
         Optional recordings: "virtual_velocity" (V_r, V_r' of 1+ and 2+) and "internal" (the
         controller's internal state); see SimulationResult.
+    fields : str or sequence of str, optional
+        The quantities to record, among t, p, R, V, u, p_d, R_d, position_error and
+        rotation_error (None, the default: all of them; t is always recorded). The others are
+        neither written nor kept (the rotation error's atan2 is skipped too), and are
+        :class:`auvtrack.recorded_fields.NotRecorded` in the result. With ``thrusters`` every
+        quantity is computed and the result keeps those asked for.
     cancel : auvtrack.CancelToken, optional
         A token another thread may ``cancel()`` to stop the run (the C++ loop polls it); the run
         then raises ``auvtrack._core.RunCancelled``. Ctrl-C stops a run without one.
@@ -305,7 +321,8 @@ def simulate(
         or not 1 <= record_every <= MAX_STEPS
     ):
         raise ValueError(f"record_every must be an integer >= 1 and <= 2**53, got {record_every!r}")
-    check_recording(steps, int(record_every), 1, "duration", _SAMPLE_BYTES)
+    recorded = fields_arg(fields)
+    check_recording(steps, int(record_every), 1, "duration", sample_bytes(recorded))
     if not isinstance(vehicle, _core.Vehicle):
         raise ValueError(f"vehicle must be an auvtrack.Vehicle, got {type(vehicle).__name__}")
     if initial is None:
@@ -328,9 +345,9 @@ def simulate(
             control_every,
             int(record_every),
             list(recordings),
+            fields=None if recorded == FIELDS else list(recorded),
             **extra_kw,
         )
-        u_key = "u"
     else:
         raw = _core.scenario._run_scenario(
             vehicle,
@@ -349,16 +366,15 @@ def simulate(
             list(recordings),
             **extra_kw,
         )
-        u_key = "u_applied"
+        raw["u"] = raw["u_applied"]
     n = raw["samples"]
-    names = ("t", "p", "R", "V", "p_d", "R_d", "position_error", "rotation_error")
-    arrays = {k: raw[k][:n] for k in names}
+    arrays: dict[str, Any] = {k: raw[k][:n] for k in recorded}
+    arrays.update(placeholders(recorded))
     extra = {k: raw[k][:n] for k in ("V_r", "V_r_dot", "internal") if k in raw}
     if thruster_set is not None:
         extra.update(u_command=raw["u_command"][:n], f_applied=raw["f_applied"][:n])
     return SimulationResult(
         **arrays,
-        u=raw[u_key][:n],
         diverged=bool(raw["diverged"]),
         diverged_at=raw["diverged_at"],
         fault=raw["fault"],
@@ -366,4 +382,5 @@ def simulate(
         control_period=dt * control_every,
         actuators="ideal" if thruster_set is None else "thrusters",
         **extra,
+        fields=recorded,
     )

@@ -31,6 +31,7 @@
 #include "auvtrack/pitch_loop.hpp"
 #include "auvtrack/presets.hpp"
 #include "auvtrack/rk4.hpp"
+#include "auvtrack/sample_arrays.hpp"
 #include "auvtrack/simulate.hpp"
 #include "lanes.hpp"
 #include "test_util.hpp"
@@ -183,15 +184,23 @@ VehicleParameters<double> full_m() {
   return p;
 }
 
-/// One run's recording: the arrays of bindings/recording.hpp.
+/// One run's recording: the arrays of SampleArrays (sample_arrays.hpp), zero before the run.
 struct Recorded {
   explicit Recorded(std::int64_t n)
       : t(n), p(3 * n), R(9 * n), V(6 * n), u(6 * n), p_d(3 * n), R_d(9 * n), pe(n), re(n) {}
   std::vector<double> t, p, R, V, u, p_d, R_d, pe, re;
   SimulationOutcome<double> outcome;
-  lanes::LaneRecord record() {
-    return {t.data(),   p.data(),   R.data(),  V.data(), u.data(),
-            p_d.data(), R_d.data(), pe.data(), re.data()};
+  /// Array k of kSampleFields.
+  std::vector<double>& array(int k) {
+    std::vector<double>* arrays[] = {&t, &p, &R, &V, &u, &p_d, &R_d, &pe, &re};
+    return *arrays[k];
+  }
+  /// The writer of the arrays whose bit is set in `keep` (bit k: kSampleFields[k]).
+  lanes::LaneRecord record(unsigned keep = (1u << kSampleFieldCount) - 1u) {
+    lanes::LaneRecord r;
+    for (int k = 0; k < kSampleFieldCount; ++k)
+      if ((keep >> k) & 1u) r.*(kSampleFields<double>[k].array) = array(k).data();
+    return r;
   }
 };
 
@@ -206,24 +215,7 @@ Recorded scalar_run(const Vehicle<double>& vehicle, const typename C::Gains& gai
                     const SimulationOptions<double>& options) {
   Recorded rec(options.samples());
   C controller(gains);
-  rec.outcome = simulate(vehicle, controller, trajectory, initial, options,
-                         [&](std::int64_t i, const Sample<double>& s) {
-                           rec.t[i] = s.t;
-                           for (int r = 0; r < 3; ++r) {
-                             rec.p[3 * i + r] = s.state.p[r];
-                             rec.p_d[3 * i + r] = s.reference.p[r];
-                             for (int c = 0; c < 3; ++c) {
-                               rec.R[9 * i + 3 * r + c] = s.state.R(r, c);
-                               rec.R_d[9 * i + 3 * r + c] = s.reference.R(r, c);
-                             }
-                           }
-                           for (int j = 0; j < 6; ++j) {
-                             rec.V[6 * i + j] = s.state.V[j];
-                             rec.u[6 * i + j] = s.u[j];
-                           }
-                           rec.pe[i] = s.position_error;
-                           rec.re[i] = s.rotation_error;
-                         });
+  rec.outcome = simulate(vehicle, controller, trajectory, initial, options, rec.record());
   return rec;
 }
 
@@ -237,7 +229,8 @@ std::vector<Recorded> lane_runs(lanes::Path path, const std::vector<Vehicle<doub
                                 const std::vector<typename C::Gains>& gains,
                                 const std::vector<const T*>& trajectories,
                                 const std::vector<State<double>>& initials,
-                                const SimulationOptions<double>& options) {
+                                const SimulationOptions<double>& options,
+                                unsigned keep = (1u << kSampleFieldCount) - 1u) {
   const int runs = int(initials.size());
   std::vector<Recorded> recs;
   recs.reserve(runs);
@@ -248,7 +241,7 @@ std::vector<Recorded> lane_runs(lanes::Path path, const std::vector<Vehicle<doub
     lane[i].gains = lanes::lane_gains(gains[i]);
     lanes::set_initial(lane[i], initials[i]);
     lane[i].trajectory = trajectories[i];
-    lane[i].record = recs[i].record();
+    lane[i].record = recs[i].record(keep);
     lane[i].outcome = &recs[i].outcome;
   }
   const bool general = !(vehicles[0].diagonal() && vehicles[0].restoring_free());
@@ -438,6 +431,44 @@ TEST(LaneGroups, PerturbedStartsControllerOnePlus) {
 }
 TEST(LaneGroups, PerturbedStartsControllerTwoPlus) {
   perturbed_starts<HierarchicalRise<double>>(true);
+}
+
+TEST(LaneGroups, LeftOutArraysAreNotWrittenAndTheRestIsUnchanged) {
+  const Helix<double> helix;
+  SimulationOptions<double> options;
+  options.duration = 3.0;
+  options.record_every = 7;
+  test::Random<double> rng(3);
+  std::vector<Vehicle<double>> vehicles(5, Vehicle<double>(odin_surrogate<double>()));
+  std::vector<HierarchicalAdaptive<double>::Gains> gains(5);
+  std::vector<const Helix<double>*> trajectories(5, &helix);
+  std::vector<State<double>> initials(5);
+  for (State<double>& x : initials) {
+    x.R = rng.rotation(1.0);
+    x.p = Vector3<double>(5, 0, 0) + rng.vector3(1.0);
+  }
+  for (lanes::Path path : supported_lane_paths()) {
+    SCOPED_TRACE(lanes::path_name(path));
+    std::vector<Recorded> all = lane_runs<HierarchicalAdaptive<double>, Helix<double>>(
+        path, vehicles, gains, trajectories, initials, options);
+    // t and |e_p|; p, R and u; everything but the rotation error; the rotation error alone.
+    for (const unsigned keep : {0x081u, 0x016u, 0x0FFu, 0x100u}) {
+      SCOPED_TRACE(keep);
+      std::vector<Recorded> some = lane_runs<HierarchicalAdaptive<double>, Helix<double>>(
+          path, vehicles, gains, trajectories, initials, options, keep);
+      for (int i = 0; i < 5; ++i) {
+        EXPECT_EQ(some[i].outcome.samples, all[i].outcome.samples);
+        for (int k = 0; k < kSampleFieldCount; ++k) {
+          const std::vector<double>& got = some[i].array(k);
+          if ((keep >> k) & 1u)
+            EXPECT_EQ(got, all[i].array(k)) << kSampleFields<double>[k].name;
+          else
+            EXPECT_TRUE(std::all_of(got.begin(), got.end(), [](double v) { return v == 0.0; }))
+                << kSampleFields<double>[k].name;
+        }
+      }
+    }
+  }
 }
 
 /// A helix whose reference velocity turns NaN after `bad_after` seconds (a fault of the

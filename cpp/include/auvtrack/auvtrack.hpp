@@ -23,6 +23,7 @@
 #include "auvtrack/reference.hpp"
 #include "auvtrack/registry.hpp"
 #include "auvtrack/rk4.hpp"
+#include "auvtrack/sample_arrays.hpp"
 #include "auvtrack/sampled_trajectory.hpp"
 #include "auvtrack/scenario_loop.hpp"
 #include "auvtrack/se3.hpp"

@@ -59,7 +59,7 @@ struct ScenarioSample {
   const Vector3<S>& current;                ///< world-frame current at t, m/s
   const Vector6<S>& disturbance;            ///< d(t), body frame
   S position_error;                         ///< |p - p_d|, m
-  S rotation_error;                         ///< angle of R_d^T R, rad
+  S rotation_error;                         ///< angle of R_d^T R, rad (NaN: see Sample)
 };
 
 /// How a scenario run ended, with its actuator statistics.
@@ -126,6 +126,9 @@ struct ScenarioLoop {
     plant.set_current(current.value());
     outcome.peak_thrust = std::fmax(outcome.peak_thrust, actuators.force().cwiseAbs().maxCoeff());
     wrench_random = random_wrench ? wrench_noise.value() : Vector6<S>::Zero();
+  }
+  [[nodiscard]] bool records_rotation_error() const noexcept {
+    return detail::records_rotation_error(record_fn);
   }
   void record(std::int64_t index, S t, const State<S>& state, const Reference<S>& ref,
               const Vector6<S>&, S position_error, S rotation_error) {

@@ -7,7 +7,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
+#include <utility>
 
 #include "auvtrack/controller.hpp"
 #include "auvtrack/rk4.hpp"
@@ -52,8 +54,29 @@ struct Sample {
   const Reference<S>& reference;
   const Vector6<S>& u;
   S position_error;  ///< |p - p_d|, m
-  S rotation_error;  ///< angle of R_d^T R, rad
+  S rotation_error;  ///< angle of R_d^T R, rad; NaN for a recorder that declares it unused
 };
+
+namespace detail {
+template <class Recorder, class = void>
+struct declares_rotation_error : std::false_type {};
+template <class Recorder>
+struct declares_rotation_error<
+    Recorder, std::void_t<decltype(bool(std::declval<const Recorder&>().records_rotation_error()))>>
+    : std::true_type {};
+
+/// Whether the closed loop computes Sample::rotation_error for `recorder`: a recorder may declare
+/// that it does not read it with a member `bool records_rotation_error() const` returning false
+/// (SampleArrays does, when it has no array for it), which spares an atan2 per sample; any
+/// other recorder gets it.
+template <class Recorder>
+[[nodiscard]] bool records_rotation_error(const Recorder& recorder) noexcept {
+  if constexpr (declares_rotation_error<Recorder>::value)
+    return recorder.records_rotation_error();
+  else
+    return true;
+}
+}  // namespace detail
 
 /// How a simulation ended.
 template <typename S>
@@ -87,7 +110,8 @@ namespace detail {
 ///     control_every dt); stop on a fault; loop.command(u);
 ///  3. loop.prepare(t) (per-step bookkeeping before recording);
 ///  4. when k is a multiple of record_every: loop.record(index, t, state, ref, u,
-///     position_error, rotation_error);
+///     position_error, rotation_error), the rotation error NaN when
+///     loop.records_rotation_error() (asked once per run) is false;
 ///  5. after the last step (k = steps()) stop; otherwise state = loop.advance(t, u).
 /// Every kStopPollSteps steps (first at step kStopPollSteps - 1) it also asks stop() and, when that
 /// returns true, ends the run as stopped at t (the samples recorded so far are kept). This is how a
@@ -109,6 +133,7 @@ SimulationOutcome<S> closed_loop(Controller& controller, const Traj& trajectory,
   // an integer division per step.
   std::int64_t until_control = 0, until_record = 0;
   std::int64_t until_poll = kStopPollSteps;
+  const bool rotation_error = loop.records_rotation_error();
   for (std::int64_t k = 0;; ++k) {
     const S t = static_cast<S>(k) * options.dt;
     if (--until_poll == 0) {
@@ -141,7 +166,8 @@ SimulationOutcome<S> closed_loop(Controller& controller, const Traj& trajectory,
     loop.prepare(t);
     if (until_record == 0) {
       loop.record(outcome.samples, t, state, ref, u, position_error,
-                  so3::angle_between<S>(ref.R, state.R));
+                  rotation_error ? so3::angle_between<S>(ref.R, state.R)
+                                 : std::numeric_limits<S>::quiet_NaN());
       ++outcome.samples;
       until_record = options.record_every;
     }
@@ -164,6 +190,9 @@ struct NominalLoop {
   [[nodiscard]] const State<S>& measure(const State<S>& state) const noexcept { return state; }
   void command(const Vector6<S>&) const noexcept {}
   void prepare(S) const noexcept {}
+  [[nodiscard]] bool records_rotation_error() const noexcept {
+    return detail::records_rotation_error(record_fn);
+  }
   void record(std::int64_t index, S t, const State<S>& state, const Reference<S>& ref,
               const Vector6<S>& u, S position_error, S rotation_error) {
     const Sample<S> sample{t, state, ref, u, position_error, rotation_error};
@@ -183,9 +212,11 @@ struct NominalLoop {
 /// Runs the closed loop from `initial` for options.duration seconds. At step k (t = k dt) it
 /// evaluates the reference, runs the controller when k is a multiple of control_every (with its
 /// dt = control_every * dt), records the sample when k is a multiple of record_every by calling
-/// record(index, sample), and advances the plant by one RK4 step with u held. The run stops
-/// as diverged when the state is non-finite, |V| > max_speed, |p - p_d| > max_position_error or
-/// the controller reports a fault. `stop` (a callable returning bool, NeverStop by default) is
+/// record(index, sample) (SampleArrays of sample_arrays.hpp writes them into arrays; a recorder
+/// that declares it does not read the rotation error gets NaN there instead of its atan2, see
+/// detail::records_rotation_error), and advances the plant by one RK4 step with u held. The run
+/// stops as diverged when the state is non-finite, |V| > max_speed, |p - p_d| > max_position_error
+/// or the controller reports a fault. `stop` (a callable returning bool, NeverStop by default) is
 /// asked every kStopPollSteps steps whether to end the run early (SimulationOutcome::stopped).
 /// Precondition: validated options (dt > 0, *_every >= 1). Controller must satisfy the contract
 /// of controller.hpp (checked at compile time).

@@ -277,62 +277,69 @@ def _simd_paths() -> tuple:
     first is what simd='auto' picks); 'scalar' is always last.
     """
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers.HierarchicalAdaptive, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers.HierarchicalAdaptive, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, fields: typing.Any = None, cancel: typing.Any = None) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
+    fields: None (every quantity) or the names of those to record (t always).
     Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt; cancel (a CancelToken)
     stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written
     back at the end; the controller is refused to other callers (RuntimeError) meanwhile.
     """
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers.HierarchicalRise, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers.HierarchicalRise, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, fields: typing.Any = None, cancel: typing.Any = None) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
+    fields: None (every quantity) or the names of those to record (t always).
     Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt; cancel (a CancelToken)
     stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written
     back at the end; the controller is refused to other callers (RuntimeError) meanwhile.
     """
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers.EulerAdaptive, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers.EulerAdaptive, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, fields: typing.Any = None, cancel: typing.Any = None) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
+    fields: None (every quantity) or the names of those to record (t always).
     Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt; cancel (a CancelToken)
     stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written
     back at the end; the controller is refused to other callers (RuntimeError) meanwhile.
     """
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers.EulerRise, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers.EulerRise, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, fields: typing.Any = None, cancel: typing.Any = None) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
+    fields: None (every quantity) or the names of those to record (t always).
     Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt; cancel (a CancelToken)
     stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written
     back at the end; the controller is refused to other callers (RuntimeError) meanwhile.
     """
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers.PidSE3, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers.PidSE3, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, fields: typing.Any = None, cancel: typing.Any = None) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
+    fields: None (every quantity) or the names of those to record (t always).
     Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt; cancel (a CancelToken)
     stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written
     back at the end; the controller is refused to other callers (RuntimeError) meanwhile.
     """
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers.ComputedTorqueSE3, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers.ComputedTorqueSE3, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, fields: typing.Any = None, cancel: typing.Any = None) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
+    fields: None (every quantity) or the names of those to record (t always).
     Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt; cancel (a CancelToken)
     stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written
     back at the end; the controller is refused to other callers (RuntimeError) meanwhile.
     """
 @typing.overload
-def _simulate(vehicle: Vehicle, controller: controllers._UserController, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, cancel: typing.Any = None) -> dict:
+def _simulate(vehicle: Vehicle, controller: controllers._UserController, trajectory: typing.Any, initial: State, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, record: collections.abc.Sequence[str] = [], *, fields: typing.Any = None, cancel: typing.Any = None) -> dict:
     """
     Low-level closed-loop run; use auvtrack.simulate, which validates and wraps the result.
+    fields: None (every quantity) or the names of those to record (t always).
     Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt; cancel (a CancelToken)
     stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written
     back at the end; the controller is refused to other callers (RuntimeError) meanwhile.
     """
-def _simulate_batch(vehicles: list, controllers: list, trajectories: list, initials: list, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, threads: typing.SupportsIndex, *, cancel: typing.Any = None, simd: typing.Any = None) -> dict:
+def _simulate_batch(vehicles: list, controllers: list, trajectories: list, initials: list, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, threads: typing.SupportsIndex, *, cancel: typing.Any = None, simd: typing.Any = None, fields: typing.Any = None) -> dict:
     """
     Low-level batch of independent closed-loop runs on C++ threads (GIL released); use
     auvtrack.simulate_batch, which validates, broadcasts and wraps the result. The calling
@@ -341,7 +348,8 @@ def _simulate_batch(vehicles: list, controllers: list, trajectories: list, initi
     of its controller. Runs of Controller 1+ or 2+ on a built-in trajectory go in SIMD
     lanes when asked for: simd='auto' (the widest path the CPU supports) or a path name
     ('sse2', 'avx2', 'avx512'; 'scalar': none); simd=None reads AUVTRACK_SIMD, 'scalar'
-    when it is unset.
+    when it is unset. fields: None (every quantity) or the names of those to record (t
+    always).
     """
 def rk4_step(vehicle: Vehicle, state: State, u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], dt: typing.SupportsFloat | typing.SupportsIndex, d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> State:
     """

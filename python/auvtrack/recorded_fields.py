@@ -1,0 +1,98 @@
+"""Which per-sample quantities a run records: the ``fields=`` of simulate and simulate_batch.
+
+By default every sample holds the nine quantities of :data:`FIELDS` (39 float64). A run that
+needs fewer asks for them by name; the C++ loop then writes only those arrays (and skips the
+rotation error's atan2 when it is not asked for), which saves memory and time when many samples
+are kept (``bench/bench_python.py`` measures it). ``t`` is always recorded. A quantity left out
+is a :class:`NotRecorded` placeholder in the result: any use of it raises ``AttributeError``
+naming the field and the argument that would record it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import Any, NoReturn, Optional
+
+__all__ = ["FIELDS", "NotRecorded"]
+
+#: The recorded quantities, in the order of the result's attributes, and their float64 per sample.
+FIELDS = ("t", "p", "R", "V", "u", "p_d", "R_d", "position_error", "rotation_error")
+_WIDTHS = {"t": 1, "p": 3, "R": 9, "V": 6, "u": 6, "p_d": 3, "R_d": 9}
+
+
+class NotRecorded:
+    """Stands for a quantity that the run did not record (``fields=`` left it out).
+
+    It is not an array: indexing it, converting it (``np.asarray``), taking its length, shape or
+    any attribute, iterating over it or computing with it raises ``AttributeError`` that says
+    which field is missing and how to record it. ``bool(x)`` is False, so
+    ``isinstance(result.p, NotRecorded)`` or ``"p" in result.fields`` tell before use.
+    """
+
+    __slots__ = ("name",)
+
+    def __init__(self, name: str):
+        object.__setattr__(self, "name", name)
+
+    def _fail(self, *_: Any, **__: Any) -> NoReturn:
+        name = object.__getattribute__(self, "name")
+        raise AttributeError(
+            f"{name} was not recorded: this run's fields= left it out; pass fields=None (every "
+            f"quantity) or include {name!r}"
+        )
+
+    def __getattr__(self, attr: str) -> Any:
+        if attr.startswith("__") and attr.endswith("__"):
+            raise AttributeError(attr)  # protocols probed by numpy, copy, pickle: absent
+        self._fail()
+
+    def __repr__(self) -> str:
+        return f"NotRecorded({object.__getattribute__(self, 'name')!r})"
+
+    def __bool__(self) -> bool:
+        return False
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, NotRecorded) and other.name == self.name
+
+    def __hash__(self) -> int:
+        return hash(("NotRecorded", self.name))
+
+    def __reduce__(self) -> tuple:
+        return (NotRecorded, (self.name,))
+
+    __array__ = __getitem__ = __len__ = __iter__ = _fail
+    __add__ = __radd__ = __sub__ = __rsub__ = __mul__ = __rmul__ = _fail
+    __truediv__ = __rtruediv__ = __neg__ = __abs__ = __pow__ = __matmul__ = __rmatmul__ = _fail
+    __lt__ = __le__ = __gt__ = __ge__ = __float__ = __int__ = _fail
+
+
+def fields_arg(fields: Optional[Any], name: str = "fields") -> tuple[str, ...]:
+    """The recorded names, in :data:`FIELDS` order, for a ``fields=`` argument (None: all).
+
+    Raises
+    ------
+    ValueError
+        ``fields`` is neither None, a name nor an iterable of names of :data:`FIELDS`.
+    """
+    if fields is None:
+        return FIELDS
+    if isinstance(fields, str):
+        fields = (fields,)
+    if not isinstance(fields, Iterable):
+        raise ValueError(f"{name} must be None or names from {FIELDS}, got {type(fields).__name__}")
+    asked = tuple(fields)
+    for x in asked:
+        if not isinstance(x, str) or x not in FIELDS:
+            raise ValueError(f"{name} entries must be among {FIELDS}, got {x!r}")
+    return tuple(f for f in FIELDS if f == "t" or f in asked)
+
+
+def sample_bytes(fields: tuple[str, ...]) -> int:
+    """Bytes of one recorded sample of these fields (float64)."""
+    return 8 * sum(_WIDTHS.get(f, 1) for f in fields)
+
+
+def placeholders(fields: tuple[str, ...]) -> dict[str, NotRecorded]:
+    """A :class:`NotRecorded` for each quantity of :data:`FIELDS` not in ``fields``."""
+    return {f: NotRecorded(f) for f in FIELDS if f not in fields}
