@@ -10,6 +10,7 @@
 /// stays fourth order, and R is rebuilt from a unit quaternion after every step, so it stays in
 /// SO(3) to rounding with no drift however many steps are taken.
 
+#include "auvtrack/lane_ops.hpp"
 #include "auvtrack/so3.hpp"
 #include "auvtrack/state.hpp"
 #include "auvtrack/vehicle.hpp"
@@ -38,10 +39,10 @@ struct QuaternionState {
 
 namespace detail {
 
-/// The rotation matrix of the unit quaternion q / |q| for any non-zero q = (x, y, z, w): the
-/// usual formula with 2 / |q|^2 in place of 2, so q needs no normalisation first.
+/// rotation_of_quaternion(), always inlined (for float and double; see state_rate()).
 template <typename S>
-[[nodiscard]] inline Matrix3<S> rotation_of_quaternion(const Vector4<S>& q) noexcept {
+[[nodiscard]] EIGEN_ALWAYS_INLINE Matrix3<S> rotation_of_quaternion_inline(
+    const Vector4<S>& q) noexcept {
   const S s = S(2) / q.squaredNorm();
   const S x = q[0], y = q[1], z = q[2], w = q[3];
   const S xs = x * s, ys = y * s, zs = z * s;
@@ -53,6 +54,13 @@ template <typename S>
       xy + wz, S(1) - (xx + zz), yz - wx,   //
       xz - wy, yz + wx, S(1) - (xx + yy);
   return R;
+}
+
+/// The rotation matrix of the unit quaternion q / |q| for any non-zero q = (x, y, z, w): the
+/// usual formula with 2 / |q|^2 in place of 2, so q needs no normalisation first.
+template <typename S>
+[[nodiscard]] inline Matrix3<S> rotation_of_quaternion(const Vector4<S>& q) noexcept {
+  return rotation_of_quaternion_inline<S>(q);
 }
 
 /// Time derivative of the state (q, p, V) for a constant input.
@@ -70,7 +78,16 @@ struct StateRate {
 template <typename S, class Acceleration>
 EIGEN_ALWAYS_INLINE StateRate<S> state_rate(Acceleration& acceleration, S s, const Vector4<S>& q,
                                             const Vector6<S>& V) noexcept {
-  const Matrix3<S> R = rotation_of_quaternion<S>(q);  // rotation of q / |q|
+  // The rotation of q / |q|. For float and double it is always inlined: where one RK4 step is
+  // instantiated for several callers (the Python extension's controllers, a program with more
+  // than one loop), GCC 12 otherwise calls it out of line at every stage (22 more instructions
+  // per step). For a lane batch the compiler keeps its choice: forcing it inline there made the
+  // AVX-512 lanes a fifth slower.
+  Matrix3<S> R;
+  if constexpr (lanes::is_lane_v<S>)
+    R = rotation_of_quaternion<S>(q);
+  else
+    R = rotation_of_quaternion_inline<S>(q);
   const S x = q[0], y = q[1], z = q[2], w = q[3];
   const S w0 = V[3], w1 = V[4], w2 = V[5];
   StateRate<S> rate;
@@ -171,16 +188,10 @@ template <typename S>
     detail::identity_t<S> dt,
     const detail::identity_t<Vector6<S>>& d = Vector6<S>::Zero()) noexcept {
   // The vehicle's shortcuts (see vehicle.hpp) are chosen once per step, not once per stage.
-  // Written out rather than through Vehicle::with_shortcuts: its lambda's extra level of
-  // inlining made GCC 12 call rotation_of_quaternion() out of line at every stage (22 more
-  // instructions per step), and forcing that inline slowed the AVX-512 lanes by a fifth.
-  using detail::rk4_step_as;
-  if (vehicle.diagonal()) {
-    return vehicle.restoring_free() ? rk4_step_as<S, true, false>(vehicle, x, u, dt, d)
-                                    : rk4_step_as<S, true, true>(vehicle, x, u, dt, d);
-  }
-  return vehicle.restoring_free() ? rk4_step_as<S, false, false>(vehicle, x, u, dt, d)
-                                  : rk4_step_as<S, false, true>(vehicle, x, u, dt, d);
+  return vehicle.with_shortcuts([&](auto diagonal, auto restoring) {
+    return detail::rk4_step_as<S, decltype(diagonal)::value, decltype(restoring)::value>(vehicle, x,
+                                                                                         u, dt, d);
+  });
 }
 
 /// Advances `state` by dt seconds under the constant body-frame wrench u (and disturbance d).
