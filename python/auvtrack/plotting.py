@@ -237,6 +237,32 @@ def _new_axes(ax: Optional[Axes], figsize: tuple[float, float] = FIGSIZE) -> tup
     return fig, ax
 
 
+def _series_figure(
+    runs: _Runs,
+    t_max: Optional[float],
+    title: Optional[str],
+    ax: Optional[Axes],
+    logy: bool,
+    series: Callable[[Any], np.ndarray],
+    ylabel: str,
+    zero_line: bool = False,
+) -> Figure:
+    """One series of every run against time, on ``ax`` or a new figure (the body of
+    plot_position_error, plot_rotation_error and plot_input)."""
+    items = _check_runs(runs)
+    t_max = _check_t_max(t_max)
+    fig, ax = _new_axes(ax)
+    _series_axes(ax, items, series, t_max, ylabel, logy)
+    if zero_line:
+        ax.axhline(0.0, color="0.5", linewidth=0.6)
+    ax.set_xlabel("time t (s)")
+    if title:
+        ax.set_title(wrap_title(title, fig.get_figwidth()), fontsize=10)
+    ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    return fig
+
+
 def plot_position_error(
     runs: _Runs,
     t_max: Optional[float] = None,
@@ -269,16 +295,9 @@ def plot_position_error(
     ValueError
         If ``runs`` is empty or not made of results, or ``t_max`` is not positive.
     """
-    items = _check_runs(runs)
-    t_max = _check_t_max(t_max)
-    fig, ax = _new_axes(ax)
-    _series_axes(ax, items, lambda r: r.position_error, t_max, "position error |p - p_d| (m)", logy)
-    ax.set_xlabel("time t (s)")
-    if title:
-        ax.set_title(wrap_title(title, fig.get_figwidth()), fontsize=10)
-    ax.legend(fontsize=8, loc="best")
-    fig.tight_layout()
-    return fig
+    return _series_figure(
+        runs, t_max, title, ax, logy, lambda r: r.position_error, "position error |p - p_d| (m)"
+    )
 
 
 def plot_rotation_error(
@@ -313,16 +332,9 @@ def plot_rotation_error(
     ValueError
         If ``runs`` is empty or not made of results, or ``t_max`` is not positive.
     """
-    items = _check_runs(runs)
-    t_max = _check_t_max(t_max)
-    fig, ax = _new_axes(ax)
-    _series_axes(ax, items, lambda r: r.rotation_error, t_max, "rotation angle Δθ (rad)", logy)
-    ax.set_xlabel("time t (s)")
-    if title:
-        ax.set_title(wrap_title(title, fig.get_figwidth()), fontsize=10)
-    ax.legend(fontsize=8, loc="best")
-    fig.tight_layout()
-    return fig
+    return _series_figure(
+        runs, t_max, title, ax, logy, lambda r: r.rotation_error, "rotation angle Δθ (rad)"
+    )
 
 
 def plot_error_panels(
@@ -438,18 +450,17 @@ def plot_input(
     ):
         raise ValueError(f"component must be an integer from 1 to 6, got {component!r}")
     i = int(component)
-    items = _check_runs(runs)
-    t_max = _check_t_max(t_max)
-    fig, ax = _new_axes(ax)
     name, unit = INPUT_NAMES[i]
-    _series_axes(ax, items, lambda r: np.asarray(r.u)[:, i - 1], t_max, f"u{i}: {name} ({unit})")
-    ax.axhline(0.0, color="0.5", linewidth=0.6)
-    ax.set_xlabel("time t (s)")
-    if title:
-        ax.set_title(wrap_title(title, fig.get_figwidth()), fontsize=10)
-    ax.legend(fontsize=8, loc="best")
-    fig.tight_layout()
-    return fig
+    return _series_figure(
+        runs,
+        t_max,
+        title,
+        ax,
+        False,
+        lambda r: np.asarray(r.u)[:, i - 1],
+        f"u{i}: {name} ({unit})",
+        zero_line=True,
+    )
 
 
 def plot_path_3d(runs: _Runs, title: Optional[str] = None, t_max: Optional[float] = None) -> Figure:
