@@ -7,7 +7,8 @@ The peers' loops are in bench/peer_loops.py; this script checks that they agree 
 (every recorded sample of the Numba general loop, the final states of the others) and then
 times, interleaved in rounds (A, B, C, ..., A, B, C, ...):
 
-- ``auvtrack.simulate``, every step recorded, and with record_every = 25 000;
+- ``auvtrack.simulate``, every step recorded, and with record_every = 25 000, and every step
+  with only t and the position error recorded (``fields=``);
 - Numba @njit, general 6x6 model, recording every step; Numba, diagonal-M shortcut (ODIN only);
 - ``auvtrack.simulate_batch`` (record_every = 25 000) on the scalar path and in SIMD lanes
   (``simd="auto"``), each on 1 and 2 threads, and JAX jit + vmap, all over the same batch of
@@ -272,6 +273,12 @@ def bench_vehicle(vehicle, diagonal_ok: bool, rounds: int, runs: int) -> dict:
             ),
             steps_single,
         ),
+        "auvtrack.simulate, fields = (t, position_error), every step": (
+            lambda: simulate(
+                vehicle, HierarchicalRise(), Helix(), DURATION, dt=DT, fields=("position_error",)
+            ),
+            steps_single,
+        ),
         # A fresh output array per call, as simulate() returns fresh arrays (reusing one warm
         # buffer would spare the peer the page faults of a new 7.8 MB array).
         "Numba @njit, general 6x6 model, recording": (
@@ -404,6 +411,17 @@ def targets(result: dict) -> list[tuple[str, str, str]]:
                 _verdict(r <= 1.0, f"{r:.2f}x"),
             )
         )
+        lean = "auvtrack.simulate, fields = (t, position_error), every step"
+        if lean in result["times"]:
+            r = paired(result, lean, diag)
+            out.append(
+                (
+                    f"{v}: the same with simulate recording only t and |e_p| (fields=; reported, "
+                    "not a target)",
+                    f"{r:.2f}x",
+                    "reported",
+                )
+            )
     noisy = "scenario loop, random current + sensor noise, record_every = 25 000"
     if noisy in result["times"]:
         plain = "auvtrack.simulate, record_every = 25 000"

@@ -4,11 +4,13 @@
 // function, so that
 //   valgrind --tool=callgrind --toggle-collect='*measured*' ./profile_closed_loop 1+ 20000
 // counts exactly those steps; bench/run_bench.py divides by `steps` for instructions per step.
-// Usage: profile_closed_loop {1+|2+|1|2|vv|rk4|simulate|simulate2+|simulate2+full} steps
+// Usage: profile_closed_loop {1+|2+|1|2|vv|rk4|simulate|simulate2+|simulate2+full|
+//                             simulate2+arrays|simulate2+errors} steps
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <vector>
 
 #include "auvtrack/auvtrack.hpp"
 
@@ -75,6 +77,28 @@ __attribute__((noinline)) double measured_simulate(std::int64_t steps,
   return sum;
 }
 
+/// simulate() recorded into arrays as the Python bindings record it (SampleArrays), every
+/// quantity or only `keep` (bit k: kSampleFields[k]). `block` (allocated and zeroed by the
+/// caller, outside the count) holds kSampleWidth doubles per sample.
+__attribute__((noinline)) double measured_simulate_arrays(std::int64_t steps, unsigned keep,
+                                                          std::vector<double>& block) {
+  const Vehicle<double> vehicle(odin());
+  const Helix<double> helix;
+  HierarchicalRise<double> controller;
+  SimulationOptions<double> options;
+  options.dt = 1e-3;
+  options.duration = static_cast<double>(steps) * 1e-3;
+  SampleArrays<double> arrays;
+  double* next = block.data();
+  for (int k = 0; k < kSampleFieldCount; ++k) {
+    if (((keep >> k) & 1u) == 0) continue;
+    arrays.*(kSampleFields<double>[k].array) = next;
+    next += kSampleFields<double>[k].width * options.samples();
+  }
+  simulate(vehicle, controller, helix, initial(), options, arrays);
+  return block[static_cast<std::size_t>(options.samples() - 1)];
+}
+
 __attribute__((noinline)) double measured_virtual_velocity(std::int64_t steps) {
   const VirtualVelocity<double> vv(4.0, 1.4142135623730951);
   const Helix<double> helix;
@@ -104,12 +128,16 @@ __attribute__((noinline)) double measured_rk4(std::int64_t steps) {
 int main(int argc, char** argv) {
   using namespace auvtrack;
   if (argc != 3) {
-    std::fprintf(stderr, "usage: %s {1+|2+|1|2|vv|rk4|simulate|simulate2+|simulate2+full} steps\n",
+    std::fprintf(stderr,
+                 "usage: %s {1+|2+|1|2|vv|rk4|simulate|simulate2+|simulate2+full|"
+                 "simulate2+arrays|simulate2+errors} steps\n",
                  argv[0]);
     return 2;
   }
   const char* what = argv[1];
   const std::int64_t steps = std::atoll(argv[2]);
+  std::vector<double> block;
+  if (!std::strncmp(what, "simulate2+", 10)) block.resize(std::size_t(kSampleWidth * (steps + 1)));
   double r = 0;
   if (!std::strcmp(what, "1+"))
     r = measured_closed_loop<HierarchicalAdaptive<double>>(steps);
@@ -129,6 +157,10 @@ int main(int argc, char** argv) {
     r = measured_simulate<HierarchicalRise<double>>(steps, odin());
   else if (!std::strcmp(what, "simulate2+full"))
     r = measured_simulate<HierarchicalRise<double>>(steps, full_m());
+  else if (!std::strcmp(what, "simulate2+arrays"))
+    r = measured_simulate_arrays(steps, (1u << kSampleFieldCount) - 1u, block);
+  else if (!std::strcmp(what, "simulate2+errors"))
+    r = measured_simulate_arrays(steps, 0x081u, block);  // t and |p - p_d|
   else {
     std::fprintf(stderr, "unknown: %s\n", what);
     return 2;

@@ -21,6 +21,7 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
+from typing import Optional
 
 ROOT = Path(__file__).resolve().parents[1]
 BENCHES = [
@@ -41,6 +42,8 @@ PROFILES = {
     "simulate": "simulate() step, Controller 1+, with a recorder",
     "simulate2+": "simulate() step, Controller 2+, ODIN, with a recorder",
     "simulate2+full": "simulate() step, Controller 2+, full-M vehicle, with a recorder",
+    "simulate2+arrays": "simulate() step, Controller 2+, ODIN, into SampleArrays (all 39 doubles)",
+    "simulate2+errors": "simulate() step, Controller 2+, ODIN, SampleArrays of t and abs(e_p) only",
 }
 
 # Instructions per step of profile_closed_loop before the optimisation (main at 15e2eca), measured
@@ -148,6 +151,11 @@ def run_callgrind(build: Path, steps: int) -> dict:
         m = re.search(r"Collected : (\d+)", p.stderr)
         out[what] = int(m.group(1)) / steps if m else float("nan")
     return out
+
+
+def _change(now: float, base: Optional[int]) -> str:
+    """now against base in per cent, or "-" when there is no base."""
+    return "-" if base is None else f"{100 * (now / base - 1):+.0f}%"
 
 
 def fmt_ns(x: float) -> str:
@@ -282,10 +290,10 @@ def write_results(path: Path, meta: dict, cpp: dict, ir: dict, py: dict) -> None
         if now is None:
             continue
         before = IR_BEFORE.get(what, "-")
-        start, lanes = IR_ISSUE16[what], IR_LANES[what]
+        start, lanes = IR_ISSUE16.get(what), IR_LANES.get(what)
         lines.append(
-            f"| {label} | {before} | {start} | {lanes} | {now:.0f} | "
-            f"{100 * (now / start - 1):+.0f}% | {100 * (now / lanes - 1):+.0f}% |"
+            f"| {label} | {before} | {start or '-'} | {lanes or '-'} | {now:.0f} | "
+            f"{_change(now, start)} | {_change(now, lanes)} |"
         )
     lines += [
         "",
