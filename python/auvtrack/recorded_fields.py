@@ -3,9 +3,9 @@
 By default every sample holds the nine quantities of :data:`FIELDS` (39 float64). A run that
 needs fewer asks for them by name; the C++ loop then writes only those arrays (and skips the
 rotation error's atan2 when it is not asked for), which saves memory and time when many samples
-are kept (``bench/bench_python.py`` measures it). ``t`` is always recorded. A quantity left out
-is a :class:`NotRecorded` placeholder in the result: any use of it raises ``AttributeError``
-naming the field and the argument that would record it.
+are kept. ``t`` is always recorded. A quantity left out is a :class:`NotRecorded` placeholder in
+the result: any use of it raises ``AttributeError`` naming the field and the argument that would
+record it.
 """
 
 from __future__ import annotations
