@@ -7,6 +7,10 @@ use threads=1; the 2-core figure threads=2. Prints a markdown table and the load
 machine may be shared: a load above 0 inflates the wall-clock figures).
 
 Usage: python bench/bench_lanes.py [--rounds 7] [--duration 5] [--record-every 1000]
+                                   [--fields position_error,...]
+
+``--fields`` records only the named quantities (``simulate_batch(fields=...)``; t always);
+without it every quantity is recorded.
 """
 
 from __future__ import annotations
@@ -46,7 +50,9 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=64)
     ap.add_argument("--duration", type=float, default=5.0)
     ap.add_argument("--record-every", type=int, default=1000)
+    ap.add_argument("--fields", default=None, help="comma-separated names (default: all)")
     args = ap.parse_args()
+    fields = None if args.fields is None else tuple(args.fields.split(","))
     best = simd_paths()[0]
     vehicles = {"ODIN surrogate": auvtrack.Vehicle.odin(), "full-M": full_m_vehicle()}
     controllers = {"2+": HierarchicalRise, "1+": HierarchicalAdaptive}
@@ -72,13 +78,15 @@ def main() -> None:
                 record_every=args.record_every,
                 threads=threads,
                 simd=simd,
+                fields=fields,
             )
             times[(v, c, simd, threads)].append(time.perf_counter() - t0)
             assert r.simd == simd and not r.diverged.any()
     load1 = os.getloadavg()[0]
     print(
         f"simulate_batch, {args.runs} runs of {args.duration:g} s of the helix, dt = 1 ms, "
-        f"record_every = {args.record_every}, {args.rounds} interleaved rounds; SIMD path "
+        f"record_every = {args.record_every}, fields {args.fields or 'all'}, "
+        f"{args.rounds} interleaved rounds; SIMD path "
         f"{best}; load average {load0:.2f} at the start, {load1:.2f} at the end.\n"
     )
     print(

@@ -416,8 +416,8 @@ def targets(result: dict) -> list[tuple[str, str, str]]:
             r = paired(result, lean, diag)
             out.append(
                 (
-                    f"{v}: the same with simulate recording only t and |e_p| (fields=; reported, "
-                    "not a target)",
+                    f"{v}: the same with simulate recording only t and abs(e_p) (fields=; "
+                    "reported, not a target)",
                     f"{r:.2f}x",
                     "reported",
                 )
