@@ -32,15 +32,15 @@ struct SampleArrays {
 
   /// Stores sample i of every quantity that has an array.
   void operator()(std::int64_t i, const Sample<S>& s) const noexcept {
-    if (t != nullptr) t[i] = s.t;
-    if (p != nullptr) write(p, i, s.state.p);
-    if (R != nullptr) write_rows(R, i, s.state.R);
-    if (V != nullptr) write(V, i, s.state.V);
-    if (u != nullptr) write(u, i, s.u);
-    if (p_d != nullptr) write(p_d, i, s.reference.p);
-    if (R_d != nullptr) write_rows(R_d, i, s.reference.R);
-    if (position_error != nullptr) position_error[i] = s.position_error;
-    if (rotation_error != nullptr) rotation_error[i] = s.rotation_error;
+    if (t != nullptr) *row(t, i, 1) = s.t;
+    if (p != nullptr) Row<3>(row(p, i, 3)) = s.state.p;
+    if (R != nullptr) RowMajor3(row(R, i, 9)) = s.state.R;
+    if (V != nullptr) Row<6>(row(V, i, 6)) = s.state.V;
+    if (u != nullptr) Row<6>(row(u, i, 6)) = s.u;
+    if (p_d != nullptr) Row<3>(row(p_d, i, 3)) = s.reference.p;
+    if (R_d != nullptr) RowMajor3(row(R_d, i, 9)) = s.reference.R;
+    if (position_error != nullptr) *row(position_error, i, 1) = s.position_error;
+    if (rotation_error != nullptr) *row(rotation_error, i, 1) = s.rotation_error;
   }
 
   /// Whether the closed loop must compute Sample::rotation_error (an atan2 per sample) for this
@@ -50,10 +50,10 @@ struct SampleArrays {
   /// Sets samples [from, to) of every array to NaN (the padding after a run that stopped early
   /// in a batch of equally long arrays).
   void fill_nan(std::int64_t from, std::int64_t to) const noexcept {
-    const auto fill = [from, to](S* a, std::int64_t width) {
-      if (a == nullptr) return;
-      for (std::int64_t k = from * width; k < to * width; ++k)
-        a[k] = std::numeric_limits<S>::quiet_NaN();
+    const auto fill = [from, to](S* a, int width) {
+      if (a == nullptr || to <= from) return;
+      Eigen::Map<Eigen::Matrix<S, Eigen::Dynamic, 1>>(row(a, from, width), (to - from) * width)
+          .setConstant(std::numeric_limits<S>::quiet_NaN());
     };
     fill(t, 1);
     fill(p, 3);
@@ -68,12 +68,14 @@ struct SampleArrays {
 
  private:
   template <int N>
-  static void write(S* out, std::int64_t i, const Eigen::Matrix<S, N, 1>& x) noexcept {
-    for (int j = 0; j < N; ++j) out[N * i + j] = x[j];
-  }
-  static void write_rows(S* out, std::int64_t i, const Matrix3<S>& m) noexcept {
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) out[9 * i + 3 * r + c] = m(r, c);
+  using Row = Eigen::Map<Eigen::Matrix<S, N, 1>>;
+  using RowMajor3 = Eigen::Map<Eigen::Matrix<S, 3, 3, Eigen::RowMajor>>;  // numpy's layout
+
+  /// The first element of sample i in an array of `width` elements per sample. The arrays are
+  /// raw pointers on purpose (numpy's memory, a firmware buffer): this is their one offset.
+  [[nodiscard]] static S* row(S* array, std::int64_t i, int width) noexcept {
+    // NOLINTNEXTLINE(cppcoreguidelines-pro-bounds-pointer-arithmetic)
+    return array + static_cast<std::int64_t>(width) * i;
   }
 };
 
