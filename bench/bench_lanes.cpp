@@ -120,6 +120,12 @@ void BM_Batch(benchmark::State& st) {
       steps * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+/// Two batches at once, one per thread (wall clock), every 1000th step recorded, both vehicles.
+void two_cores(benchmark::internal::Benchmark* b) {
+  b->Args({0, 1000})->Args({1, 1000})->Threads(2)->UseRealTime();
+  b->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+}
+
 void args(benchmark::internal::Benchmark* b) {
   b->ArgNames({"full_m", "record_every"});
   for (int v : {0, 1})
@@ -138,30 +144,9 @@ BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::scalar, Adaptive)->Apply(args);
 BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::avx2, Adaptive)->Apply(args);
 BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::avx512, Adaptive)->Apply(args);
 // Two cores: two batches at once (wall clock), Controller 2+.
-BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::scalar, Rise)
-    ->Args({0, 1000})
-    ->Args({1, 1000})
-    ->Threads(2)
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
-BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::avx2, Rise)
-    ->Args({0, 1000})
-    ->Args({1, 1000})
-    ->Threads(2)
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
-BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::avx512, Rise)
-    ->Args({0, 1000})
-    ->Args({1, 1000})
-    ->Threads(2)
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::scalar, Rise)->Apply(two_cores);
+BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::avx2, Rise)->Apply(two_cores);
+BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::avx512, Rise)->Apply(two_cores);
 
 }  // namespace
 }  // namespace auvtrack::bench
