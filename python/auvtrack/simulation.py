@@ -292,9 +292,10 @@ def simulate(
     ValueError
         On invalid arguments: a non-number, NaN or Inf; duration < 0; dt <= 0; more than
         ``MAX_STEPS`` = 2**53 steps; a control period that is not a positive integer multiple of
-        dt; record_every not an integer >= 1; more recorded samples than fit in the memory this
-        process may use (:func:`auvtrack.resources.usable_memory`: physical memory, MemAvailable,
-        rlimits, cgroup limits); a trajectory whose ``at(0.0)`` does not return a Reference.
+        dt; record_every not an integer >= 1; ``fields`` naming an unknown quantity; more
+        recorded samples than fit in the memory this process may use
+        (:func:`auvtrack.resources.usable_memory`: physical memory, MemAvailable, rlimits,
+        cgroup limits); a trajectory whose ``at(0.0)`` does not return a Reference.
     """
     duration = _positive(duration, "duration", allow_zero=True)
     dt = _positive(dt, "dt")
