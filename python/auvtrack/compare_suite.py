@@ -31,6 +31,7 @@ from pathlib import Path
 from typing import Any, Optional, Union
 
 from . import scenario as scn
+from ._input import load_toml
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -262,7 +263,7 @@ def load(path: Union[str, os.PathLike]) -> Suite:
     file = resolve(path)
     try:
         with file.open("rb") as f:
-            data = tomllib.load(f)
+            data = load_toml(f)
     except tomllib.TOMLDecodeError as e:
         raise ValueError(f"{file}: not valid TOML: {e}") from None
     except OSError as e:  # unreadable

@@ -26,14 +26,10 @@ from __future__ import annotations
 
 import os
 import shutil
-import sys
 from pathlib import Path
 from typing import Union
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - exercised only on Python < 3.11
-    import tomli as tomllib
+from ._input import load_toml
 
 __all__ = [
     "SCENARIOS_DIR",
@@ -220,7 +216,7 @@ def describe(path: Union[str, os.PathLike]) -> str:
     """
     try:
         with open(path, "rb") as f:
-            data = tomllib.load(f)
+            data = load_toml(f)
     except OSError as e:
         raise ValueError(f"{os.fspath(path)}: cannot read the file: {e.strerror or e}") from e
     except RecursionError:

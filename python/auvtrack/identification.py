@@ -31,6 +31,7 @@ import numpy as np
 
 from . import _checks, metrics
 from . import paper_values as pv
+from ._input import read_bounded
 
 __all__ = [
     "PARAMETERS",
@@ -361,7 +362,7 @@ def vehicle_toml(
     ]
     if thrusters_from is not None:
         with open(thrusters_from, encoding="utf-8") as fh:
-            text = fh.read()
+            text = read_bounded(fh)
         at = text.find("\n# Thrusters")
         if at < 0:
             at = text.find("\n[thrusters]")

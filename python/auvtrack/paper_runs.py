@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any, Optional, Union
 
 from . import _checks
 from . import paper_values as pv
+from ._input import load_toml
 
 if TYPE_CHECKING:
     from .compare import ComparisonResult
@@ -158,17 +159,11 @@ def paper_suite(
     Suite
         Validated like any suite file (a bad step is refused naming the condition and key).
     """
-    import sys
 
     from . import compare_suite
 
-    if sys.version_info >= (3, 11):
-        import tomllib
-    else:  # pragma: no cover - exercised only on Python < 3.11
-        import tomli as tomllib
-
     with compare_suite.PAPER.open("rb") as f:
-        data = tomllib.load(f)
+        data = load_toml(f)
     simulation = data.setdefault("defaults", {}).setdefault("simulation", {})
     simulation["dt"] = float(dt)
     if control_period is not None:

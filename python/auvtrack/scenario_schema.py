@@ -22,6 +22,7 @@ import numpy as np
 from . import _core, resources, so3
 from . import controllers as _controllers
 from . import thrusters as thr
+from ._input import load_toml
 from .controllers import ALL as CONTROLLERS
 from .controllers import AnyController as Controller
 from .trajectories import Helix, PitchLoop, Trajectory, Waypoints
@@ -159,7 +160,7 @@ def read_mapping(path: Union[str, os.PathLike]) -> dict:
     path = Path(path)
     try:
         with path.open("rb") as f:
-            return tomllib.load(f)
+            return load_toml(f)
     except FileNotFoundError:
         raise ValueError(f"scenario file not found: {path}") from None
     except tomllib.TOMLDecodeError as e:

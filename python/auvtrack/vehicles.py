@@ -17,6 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _checks, _core
+from ._input import load_toml
 
 if TYPE_CHECKING:
     from .thrusters import Thrusters
@@ -381,7 +382,7 @@ class Vehicle(_core.Vehicle):
         path = Path(path)
         try:
             with path.open("rb") as f:
-                data = tomllib.load(f)
+                data = load_toml(f)
         except FileNotFoundError:
             raise ValueError(f"vehicle file not found: {path}") from None
         except tomllib.TOMLDecodeError as e:

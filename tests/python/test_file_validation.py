@@ -3,6 +3,7 @@ names the file and key, or the argument (issue 12: "silently wrong" and "wrong e
 
 from __future__ import annotations
 
+import os
 import re
 
 import numpy as np
@@ -55,6 +56,35 @@ def test_unreadable_files_are_value_errors(tmp_path):
     for load in (Vehicle.from_file, scenario.load):
         with pytest.raises(ValueError, match="deep.toml: not valid TOML"):
             load(deep)
+
+
+def test_endless_or_huge_input_files_are_refused_quickly(tmp_path):
+    """/dev/zero never ends and a sparse 17 MiB file is beyond any input: each reader refuses
+    them after MAX_INPUT_BYTES, without reading on or holding the memory (the Python fuzzer
+    found `auvtrack simulate /dev/full` and `data_files.describe("/dev/full")` reading
+    forever)."""
+    from auvtrack import _input, cli, compare_suite, data_files
+
+    huge = tmp_path / "huge.toml"
+    with open(huge, "wb") as f:
+        f.truncate(_input.MAX_INPUT_BYTES + 1)
+    paths = [huge] + [p for p in ("/dev/zero", "/dev/full") if os.path.exists(p)]
+    readers = {
+        "vehicle file": Vehicle.from_file,
+        "scenario file": scenario.load,
+        "suite file": compare_suite.load,
+        "file": data_files.describe,
+    }
+    for path in paths:
+        for what, read in readers.items():
+            if what == "suite file" and path != huge:
+                continue  # a suite must be a regular file: refused before it is opened
+            with pytest.raises(ValueError, match=f"cannot read the {what}.*larger than"):
+                read(path)
+        assert cli.main(["simulate", str(path), "--out", str(tmp_path / "out"), "--no-plots"]) == 2
+    small = tmp_path / "small.toml"
+    small.write_text('name = "x"\n')
+    assert data_files.describe(small) == "x"
 
 
 def test_vehicle_init_again_is_refused_and_changes_nothing():

@@ -1,0 +1,44 @@
+"""Input files read with a bound on their size (scenario, vehicle, suite and thruster files).
+
+A path may name a device or a pipe that never ends (``/dev/zero``, ``/dev/full``) or a file far
+larger than any input auvtrack reads: ``tomllib.load`` would read it whole, holding memory and
+ignoring Ctrl-C while it does. :func:`read_bounded` reads at most :data:`MAX_INPUT_BYTES` and
+raises :class:`OSError` (``EFBIG``) beyond it, which every reader already reports as "cannot
+read the file".
+"""
+
+from __future__ import annotations
+
+import errno
+import sys
+from typing import IO, Any, AnyStr
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - exercised only on Python < 3.11
+    import tomli as tomllib
+
+#: Largest input file read, in bytes (or characters of a text file): far above any scenario,
+#: vehicle, suite or thruster file (a few KiB; a sampled trajectory of 1024 samples under 1 MiB).
+MAX_INPUT_BYTES = 16 * 2**20
+
+
+def read_bounded(f: IO[AnyStr], limit: int = MAX_INPUT_BYTES) -> AnyStr:
+    """``f.read()``, but at most ``limit`` bytes (characters in text mode).
+
+    Raises
+    ------
+    OSError
+        ``errno.EFBIG`` when ``f`` holds more than ``limit``.
+    """
+    data = f.read(limit + 1)
+    if len(data) > limit:
+        raise OSError(
+            errno.EFBIG, f"larger than {limit} bytes, more than any input file auvtrack reads"
+        )
+    return data
+
+
+def load_toml(f: IO[bytes]) -> dict[str, Any]:
+    """``tomllib.load(f)`` of at most :data:`MAX_INPUT_BYTES` (see :func:`read_bounded`)."""
+    return tomllib.loads(read_bounded(f).decode())
