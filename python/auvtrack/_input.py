@@ -31,12 +31,21 @@ def read_bounded(f: IO[AnyStr], limit: int = MAX_INPUT_BYTES) -> AnyStr:
     OSError
         ``errno.EFBIG`` when ``f`` holds more than ``limit``.
     """
-    data = f.read(limit + 1)
-    if len(data) > limit:
+    # A pipe or a device may return less than asked for before its end (/dev/full does, in
+    # pages, on Python < 3.11): read until the end or past the limit.
+    chunks = []
+    total = 0
+    while total <= limit:
+        chunk = f.read(limit + 1 - total)
+        if not chunk:
+            break
+        chunks.append(chunk)
+        total += len(chunk)
+    if total > limit:
         raise OSError(
             errno.EFBIG, f"larger than {limit} bytes, more than any input file auvtrack reads"
         )
-    return data
+    return chunks[0][:0].join(chunks) if chunks else f.read(0)
 
 
 def load_toml(f: IO[bytes]) -> dict[str, Any]:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 import re
+import stat
 
 import numpy as np
 import pytest
@@ -68,7 +69,10 @@ def test_endless_or_huge_input_files_are_refused_quickly(tmp_path):
     huge = tmp_path / "huge.toml"
     with open(huge, "wb") as f:
         f.truncate(_input.MAX_INPUT_BYTES + 1)
-    paths = [huge] + [p for p in ("/dev/zero", "/dev/full") if os.path.exists(p)]
+    # Only where they are the devices (a run as root that wrote to the path may have left a
+    # regular file there).
+    devices = [p for p in ("/dev/zero", "/dev/full") if os.path.exists(p)]
+    paths = [huge] + [p for p in devices if stat.S_ISCHR(os.stat(p).st_mode)]
     readers = {
         "vehicle file": Vehicle.from_file,
         "scenario file": scenario.load,
