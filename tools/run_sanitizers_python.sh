@@ -106,9 +106,9 @@ echo "== 3/3: the Python-level fuzzer for ${PY_FUZZ_SECONDS} s under the sanitiz
 fuzz_status=0
 # First the fuzzer's own test: it must report a crash, a hang and an undocumented exception.
 "$PY" -m pytest -q -p no:cacheprovider tests/fuzz/test_fuzz_python.py || fuzz_status=$?
-# --fail-on severe: crashes, hangs, unbounded memory, stray KeyboardInterrupts and CLI exit
-# codes fail the run; undocumented exception types are listed and written, not failed on
-# (docs/robustness.md, sections 6 and 7).
+# --fail-on severe: crashes, hangs, unbounded memory, stray KeyboardInterrupts, CLI exit
+# codes and replaced devices fail the run; undocumented exception types are listed and
+# written, not failed on (docs/robustness.md, sections 6 and 7).
 "$PY" tests/fuzz/fuzz_python.py --seconds "$PY_FUZZ_SECONDS" --seed "$PY_FUZZ_SEED" \
   --fail-on severe --out build/fuzz-python --preload "$AUVTRACK_ASAN_PRELOAD" || fuzz_status=$?
 

@@ -9,7 +9,12 @@ Every file auvtrack writes goes through this module:
   :func:`savefig` built on it) writes to a temporary file in the target's directory, flushes and
   fsyncs it, then renames it over the target with :func:`os.replace`. A failed write (a full
   disk, an exception while producing the content, Ctrl-C) removes the temporary file and leaves
-  the previous file, if any, exactly as it was.
+  the previous file, if any, exactly as it was. A symbolic link is followed: the file it names
+  is replaced, the link stays. A target that exists and is neither a regular file nor a
+  directory (a device such as ``/dev/null``, a named pipe) is not renamed over, which would
+  replace the device node (as root) with a regular file: the finished content, written first to
+  a temporary file in the system's temporary directory, is copied into it, so that a failed
+  write sends nothing and formats that seek while writing (``.npz``) work there too.
 - :func:`to_strict_json` / :func:`json_text` produce standard JSON (``allow_nan=False``): NaN
   and infinities become ``null``, numpy scalars and arrays become numbers and lists. Strict
   readers (JavaScript's ``JSON.parse``, Go, jq) reject the ``NaN``/``Infinity`` tokens that
@@ -22,6 +27,8 @@ import contextlib
 import json
 import math
 import os
+import shutil
+import stat
 import tempfile
 from collections.abc import Iterator, Mapping
 from pathlib import Path
@@ -122,6 +129,10 @@ def check_output_file(path: PathLike, *, what: str = "--out") -> Path:
         raise ValueError(f"{what}: cannot use {text!r}: {e.strerror or e}") from e
     if is_dir:
         raise ValueError(f"{what}: {text!r} is a directory, not a file")
+    if _is_device_or_pipe(target):  # its directory (/dev) need not be writable: atomic_path
+        if not os.access(target, os.W_OK):
+            raise ValueError(f"{what}: {text!r} is not writable")
+        return target
     if not parent_is_dir:
         raise ValueError(f"{what}: the directory of {text!r} does not exist")
     try:
@@ -148,21 +159,38 @@ def atomic_path(path: PathLike) -> Iterator[str]:
         created (FileNotFoundError for a missing directory, PermissionError, an over-long name)
         or the rename fails (IsADirectoryError when ``path`` is a directory); the block's own
         exception propagates unchanged.
+
+    A symbolic link is followed (the file it names is replaced; the link stays). An existing
+    target that is neither a regular file nor a directory (a device, a named pipe) receives a
+    copy of the finished temporary file, which then lives in the system's temporary directory
+    (the device's own directory, ``/dev``, need not be writable).
     """
     target = Path(os.fspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=target.suffix, dir=target.parent)
+    copied_into = _is_device_or_pipe(target)
+    if not copied_into and target.is_symlink():  # replace the file the link names, not the link
+        target = Path(os.path.realpath(target))
+    fd, tmp = tempfile.mkstemp(
+        prefix=f".{target.stem}.", suffix=target.suffix, dir=None if copied_into else target.parent
+    )
     os.close(fd)
     try:
         yield tmp
-        # mkstemp creates 0600; give the file the permissions a plain open() would have.
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, target)
+        if copied_into:
+            with open(tmp, "rb") as source, open(target, "wb") as sink:
+                shutil.copyfileobj(source, sink)
+        else:
+            # mkstemp creates 0600; give the file the permissions a plain open() would have.
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)
+            os.replace(tmp, target)
     except BaseException:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         raise
+    if copied_into:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
 
 
 @contextlib.contextmanager
@@ -189,6 +217,15 @@ def atomic_writer(path: PathLike, mode: str = "w", **open_kwargs: Any) -> Iterat
         yield f
         f.flush()
         os.fsync(f.fileno())
+
+
+def _is_device_or_pipe(target: Path) -> bool:
+    """Whether ``target`` exists and is neither a regular file nor a directory (links followed)."""
+    try:
+        mode = os.stat(target).st_mode
+    except (OSError, ValueError):  # missing, a dangling link, a name too long, a NUL byte
+        return False
+    return not (stat.S_ISREG(mode) or stat.S_ISDIR(mode))
 
 
 def write_text(path: PathLike, text: str) -> str:

@@ -31,6 +31,9 @@ The oracle (docs/robustness.md, section 6):
   (RuntimeError, OverflowError, MemoryError, RecursionError, an undocumented OSError, a warning
   turned error, a KeyboardInterrupt that was not asked for) is a finding. ``cli.main`` must
   return 0, 1 or 2 and raise nothing.
+- no system file destroyed: the generated paths name the devices ``/dev/full`` and
+  ``/dev/null``; a case after which one of them is no longer that device (a write renamed a
+  regular file over it, which root may do) is a finding, and the device is made again.
 
 Each finding is written to ``--out`` as ``finding-<seed>-<case>.txt``: the target, the
 arguments (repr), the traceback or the worker's last output (the sanitizer's report) and the
@@ -38,7 +41,8 @@ command that replays it, ``python tests/fuzz/fuzz_python.py --replay SEED:CASE``
 after ``--seconds`` (or ``--cases``) and prints the counts per outcome and per target. It exits 1
 if a finding of a failing kind was found: with ``--fail-on all`` (the default) every finding;
 with ``--fail-on severe`` (what CI runs) a crash, a hang, unbounded memory, a KeyboardInterrupt
-nobody asked for or a CLI exit status other than 0, 1, 2 (130 after the fuzzer's own Ctrl-C),
+nobody asked for, a CLI exit status other than 0, 1, 2 (130 after the fuzzer's own Ctrl-C) or a
+replaced device,
 while the undocumented exception types are still reported and written but do not fail the run
 (docs/robustness.md, section 7, says which remain).
 """
@@ -58,6 +62,7 @@ import re
 import select
 import shutil
 import signal
+import stat
 import subprocess
 import sys
 import tempfile
@@ -152,6 +157,13 @@ SHAPES = [(), (0,), (1,), (2,), (3,), (4,), (5,), (6,), (8,), (3, 3), (6, 6), (4
 SHAPES += [(1, 3), (2, 3), (5, 3), (3, 6), (0, 3), (6, 8), (2, 3, 3), (100, 3), (1, 1, 1)]
 DTYPES = ["float64", "float32", "float16", "longdouble", "int8", "int64", "uint64", "bool"]
 DTYPES += ["complex64", "complex128", "object", "U3", "S3", "datetime64[s]", ">f8", "<i2"]
+
+
+#: The devices among the generated paths (Gen.path_like): no case may replace them. The
+#: fuzzer's own test names a device node of its own in AUVTRACK_FUZZ_DEVICES (paths, ":"-separated).
+DEVICES = tuple(
+    p for p in os.environ.get("AUVTRACK_FUZZ_DEVICES", "/dev/full:/dev/null").split(":") if p
+)
 
 
 class Gen:
@@ -337,8 +349,7 @@ class Gen:
             str(self.tmp),
             str(self.tmp / "out"),
             str(self.tmp / "file.txt"),
-            "/dev/full",
-            "/dev/null",
+            *DEVICES,
             "/nonexistent/dir/x",
             "odin",
             "odin_identified",
@@ -755,6 +766,28 @@ def _on_sigint(signum: int, frame: Any) -> None:
     raise KeyboardInterrupt
 
 
+def _device_numbers() -> dict:
+    """The character devices of DEVICES that this machine has, with their device numbers."""
+    found = {}
+    for path in DEVICES:
+        with contextlib.suppress(OSError):
+            st = os.lstat(path)
+            if stat.S_ISCHR(st.st_mode):
+                found[path] = st.st_rdev
+    return found
+
+
+def _replaced_devices(devices: dict) -> list:
+    """The devices of ``devices`` that are no longer themselves; each is made again if possible."""
+    replaced = [p for p, rdev in devices.items() if _device_numbers().get(p) != rdev]
+    for path in replaced:
+        with contextlib.suppress(OSError):  # mknod needs root, as replacing the device did
+            os.unlink(path)
+            os.mknod(path, 0o666 | stat.S_IFCHR, devices[path])
+            os.chmod(path, 0o666)
+    return replaced
+
+
 def worker(seed: int, start: int, stop: int, report: Any) -> None:
     """Run cases start..stop-1 of the seed, one JSON line before and one after each call."""
     global _interrupt_requested
@@ -776,6 +809,7 @@ def worker(seed: int, start: int, stop: int, report: Any) -> None:
     signal.signal(signal.SIGINT, _on_sigint)
     home = Path(tempfile.mkdtemp(prefix="auvtrack-fuzz-"))
     os.chdir(home)
+    devices = _device_numbers()
     for i in range(start, stop):
         target = targets[i % len(targets)]
         rng = random.Random(f"{seed}:{i}")
@@ -794,6 +828,9 @@ def worker(seed: int, start: int, stop: int, report: Any) -> None:
         report.write(json.dumps({"start": line}) + "\n")
         report.flush()
         outcome, detail = _run_one(target, func, args, kwargs, strict)
+        replaced = _replaced_devices(devices)
+        if replaced:
+            outcome, detail = "finding:system file replaced", f"no longer a device: {replaced}"
         if _interrupt_requested:
             outcome = "interrupted" if outcome == "KeyboardInterrupt" else outcome
             _interrupt_requested = False
@@ -896,7 +933,7 @@ class Worker:
 
 
 #: The kinds of finding that fail a ``--fail-on severe`` run (the first word of the kind).
-SEVERE = ("crash", "hang", "memory", "KeyboardInterrupt", "exit")
+SEVERE = ("crash", "hang", "memory", "KeyboardInterrupt", "exit", "system")
 
 
 class Findings:
@@ -974,7 +1011,10 @@ def drive(args: argparse.Namespace) -> int:
             ready, _, _ = select.select([proc.report], [], [], 0.05)
             if ready:
                 chunk = os.read(proc.report, 65536).decode(errors="replace")
-                if not chunk:  # the worker exited
+                if not chunk:  # the worker exited, or closed its report after its last case
+                    if current is None:  # let it end by itself: killed, it would not be 0
+                        with contextlib.suppress(subprocess.TimeoutExpired):
+                            proc.proc.wait(timeout=10)
                     err = proc.kill()
                     if current is not None:
                         kind = f"crash (exit {proc.proc.returncode})"

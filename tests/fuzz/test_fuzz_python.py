@@ -7,9 +7,12 @@ Run by tools/run_sanitizers_python.sh before the fuzzing itself; on its own:
 from __future__ import annotations
 
 import os
+import stat
 import subprocess
 import sys
 from pathlib import Path
+
+import pytest
 
 HERE = Path(__file__).resolve().parent
 
@@ -65,3 +68,36 @@ def test_fail_on_severe_counts_crashes_and_hangs_but_not_exception_types(tmp_pat
     assert proc.returncode == 1, report + proc.stderr
     assert "findings: 4 (4 distinct)" in report, report  # all four still reported
     assert "): 2" in report.splitlines()[-1], report  # the crash and the hang fail the run
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="making a device node needs root")
+def test_a_case_that_replaces_a_device_is_a_severe_finding_and_the_device_is_made_again(
+    tmp_path,
+):
+    # As root an atomic write renames a regular file over /dev/null; the fuzzer must notice.
+    # A device node of the test's own (the numbers of /dev/null) stands for the real one.
+    device = tmp_path / "null"
+    os.mknod(device, 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+    targets = tmp_path / "targets.py"
+    targets.write_text(
+        "import os\n\n\n"
+        "def replaces_the_device(x: float = 0.0) -> None:\n"
+        '    """Renames a regular file over the device."""\n'
+        f"    open({str(device) + '.tmp'!r}, 'w').close()\n"
+        f"    os.replace({str(device) + '.tmp'!r}, {str(device)!r})\n"
+    )
+    env = dict(os.environ, AUVTRACK_FUZZ_TARGETS=str(targets), AUVTRACK_FUZZ_DEVICES=str(device))
+    env.pop("LD_PRELOAD", None)
+    proc = subprocess.run(
+        [sys.executable, str(HERE / "fuzz_python.py"), "--cases", "1", "--seconds", "60"]
+        + ["--fail-on", "severe", "--out", str(tmp_path / "findings")],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    report = proc.stdout
+    assert proc.returncode == 1, report + proc.stderr
+    assert "system file replaced: fuzz_targets.replaces_the_device" in report, report
+    assert stat.S_ISCHR(os.lstat(device).st_mode)
+    assert os.lstat(device).st_rdev == os.makedev(1, 3)

@@ -1,8 +1,12 @@
 """auvtrack.safe_io: checked output directories, atomic writes, strict JSON."""
 
+import errno
 import json
 import math
 import os
+import stat
+import threading
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -128,3 +132,62 @@ def test_strict_json_has_no_nan_or_infinity(tmp_path):
 def test_atomic_writer_rejects_other_modes(tmp_path):
     with pytest.raises(ValueError, match="mode"), safe_io.atomic_writer(tmp_path / "x", "a"):
         pass
+
+
+def _is_char_device(path):
+    return os.path.exists(path) and stat.S_ISCHR(os.stat(path).st_mode)
+
+
+def test_a_named_pipe_receives_the_content_and_stays_a_pipe(tmp_path):
+    # Renaming a temporary file over the target would replace the pipe with a regular file and
+    # the reader would see nothing.
+    fifo = tmp_path / "out.fifo"
+    os.mkfifo(fifo)
+    received = []
+    reader = threading.Thread(target=lambda: received.append(fifo.read_bytes()), daemon=True)
+    reader.start()
+    safe_io.write_text(fifo, "through the pipe\n")
+    reader.join(timeout=10)
+    assert received == [b"through the pipe\n"]
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
+    assert os.listdir(tmp_path) == ["out.fifo"]  # no temporary left beside it
+    assert safe_io.check_output_file(fifo) == fifo
+
+
+@pytest.mark.skipif(not _is_char_device("/dev/null"), reason="/dev/null is not a device here")
+def test_dev_null_receives_every_format_and_stays_a_device():
+    # savez's zip format seeks while writing, which /dev/null answers with position 0.
+    assert safe_io.check_output_file("/dev/null") == Path("/dev/null")
+    safe_io.write_json("/dev/null", {"a": 1.0})
+    safe_io.savez("/dev/null", a=np.arange(3.0))
+    with safe_io.atomic_path("/dev/null") as name:  # for writers that open the file themselves
+        Path(name).write_bytes(b"x")
+    assert not os.path.exists(name)  # the temporary copied from is removed
+    assert _is_char_device("/dev/null")
+
+
+@pytest.mark.skipif(not _is_char_device("/dev/full"), reason="/dev/full is not a device here")
+def test_dev_full_reports_the_full_device_and_stays_a_device():
+    with pytest.raises(OSError) as e:
+        safe_io.write_text("/dev/full", "x" * 100_000)
+    assert e.value.errno == errno.ENOSPC
+    assert _is_char_device("/dev/full")
+    with pytest.raises(OSError, match="No space"):
+        safe_io.savez("/dev/full", a=np.arange(3.0))
+    assert _is_char_device("/dev/full")
+
+
+def test_a_symbolic_link_is_followed_and_stays_a_link(tmp_path):
+    (tmp_path / "real").mkdir()
+    real = tmp_path / "real" / "r.json"
+    real.write_text("old")
+    link = tmp_path / "r.json"
+    link.symlink_to(real)
+    safe_io.write_json(link, {"a": 2})
+    assert link.is_symlink() and os.readlink(link) == str(real)
+    assert json.loads(real.read_text()) == {"a": 2}
+    assert os.listdir(tmp_path / "real") == ["r.json"]
+    # A dangling link: the file it names is created, as open() would.
+    real.unlink()
+    safe_io.write_text(link, "new")
+    assert link.is_symlink() and real.read_text() == "new"
