@@ -27,6 +27,7 @@ def test_frame_times():
     assert animate.frame_times(1000.0, fps=30, speed=1.0, max_frames=100).size == 100
 
 
+@pytest.mark.slow  # seconds of figures or a study: in the full suite (make test-python) only
 def test_gif_of_two_runs_frame_by_frame(tmp_path):
     vehicle = auvtrack.Vehicle.odin()
     runs = {
@@ -69,6 +70,7 @@ def test_bad_arguments(tmp_path):
         animate.load_npz(tmp_path / "missing.npz")
 
 
+@pytest.mark.slow  # seconds of figures or a study: in the full suite (make test-python) only
 def test_cli_animate_result_npz(tmp_path, capsys):
     out = tmp_path / "sim"
     assert (

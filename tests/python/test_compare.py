@@ -247,6 +247,7 @@ def user_module(tmp_path, monkeypatch):
     return "cmp_user_ctl"
 
 
+@pytest.mark.slow  # seconds of figures or a study: in the full suite (make test-python) only
 def test_failing_user_controllers_are_reported_not_fatal(user_module, tmp_path):
     result = compare.run(
         ["1+", f"{user_module}:Raising", f"{user_module}:Diverging", f"{user_module}:Damper,kp=80"],
@@ -270,6 +271,7 @@ def test_failing_user_controllers_are_reported_not_fatal(user_module, tmp_path):
     assert ranks["1+"] < ranks["Raising"]
 
 
+@pytest.mark.slow  # seconds of figures or a study: in the full suite (make test-python) only
 def test_report_files(tmp_path):
     out = tmp_path / "r"
     result = compare.run(["1+", "pid"], suite=small_suite(), out=out, progress=False)
@@ -302,6 +304,7 @@ def test_controller_specifications():
         compare_controllers.parse_all(["pid", "pid,kp=2"])
 
 
+@pytest.mark.slow  # seconds of figures or a study: in the full suite (make test-python) only
 def test_cli_compare(tmp_path, capsys, user_module):
     suite = tmp_path / "small.toml"
     suite.write_text(

@@ -52,6 +52,7 @@ def test_custom_vehicle(tmp_path):
     assert forces["heavy"] > forces["ODIN"]  # twice the mass needs more force
 
 
+@pytest.mark.slow  # seconds of figures or a study: in the full suite (make test-python) only
 def test_montecarlo_study(tmp_path):
     out = _run("montecarlo_study.py", tmp_path / "mc", cwd=tmp_path)
     assert out.startswith("MonteCarloResult('pitch loop, Controller 2+, saturated, Monte-Carlo'")
@@ -62,6 +63,7 @@ def test_montecarlo_study(tmp_path):
         assert (tmp_path / "mc" / name).exists()
 
 
+@pytest.mark.slow  # seconds of figures or a study: in the full suite (make test-python) only
 def test_plot_result(tmp_path):
     out = _run("plot_result.py", tmp_path, cwd=tmp_path)
     assert out.count("wrote") == 3

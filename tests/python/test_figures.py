@@ -93,6 +93,7 @@ def test_final_values_are_above_the_panels_not_over_the_data():
     matplotlib.pyplot.close(fig)
 
 
+@pytest.mark.slow  # seconds of figures or a study: in the full suite (make test-python) only
 def test_paper_figures_name_the_pitch_of_R_d_in_every_format(tmp_path):
     runs = {(c, tr): _run() for tr in ("helix", "pitch_loop") for c in ("1", "1+", "2", "2+")}
     with matplotlib.rc_context({"svg.fonttype": "none"}):  # text stays text in the SVG
@@ -126,6 +127,7 @@ def test_long_titles_wrap_inside_the_figure(tmp_path, captured):
             assert box.x0 >= fbox.x0 - 1 and box.x1 <= fbox.x1 + 1, key
 
 
+@pytest.mark.slow  # seconds of figures or a study: in the full suite (make test-python) only
 def test_near_zero_wrench_channel_is_drawn_flat(tmp_path, captured):
     scenario_plots.scenario_figures(_run(scale=50.0), _scenario("short"), tmp_path)
     axes = captured["wrench"].axes
@@ -148,6 +150,7 @@ def test_scenario_and_montecarlo_figures_in_pdf(tmp_path):
     ]
 
 
+@pytest.mark.slow  # seconds of figures or a study: in the full suite (make test-python) only
 def test_cli_simulate_format_and_dpi(tmp_path, capsys):
     out = tmp_path / "o"
     code = cli.main(
@@ -165,6 +168,7 @@ def test_cli_simulate_format_and_dpi(tmp_path, capsys):
     assert cli.main(["simulate", "paper-helix-2plus", "--format", "jpg"]) == 2
 
 
+@pytest.mark.slow  # seconds of figures or a study: in the full suite (make test-python) only
 def test_cli_montecarlo_format_and_dpi(tmp_path):
     from test_montecarlo import SCENARIO
 
