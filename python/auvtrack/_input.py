@@ -18,6 +18,9 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - exercised only on Python < 3.11
     import tomli as tomllib
 
+#: What :func:`load_toml` raises for a file that is not valid TOML (a ValueError).
+TOMLDecodeError = tomllib.TOMLDecodeError
+
 #: Largest input file read, in bytes (or characters of a text file): far above any scenario,
 #: vehicle, suite or thruster file (a few KiB; a sampled trajectory of 1024 samples under 1 MiB).
 MAX_INPUT_BYTES = 16 * 2**20

@@ -24,19 +24,13 @@ from __future__ import annotations
 import copy
 import math
 import os
-import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Optional, Union
 
 from . import scenario as scn
-from ._input import load_toml
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - exercised only on Python < 3.11
-    import tomli as tomllib
+from ._input import TOMLDecodeError, load_toml
 
 __all__ = [
     "CONDITION_KEYS",
@@ -264,7 +258,7 @@ def load(path: Union[str, os.PathLike]) -> Suite:
     try:
         with file.open("rb") as f:
             data = load_toml(f)
-    except tomllib.TOMLDecodeError as e:
+    except TOMLDecodeError as e:
         raise ValueError(f"{file}: not valid TOML: {e}") from None
     except OSError as e:  # unreadable
         raise ValueError(f"{file}: cannot read the suite file: {e.strerror or e}") from None

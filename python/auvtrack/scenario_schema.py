@@ -12,7 +12,6 @@ import csv
 import importlib
 import math
 import os
-import sys
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Optional, Union
@@ -22,16 +21,11 @@ import numpy as np
 from . import _core, resources, so3
 from . import controllers as _controllers
 from . import thrusters as thr
-from ._input import load_toml
+from ._input import TOMLDecodeError, load_toml
 from .controllers import ALL as CONTROLLERS
 from .controllers import AnyController as Controller
 from .trajectories import Helix, PitchLoop, Trajectory, Waypoints
 from .vehicles import DATA_DIR, Vehicle, thrusters_from_mapping
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - exercised only on Python < 3.11
-    import tomli as tomllib
 
 __all__ = ["BUILTIN_VEHICLES", "SECTIONS", "read_mapping"]
 
@@ -163,7 +157,7 @@ def read_mapping(path: Union[str, os.PathLike]) -> dict:
             return load_toml(f)
     except FileNotFoundError:
         raise ValueError(f"scenario file not found: {path}") from None
-    except tomllib.TOMLDecodeError as e:
+    except TOMLDecodeError as e:
         raise ValueError(f"{path}: not valid TOML: {e}") from None
     except RecursionError:  # arrays or inline tables nested thousands deep
         raise ValueError(f"{path}: not valid TOML: nested too deeply") from None

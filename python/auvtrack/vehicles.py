@@ -8,7 +8,6 @@ edit it, and load it with ``Vehicle.from_file(path)``.
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Optional, Union
@@ -17,15 +16,11 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _checks, _core
-from ._input import load_toml
+from ._input import TOMLDecodeError, load_toml
 
 if TYPE_CHECKING:
     from .thrusters import Thrusters
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - exercised only on Python < 3.11
-    import tomli as tomllib
 
 __all__ = ["DATA_DIR", "Vehicle", "parameters_from_mapping", "thrusters_from_mapping"]
 
@@ -385,7 +380,7 @@ class Vehicle(_core.Vehicle):
                 data = load_toml(f)
         except FileNotFoundError:
             raise ValueError(f"vehicle file not found: {path}") from None
-        except tomllib.TOMLDecodeError as e:
+        except TOMLDecodeError as e:
             raise ValueError(f"{path}: not valid TOML: {e}") from None
         except RecursionError:  # arrays nested thousands deep
             raise ValueError(f"{path}: not valid TOML: nested too deeply") from None
