@@ -14,6 +14,7 @@ from . import controllers as _controllers
 from . import trajectories as _trajectories
 from .controllers import AnyController
 from .recorded_fields import FIELDS, fields_arg, placeholders, sample_bytes
+from .scenario_schema import SCENARIO_SAMPLE_BYTES
 from .trajectories import Trajectory
 
 __all__ = ["SimulationResult", "paper_initial_state", "simulate"]
@@ -165,9 +166,6 @@ def _thrusters_arg(thrusters: Any, vehicle: _core.Vehicle) -> Any:
 
 #: Largest number of integration steps a run may have (:data:`auvtrack.resources.MAX_STEPS`).
 MAX_STEPS = resources.MAX_STEPS
-
-#: Bytes of one recorded sample (t, p, R, V, u, p_d, R_d and the two errors: 39 float64).
-_SAMPLE_BYTES = sample_bytes(FIELDS)
 
 
 def check_recording(steps: int, record_every: int, runs: int, what: str, per_sample: int) -> None:
@@ -323,7 +321,10 @@ def simulate(
     ):
         raise ValueError(f"record_every must be an integer >= 1 and <= 2**53, got {record_every!r}")
     recorded = fields_arg(fields)
-    check_recording(steps, int(record_every), 1, "duration", sample_bytes(recorded))
+    # With thrusters the scenario loop records every one of its quantities, whatever fields=
+    # keeps: count what it records.
+    per_sample = sample_bytes(recorded) if thrusters is None else SCENARIO_SAMPLE_BYTES
+    check_recording(steps, int(record_every), 1, "duration", per_sample)
     if not isinstance(vehicle, _core.Vehicle):
         raise ValueError(f"vehicle must be an auvtrack.Vehicle, got {type(vehicle).__name__}")
     if initial is None:

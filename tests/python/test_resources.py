@@ -10,7 +10,7 @@ import textwrap
 
 import numpy as np
 import pytest
-from auvtrack import Vehicle, montecarlo, resources, scenario, simulate, simulate_batch
+from auvtrack import Vehicle, montecarlo, resources, scenario, simulate, simulate_batch, thrusters
 from auvtrack.controllers import HierarchicalAdaptive
 from auvtrack.trajectories import Helix
 
@@ -143,6 +143,23 @@ def test_simulate_refuses_a_recording_beyond_the_limit(limit):
         simulate(ODIN, HierarchicalAdaptive(), Helix(), 200.0)
     r = simulate(ODIN, HierarchicalAdaptive(), Helix(), 0.5)  # small runs still go
     assert len(r.t) == 501
+
+
+def test_simulate_with_thrusters_counts_what_the_scenario_loop_records(limit):
+    # fields=("position_error",) keeps 2 float64 a sample, but with thrusters the scenario loop
+    # records all of its quantities (SCENARIO_SAMPLE_BYTES, 688 bytes): 100 s at 1 ms is
+    # 100 001 samples, 1.5 MiB of kept fields and 66 MiB recorded.
+    limit(50 * MiB)
+    simulate(ODIN, HierarchicalAdaptive(), Helix(), 100.0, fields=("position_error",))
+    with pytest.raises(ValueError, match=r"^duration: 1 run\(s\) of 100001 recorded samples"):
+        simulate(
+            ODIN,
+            HierarchicalAdaptive(),
+            Helix(),
+            100.0,
+            fields=("position_error",),
+            thrusters=thrusters.direct(),
+        )
 
 
 def test_simulate_batch_counts_every_run(limit):
