@@ -2,6 +2,7 @@
 #include <pybind11/pybind11.h>
 
 #include "auvtrack/registry.hpp"
+#include "auvtrack/sample_arrays.hpp"
 
 namespace py = pybind11;
 
@@ -53,4 +54,9 @@ PYBIND11_MODULE(_core, m) {
   AUVTRACK_BUILTIN_TRAJECTORIES(AUVTRACK_REGISTRY_ITEM)
 #undef AUVTRACK_REGISTRY_ITEM
   m.attr("trajectories").attr("REGISTRY") = py::tuple(trajectories);
+  // The recorded quantities and their doubles per sample, for auvtrack.recorded_fields.
+  py::list fields;
+  for (const auto& field : auvtrack::kSampleFields<double>)
+    fields.append(py::make_tuple(field.name, field.width));
+  m.attr("SAMPLE_FIELDS") = py::tuple(fields);
 }

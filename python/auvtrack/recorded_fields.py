@@ -13,11 +13,14 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Any, NoReturn, Optional
 
+from . import _core
+
 __all__ = ["FIELDS", "NotRecorded"]
 
-#: The recorded quantities, in the order of the result's attributes, and their float64 per sample.
-FIELDS = ("t", "p", "R", "V", "u", "p_d", "R_d", "position_error", "rotation_error")
-_WIDTHS = {"t": 1, "p": 3, "R": 9, "V": 6, "u": 6, "p_d": 3, "R_d": 9}
+#: The recorded quantities, in the order of the result's attributes (the core's kSampleFields).
+FIELDS: tuple[str, ...] = tuple(name for name, _ in _core.SAMPLE_FIELDS)
+# float64 per sample of each quantity, from the core's table (sample_arrays.hpp, kSampleFields).
+_WIDTHS: dict[str, int] = dict(_core.SAMPLE_FIELDS)
 
 
 class NotRecorded:
@@ -90,7 +93,7 @@ def fields_arg(fields: Optional[Any], name: str = "fields") -> tuple[str, ...]:
 
 def sample_bytes(fields: tuple[str, ...]) -> int:
     """Bytes of one recorded sample of these fields (float64)."""
-    return 8 * sum(_WIDTHS.get(f, 1) for f in fields)
+    return 8 * sum(_WIDTHS[f] for f in fields)
 
 
 def placeholders(fields: tuple[str, ...]) -> dict[str, NotRecorded]:
