@@ -6,6 +6,7 @@
 // counter `run_steps` is closed-loop steps per second of CPU (per core); /threads:2 runs two
 // batches at once, one per core, for the 2-core throughput.
 #include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <random>
 #include <string>
@@ -66,10 +67,6 @@ bool never(void*) noexcept {
 /// run) and controller.
 template <lanes::Path kPath, class C>
 void BM_Batch(benchmark::State& st) {
-  if (!lanes::path_supported(kPath)) {
-    st.SkipWithError("path not supported on this CPU");
-    return;
-  }
   const Vehicle<double> vehicle(st.range(0) == 0 ? odin_parameters<double>() : full_m());
   const Helix<double> helix;
   SimulationOptions<double> options;
@@ -136,17 +133,38 @@ void args(benchmark::internal::Benchmark* b) {
 
 using Rise = HierarchicalRise<double>;
 using Adaptive = HierarchicalAdaptive<double>;
-BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::scalar, Rise)->Apply(args);
-BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::sse2, Rise)->Apply(args);
-BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::avx2, Rise)->Apply(args);
-BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::avx512, Rise)->Apply(args);
-BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::scalar, Adaptive)->Apply(args);
-BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::avx2, Adaptive)->Apply(args);
-BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::avx512, Adaptive)->Apply(args);
-// Two cores: two batches at once (wall clock), Controller 2+.
-BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::scalar, Rise)->Apply(two_cores);
-BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::avx2, Rise)->Apply(two_cores);
-BENCHMARK_TEMPLATE(BM_Batch, lanes::Path::avx512, Rise)->Apply(two_cores);
+using Apply = void (*)(benchmark::internal::Benchmark*);
+
+/// Registers BM_Batch<kPath, C> under the name BENCHMARK_TEMPLATE would give it, or, for a path
+/// this CPU cannot run, prints one line saying so (rather than an error per repetition).
+template <lanes::Path kPath, class C>
+void add(const char* controller, Apply apply) {
+  const std::string name =
+      std::string("BM_Batch<lanes::Path::") + lanes::path_name(kPath) + ", " + controller + ">";
+  if (!lanes::path_supported(kPath)) {
+    std::fprintf(stderr, "left out: %s (this CPU cannot run the %s path)\n", name.c_str(),
+                 lanes::path_name(kPath));
+    return;
+  }
+  apply(benchmark::RegisterBenchmark(name.c_str(), BM_Batch<kPath, C>));
+}
+
+bool add_all() {
+  add<lanes::Path::scalar, Rise>("Rise", args);
+  add<lanes::Path::sse2, Rise>("Rise", args);
+  add<lanes::Path::avx2, Rise>("Rise", args);
+  add<lanes::Path::avx512, Rise>("Rise", args);
+  add<lanes::Path::scalar, Adaptive>("Adaptive", args);
+  add<lanes::Path::avx2, Adaptive>("Adaptive", args);
+  add<lanes::Path::avx512, Adaptive>("Adaptive", args);
+  // Two cores: two batches at once (wall clock), Controller 2+.
+  add<lanes::Path::scalar, Rise>("Rise", two_cores);
+  add<lanes::Path::avx2, Rise>("Rise", two_cores);
+  add<lanes::Path::avx512, Rise>("Rise", two_cores);
+  return true;
+}
+// Registered before main, as the BENCHMARK macros register.
+const bool registered = add_all();
 
 }  // namespace
 }  // namespace auvtrack::bench
