@@ -1,7 +1,7 @@
 # auvtrack: two commands from a fresh Debian machine (as root) to a result.
 #   make reproduce   installs what is missing, builds, runs the paper reproduction (results/)
 #   make test        installs what is missing, runs every check CI runs (lint, C++ and Python
-#                    tests, sanitizers, the firmware path, every supported Python)
+#                    tests, sanitizers, the firmware path, the oldest and newest Python)
 # For development: make check (incremental build, fast tests), make lint,
 # make dev (an editable install of the package); CONTRIBUTING.md has the details.
 SHELL := /bin/bash
@@ -86,11 +86,15 @@ PYTEST_MARKS ?=
 test-python: install
 	AUVTRACK_FIRMWARE_BUILD=$(FIRMWARE_BUILD) $(PY) -m pytest -n $(JOBS) $(if $(PYTEST_MARKS),-m "$(PYTEST_MARKS)")
 
-# Every supported CPython (3.9-3.13, those under ~/.pyenv/versions), each with its oldest and
-# newest numpy: tools/test_pythons.sh.
+# The fast suite on other CPythons (those under ~/.pyenv/versions), each with its oldest and
+# newest numpy: tools/test_pythons.sh. `make test` (CI) takes the oldest and the newest supported
+# Python, 3.9 and 3.13 (the main one, .venv's, runs the whole suite in test-python): each other
+# Python costs a wheel built from scratch, about 5 minutes of CI's 45 (CONTRIBUTING.md, "CI's
+# time budget"). Every supported Python: make test-pythons PYTHONS="3.9 3.10 3.11 3.12 3.13".
+PYTHONS ?= 3.9 3.13
 .PHONY: test-pythons
 test-pythons:
-	JOBS=$(JOBS) tools/test_pythons.sh
+	JOBS=$(JOBS) tools/test_pythons.sh $(PYTHONS)
 
 # ruff (lint and format), clang-format and mypy, as configured in pyproject.toml and
 # .clang-format; `make format` rewrites what `make lint` would reject.
