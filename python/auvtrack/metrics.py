@@ -70,10 +70,28 @@ def _real(value: Any, name: str) -> npt.NDArray[np.float64]:
     return out
 
 
+class _Checked:
+    """The arrays of a result, checked once by :func:`_checked`: every statistic of
+    :func:`auvtrack.scenario.summarize` takes it in place of the result and does not check the
+    arrays again (six checks of the same arrays were most of a summary's time)."""
+
+    __slots__ = ("arrays",)
+
+    def __init__(self, arrays: dict[str, npt.NDArray[np.float64]]) -> None:
+        self.arrays = arrays
+
+
+def _checked(result: Any) -> _Checked:
+    """``result``'s t, u and both errors, checked as :func:`_arrays` checks them."""
+    return _Checked(_arrays(result, need_u=True, need_errors=True))
+
+
 def _arrays(
     result: Any, need_u: bool = False, need_errors: bool = False
 ) -> dict[str, npt.NDArray[np.float64]]:
     """Fetch and check the arrays of ``result``; raise ValueError naming ``result``."""
+    if isinstance(result, _Checked):  # checked already, with every array
+        return result.arrays
     try:
         t = _real(result.t, "result.t")
     except AttributeError:

@@ -51,10 +51,11 @@ def summarize(result: ScenarioResult, sc: Scenario) -> dict[str, Any]:
     s = sc.success
     if result.t.size == 0:
         return _no_sample_summary(result, sc)
-    final = metrics.final_errors(result, last=s["window"])
-    rms = metrics.rms_errors(result)
-    mx = metrics.max_errors(result)
-    max_u, mean_u = metrics.input_amplitudes(result)
+    checked = metrics._checked(result)  # the arrays checked once for the six statistics
+    final = metrics.final_errors(checked, last=s["window"])
+    rms = metrics.rms_errors(checked)
+    mx = metrics.max_errors(checked)
+    max_u, mean_u = metrics.input_amplitudes(checked)
     max_uc = np.abs(result.u_command).max(axis=0)
     covered = float(result.t[-1] - result.t[0]) if result.t.size > 1 else 0.0
     ok = (not result.diverged) and final.position < s["position"] and final.rotation < s["rotation"]
@@ -69,7 +70,7 @@ def summarize(result: ScenarioResult, sc: Scenario) -> dict[str, Any]:
         "rms_rotation_error": rms.rotation,
         "max_position_error": mx.position,
         "max_rotation_error": mx.rotation,
-        "settling_time": metrics.settling_time(result, s["position"]),
+        "settling_time": metrics.settling_time(checked, s["position"]),
         "max_abs_u": max_u.tolist(),
         "mean_abs_u": mean_u.tolist(),
         "max_abs_u_command": max_uc.tolist(),
@@ -77,7 +78,7 @@ def summarize(result: ScenarioResult, sc: Scenario) -> dict[str, Any]:
         "peak_command": result.peak_command,
         "saturated_time": result.saturated_time,
         "saturated_fraction": result.saturated_time / sc.duration if sc.duration > 0 else 0.0,
-        "control_energy": metrics.control_energy(result),
+        "control_energy": metrics.control_energy(checked),
         "duration": covered,
     }
 
