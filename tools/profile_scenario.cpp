@@ -9,12 +9,14 @@
 //     ./profile_scenario noisy 20000
 // counts exactly those steps (divide the total by `steps` for instructions per step; the
 // simulate case is measured_simulate(long), noisy-mt measured_scenario_mt(long): the noisy case
-// with mt19937_64.hpp's engine, which gives the same results). A pattern such as '*measured*' would
+// with mt19937_64.hpp's engine, which gives the same results; plain-final,
+// measured_scenario_final(long), the plain case with the trajectory's final type instead of
+// Trajectory<double>, the cost of the bindings' virtual call). A pattern such as '*measured*' would
 // also match the loop's lambdas, whose names contain the enclosing function's, and toggle
 // collection off inside. Build from the repository root with the extension's flags (-O3, Release):
 //   g++ -std=c++17 -O3 -DNDEBUG -g -Icpp/include -I/usr/include/eigen3
 //       tools/profile_scenario.cpp -o build/profile_scenario
-// Usage: profile_scenario {simulate|plain|noisy|noisy-mt} steps
+// Usage: profile_scenario {simulate|plain|plain-final|noisy|noisy-mt} steps
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -51,11 +53,16 @@ __attribute__((noinline)) double measured_simulate(std::int64_t steps) {
   return sum;
 }
 
-template <class Gen>
+template <class Gen, class Traj = Trajectory<double>>
 double scenario(std::int64_t steps, bool noisy) {
   const Vehicle<double> vehicle(odin_surrogate<double>());
   const Helix<double> helix;
-  const Trajectory<double>& trajectory = helix;
+  // Hidden from the optimizer, as the bindings' pointer from a variant is: a call through
+  // Trajectory<double> stays virtual (with the reference bound to the local Helix, GCC calls
+  // Helix's at() directly).
+  const Traj* hidden = &helix;
+  asm volatile("" : "+r"(hidden));
+  const Traj& trajectory = *hidden;
   HierarchicalRise<double> controller;
   ThrusterParameters<double, 6> tp;
   tp.B = Eigen::Matrix<double, 6, 6>::Identity();
@@ -90,13 +97,18 @@ __attribute__((noinline)) double measured_scenario_mt(std::int64_t steps) {
   return scenario<Mt19937_64>(steps, true);
 }
 
+/// The plain scenario with the trajectory's final type, as simulate() calls it.
+__attribute__((noinline)) double measured_scenario_final(std::int64_t steps) {
+  return scenario<std::mt19937_64, Helix<double>>(steps, false);
+}
+
 }  // namespace
 }  // namespace auvtrack
 
 int main(int argc, char** argv) {
   using namespace auvtrack;
   if (argc != 3) {
-    std::fprintf(stderr, "usage: %s {simulate|plain|noisy|noisy-mt} steps\n", argv[0]);
+    std::fprintf(stderr, "usage: %s {simulate|plain|plain-final|noisy|noisy-mt} steps\n", argv[0]);
     return 2;
   }
   const char* what = argv[1];
@@ -108,6 +120,8 @@ int main(int argc, char** argv) {
     r = measured_scenario(steps, false);
   else if (!std::strcmp(what, "noisy"))
     r = measured_scenario(steps, true);
+  else if (!std::strcmp(what, "plain-final"))
+    r = measured_scenario_final(steps);
   else if (!std::strcmp(what, "noisy-mt"))
     r = measured_scenario_mt(steps);
   else {
