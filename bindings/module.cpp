@@ -54,9 +54,10 @@ PYBIND11_MODULE(_core, m) {
   AUVTRACK_BUILTIN_TRAJECTORIES(AUVTRACK_REGISTRY_ITEM)
 #undef AUVTRACK_REGISTRY_ITEM
   m.attr("trajectories").attr("REGISTRY") = py::tuple(trajectories);
-  // The recorded quantities and their doubles per sample, for auvtrack.recorded_fields.
+  // The recorded quantities and their doubles per sample, for auvtrack.recorded_fields (private:
+  // the public names are recorded_fields.FIELDS and the results' attributes).
   py::list fields;
   for (const auto& field : auvtrack::kSampleFields<double>)
     fields.append(py::make_tuple(field.name, field.width));
-  m.attr("SAMPLE_FIELDS") = py::tuple(fields);
+  m.attr("_SAMPLE_FIELDS") = py::tuple(fields);
 }

@@ -18,9 +18,9 @@ from . import _core
 __all__ = ["FIELDS", "NotRecorded"]
 
 #: The recorded quantities, in the order of the result's attributes (the core's kSampleFields).
-FIELDS: tuple[str, ...] = tuple(name for name, _ in _core.SAMPLE_FIELDS)
+FIELDS: tuple[str, ...] = tuple(name for name, _ in _core._SAMPLE_FIELDS)
 # float64 per sample of each quantity, from the core's table (sample_arrays.hpp, kSampleFields).
-_WIDTHS: dict[str, int] = dict(_core.SAMPLE_FIELDS)
+_WIDTHS: dict[str, int] = dict(_core._SAMPLE_FIELDS)
 
 
 class NotRecorded:

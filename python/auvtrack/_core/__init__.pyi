@@ -11,7 +11,7 @@ from . import trajectories
 from . import controllers
 from . import thrusters
 from . import scenario
-__all__: list[str] = ['CancelToken', 'Pose', 'RunCancelled', 'SAMPLE_FIELDS', 'State', 'Vehicle', 'VirtualVelocity', 'VirtualVelocityOutput', 'controllers', 'rk4_step', 'scenario', 'so3', 'thrusters', 'trajectories']
+__all__: list[str] = ['CancelToken', 'Pose', 'RunCancelled', 'State', 'Vehicle', 'VirtualVelocity', 'VirtualVelocityOutput', 'controllers', 'rk4_step', 'scenario', 'so3', 'thrusters', 'trajectories']
 class CancelToken:
     """
     A thread-safe cancellation flag. Pass it as cancel= to a run; cancel() (from any thread)
@@ -375,5 +375,5 @@ def rk4_step(vehicle: Vehicle, state: State, u: typing.Annotated[numpy.typing.Ar
     ValueError
         On bad arguments, or when the step overflows to a non-finite state.
     """
-SAMPLE_FIELDS: tuple = (('t', 1), ('p', 3), ('R', 9), ('V', 6), ('u', 6), ('p_d', 3), ('R_d', 9), ('position_error', 1), ('rotation_error', 1))
+_SAMPLE_FIELDS: tuple = (('t', 1), ('p', 3), ('R', 9), ('V', 6), ('u', 6), ('p_d', 3), ('R_d', 9), ('position_error', 1), ('rotation_error', 1))
 __version__: str = '0.1.0'
