@@ -32,14 +32,23 @@ CMAKE_DEV_FLAGS := -DCMAKE_BUILD_TYPE=Release -DAUVTRACK_WERROR=ON
 reproduce: install
 	$(VENV)/bin/auvtrack reproduce --out results
 
-# The full suite, as CI runs it. The firmware example is built once, by test-embedded, and the
-# Python tests of it run against that build (AUVTRACK_FIRMWARE_BUILD). The package is installed
-# once (the stamp $(VENV)/.installed): test-python, test-pil and docs reuse that install.
-test: lint tidy test-cpp test-sanitizers test-embedded
-	$(MAKE) test-python FIRMWARE_BUILD=$(CURDIR)/$(EMBEDDED_BUILD) PYTEST_MARKS="not pil"
-	$(MAKE) test-pil
-	$(MAKE) test-sanitizers-python
-	$(MAKE) test-pythons
+# The full suite, as CI runs it, one stage after the other; each stage's wall time is printed
+# when it ends ("== make test: <stage> took N s"), for CI's time budget
+# (CONTRIBUTING.md). The firmware example is built once, by test-embedded, and the Python tests
+# of it run against that build (AUVTRACK_FIRMWARE_BUILD). The package is installed once (the
+# stamp $(VENV)/.installed): test-python, test-pil and docs reuse that install.
+stage = @t0=$$(date +%s); $(MAKE) --no-print-directory $(1) && \
+	echo "== make test: $(firstword $(1)) took $$(( $$(date +%s) - t0 )) s"
+test:
+	$(call stage,lint)
+	$(call stage,tidy)
+	$(call stage,test-cpp)
+	$(call stage,test-sanitizers)
+	$(call stage,test-embedded)
+	$(call stage,test-python FIRMWARE_BUILD=$(CURDIR)/$(EMBEDDED_BUILD) PYTEST_MARKS="not pil")
+	$(call stage,test-pil)
+	$(call stage,test-sanitizers-python)
+	$(call stage,test-pythons)
 
 # Installs those of the Debian packages $(1) that are missing (apt-get -y, as root).
 define apt_install
