@@ -83,23 +83,14 @@ cmake -S . -B "$BUILD" -G "Unix Makefiles" -DCMAKE_BUILD_TYPE=None \
   -DCMAKE_EXE_LINKER_FLAGS="$SANITIZE" \
   -DAUVTRACK_BUILD_TESTS=ON -DAUVTRACK_BUILD_PYTHON=OFF >/dev/null
 # Tests that replace malloc and operator new to count allocations (those that include
-# tests/cpp/allocation_counter.hpp: test_no_heap, test_baselines_no_heap, test_plant)
+# tests/cpp/allocation_counter.hpp: test_no_heap, test_baselines_no_heap, test_plant, ...)
 # cannot coexist with ASan's own allocator: they are left out here (they run in the normal
-# build, `make test-cpp`), and ctest skips their placeholders (<target>_NOT_BUILT).
-targets=()
-skipped=()
-for source in tests/cpp/test_*.cpp; do
-  name=$(basename "$source" .cpp)
-  if grep -q '#include "allocation_counter.hpp"' "$source"; then skipped+=("$name"); else targets+=("$name"); fi
-done
-echo "not built under ASan (they replace malloc): ${skipped[*]:-none}"
-available=$(cmake --build "$BUILD" --target help)
-# The programs that tests/cpp/CMakeLists.txt builds besides test_*.cpp (the README's C++
-# quickstart, the own-controller example of docs/controllers.md) run under the sanitizers too.
-for extra in readme_quickstart own_controller_example; do
-  if grep -q "$extra" <<<"$available"; then targets+=("$extra"); fi
-done
-cmake --build "$BUILD" -j "$JOBS" --target "${targets[@]}"
+# build, `make test-cpp`), and ctest skips their placeholders (<target>_NOT_BUILT). The target
+# sanitizable_tests (tests/cpp/CMakeLists.txt) is every other test program, the README's C++
+# quickstart and the own-controller example of docs/controllers.md; one target, so that its
+# programs are built JOBS at a time (targets named one by one were built one after the other).
+echo "not built under ASan (they replace malloc): $(cat "$BUILD/tests/cpp/malloc_hook_tests.txt")"
+cmake --build "$BUILD" -j "$JOBS" --target sanitizable_tests
 ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" -E "_NOT_BUILT$"
 
 echo "== 2/2: fuzzing every controller's step() and VirtualVelocity for ${FUZZ_SECONDS} s"
