@@ -30,7 +30,13 @@
 #          the bindings are the ones test_closed_loop.py and test_robustness.py make),
 #        - test_figures.py and test_animate.py (matplotlib rendering), test_identify.py (scipy
 #          optimisation over many short runs), test_montecarlo_scale.py (a Dask cluster of
-#          processes): minutes of uninstrumented library code each under ASan.
+#          processes): minutes of uninstrumented library code each under ASan,
+#        - test_batch_lanes.py's two equality sweeps (the paper's eight runs and 64 perturbed
+#          starts per controller, against the scalar path, on every SIMD path): about 1 s each
+#          normally, 10-70 s each here (the lane kernels at -O1 under ASan are not vectorised),
+#          half of this step's CPU time on 2026-12-22 (320 of 645 s); they call simulate_batch
+#          as the lane tests that stay do (a diverging lane, the recorded fields on every path),
+#          and the C++ lane kernels run under ASan in tools/run_sanitizers.sh (test_lanes).
 #      What remains is every test of argument handling (test_robustness.py's table of over a
 #      thousand bad arguments), the scenario, thruster, waypoint, vehicle, batch, Monte-Carlo,
 #      metrics, user-controller and safe_io tests.
@@ -100,6 +106,8 @@ LD_PRELOAD="$AUVTRACK_ASAN_PRELOAD" "$PY" -m pytest -q -p no:cacheprovider -n "$
   --ignore=tests/python/test_against_reference.py --ignore=tests/python/test_baselines_reference.py \
   --ignore=tests/python/test_figures.py --ignore=tests/python/test_animate.py \
   --ignore=tests/python/test_identify.py --ignore=tests/python/test_montecarlo_scale.py \
+  --deselect tests/python/test_batch_lanes.py::test_paper_runs_in_lanes_equal_the_scalar_path \
+  --deselect tests/python/test_batch_lanes.py::test_64_perturbed_starts_in_lanes \
   ${PYTEST_ARGS:-} tests/python || pytest_status=$?
 
 echo "== 3/3: the Python-level fuzzer for ${PY_FUZZ_SECONDS} s under the sanitizers"
