@@ -96,11 +96,13 @@ test-python: install
 	AUVTRACK_FIRMWARE_BUILD=$(FIRMWARE_BUILD) $(PY) -m pytest -n $(JOBS) $(if $(PYTEST_MARKS),-m "$(PYTEST_MARKS)")
 
 # The fast suite on other CPythons (those under ~/.pyenv/versions), each with its oldest and
-# newest numpy: tools/test_pythons.sh. `make test` (CI) takes the oldest and the newest supported
-# Python, 3.9 and 3.13 (the main one, .venv's, runs the whole suite in test-python): each other
-# Python costs a wheel built from scratch, about 5 minutes of CI's 45 (CONTRIBUTING.md, "CI's
-# time budget"). Every supported Python: make test-pythons PYTHONS="3.9 3.10 3.11 3.12 3.13".
-PYTHONS ?= 3.9 3.13
+# newest numpy, or the one named: tools/test_pythons.sh. `make test` (CI) takes the two ends of
+# both ranges, Python 3.9 with its oldest numpy (1.23.0) and 3.13 with the newest (the main
+# Python, .venv's, runs the whole suite with the newest numpy in test-python): each other Python
+# costs a wheel built from scratch, about 3 minutes of CI's 45, and each other numpy a venv and
+# a suite, about 1.5 (CONTRIBUTING.md, "CI's time budget"). Every supported Python with both
+# numpy versions: make test-pythons PYTHONS="3.9 3.10 3.11 3.12 3.13".
+PYTHONS ?= 3.9:oldest 3.13:newest
 .PHONY: test-pythons
 test-pythons:
 	JOBS=$(JOBS) tools/test_pythons.sh $(PYTHONS)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds and tests auvtrack on every CPython from 3.9 to 3.13 that this machine has (pyenv keeps
 # them under ~/.pyenv/versions; a missing one is skipped with a printed line), each with the
-# oldest and the newest numpy that it supports. One wheel is built per Python (the extension does
+# oldest and the newest numpy that it supports, or with the one named (VERSION:oldest,
+# VERSION:newest; see below). One wheel is built per Python (the extension does
 # not compile against numpy's headers, so one build serves both numpy versions); each
 # (Python, numpy) pair gets its own virtual environment under build/pythons/ and runs the fast
 # test suite (pytest -m "not slow and not embedded"; the full suite runs on the main Python in
@@ -18,7 +19,13 @@
 #     is replaced.
 #   - With JOBS >= 2 the two test runs of a Python (oldest and newest numpy) run side by side.
 #
-# Usage: tools/test_pythons.sh [VERSION ...]     (default: 3.9 3.10 3.11 3.12 3.13)
+#   - A version may name one numpy: VERSION:oldest or VERSION:newest (`make test`, CI, takes
+#     3.9:oldest and 3.13:newest, the two ends of both ranges, the main Python running the whole
+#     suite with the newest numpy). That Python then has one venv, made directly, and its one
+#     suite runs on JOBS pytest-xdist workers.
+#
+# Usage: tools/test_pythons.sh [VERSION[:oldest|:newest] ...]   (default: 3.9 3.10 3.11 3.12 3.13,
+#        each with both numpy versions)
 # Environment: PYENV_VERSIONS (default ~/.pyenv/versions), JOBS (default 2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -43,7 +50,14 @@ oldest_numpy() {
 
 summary=()
 status=0
-for version in "${versions[@]}"; do
+for spec in "${versions[@]}"; do
+  version=${spec%%:*}
+  numpys=both
+  [ "$spec" = "$version" ] || numpys=${spec#*:}
+  case "$numpys" in
+    both | oldest | newest) ;;
+    *) echo "error: $spec: the numpy must be oldest or newest" >&2; exit 2 ;;
+  esac
   # The newest installed patch release of this minor version.
   python=$(ls -d "$pyenv_versions/$version".*/bin/python3 2>/dev/null | sort -V | tail -n 1 || true)
   if [ -z "$python" ]; then
@@ -72,31 +86,45 @@ for version in "${versions[@]}"; do
   newest="$work/py$version-numpy-newest"
   oldest="$work/py$version-numpy-oldest"
   rm -rf "$newest" "$oldest"
-  "$python" -m venv "$newest"
-  "$newest/bin/python" -m pip install "${pip_flags[@]}" "$wheel" numpy pytest hypothesis
-  # A copy of the venv (its scripts are not used: everything runs as bin/python -m ...), with
-  # numpy replaced by the oldest supported one; the wheel is named again so that pip re-resolves
-  # its dependencies (matplotlib) against that numpy, as a fresh venv would.
-  cp -a "$newest" "$oldest"
-  sed -i "s|$newest|$oldest|g" "$oldest/pyvenv.cfg"
-  "$oldest/bin/python" -m pip install "${pip_flags[@]}" "$wheel" "numpy==$(oldest_numpy "$version")"
   # Run from an empty directory so that the installed package, not python/, is imported.
   # (A failing suite must not end the script under set -e: its status goes to a file.)
+  # $2: pytest-xdist workers (none when the two suites of a Python run side by side).
   run_suite() {
     local rc=0
     (cd "$1" && "$1/bin/python" -m pytest -q -p no:cacheprovider -c "$root/pyproject.toml" \
-      --rootdir "$root" -m "not slow and not embedded" "$root/tests/python") >"$1/pytest.log" 2>&1 || rc=$?
+      --rootdir "$root" ${2:+-n "$2"} -m "not slow and not embedded" "$root/tests/python") \
+      >"$1/pytest.log" 2>&1 || rc=$?
     echo "$rc" >"$1/pytest.status"
   }
-  if [ "${JOBS:-2}" -ge 2 ]; then
-    run_suite "$oldest" &
-    run_suite "$newest"
-    wait
+  envs=()
+  if [ "$numpys" = both ]; then
+    "$python" -m venv "$newest"
+    "$newest/bin/python" -m pip install "${pip_flags[@]}" "$wheel" numpy pytest hypothesis
+    # A copy of the venv (its scripts are not used: everything runs as bin/python -m ...), with
+    # numpy replaced by the oldest supported one; the wheel is named again so that pip
+    # re-resolves its dependencies (matplotlib) against that numpy, as a fresh venv would.
+    cp -a "$newest" "$oldest"
+    sed -i "s|$newest|$oldest|g" "$oldest/pyvenv.cfg"
+    "$oldest/bin/python" -m pip install "${pip_flags[@]}" "$wheel" "numpy==$(oldest_numpy "$version")"
+    envs=("$oldest" "$newest")
+    if [ "${JOBS:-2}" -ge 2 ]; then
+      run_suite "$oldest" &
+      run_suite "$newest"
+      wait
+    else
+      run_suite "$oldest"
+      run_suite "$newest"
+    fi
   else
-    run_suite "$oldest"
-    run_suite "$newest"
+    env=$newest
+    numpy_req=numpy
+    if [ "$numpys" = oldest ]; then env=$oldest numpy_req="numpy==$(oldest_numpy "$version")"; fi
+    "$python" -m venv "$env"
+    "$env/bin/python" -m pip install "${pip_flags[@]}" "$wheel" "$numpy_req" pytest pytest-xdist hypothesis
+    envs=("$env")
+    run_suite "$env" "${JOBS:-2}"
   fi
-  for env in "$oldest" "$newest"; do
+  for env in "${envs[@]}"; do
     numpy=$("$env/bin/python" -c 'import numpy; print(numpy.__version__)')
     log="$env/pytest.log"
     if [ "$(cat "$env/pytest.status")" = 0 ]; then
