@@ -90,25 +90,42 @@ cmake -S . -B "$BUILD" -G "Unix Makefiles" -DCMAKE_BUILD_TYPE=None \
 # quickstart and the own-controller example of docs/controllers.md; one target, so that its
 # programs are built JOBS at a time (targets named one by one were built one after the other).
 echo "not built under ASan (they replace malloc): $(cat "$BUILD/tests/cpp/malloc_hook_tests.txt")"
+# Step 2's fuzzer is compiled in the background from here on: one more compilation beside the
+# tests' build fills its tail (its last, longest units) instead of following it.
+FUZZ_BUILD=build/fuzz
+mkdir -p "$FUZZ_BUILD/corpus"
+CXXFLAGS_FUZZ="-std=c++17 -O1 -g1 -Wall -Wextra -Wpedantic -Werror -Icpp/include $EIGEN_INCLUDE"
+if have_libfuzzer; then FUZZER=libfuzzer; else FUZZER=standalone; fi
+build_fuzzer() {
+  if [ "$FUZZER" = libfuzzer ]; then
+    # shellcheck disable=SC2086
+    $CCACHE clang++ $CXXFLAGS_FUZZ -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
+      tests/fuzz/fuzz_controllers.cpp -o "$FUZZ_BUILD/fuzz_controllers"
+  else
+    # shellcheck disable=SC2086
+    $CCACHE c++ $CXXFLAGS_FUZZ -Wno-array-bounds $SANITIZE tests/fuzz/fuzz_controllers.cpp \
+      tests/fuzz/standalone_main.cpp -o "$FUZZ_BUILD/fuzz_standalone"
+  fi
+}
+build_fuzzer >"$FUZZ_BUILD/build.log" 2>&1 &
+fuzzer_build=$!
+trap 'kill "$fuzzer_build" 2>/dev/null || true' EXIT  # a failed step 1 ends the build too
 cmake --build "$BUILD" -j "$JOBS" --target sanitizable_tests
 ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" -E "_NOT_BUILT$"
 
 echo "== 2/2: fuzzing every controller's step() and VirtualVelocity for ${FUZZ_SECONDS} s"
-FUZZ_BUILD=build/fuzz
-mkdir -p "$FUZZ_BUILD/corpus"
-CXXFLAGS_FUZZ="-std=c++17 -O1 -g1 -Wall -Wextra -Wpedantic -Werror -Icpp/include $EIGEN_INCLUDE"
-if have_libfuzzer; then
+if ! wait "$fuzzer_build"; then
+  cat "$FUZZ_BUILD/build.log" >&2
+  echo "error: the fuzzer did not build" >&2
+  exit 1
+fi
+trap - EXIT
+if [ "$FUZZER" = libfuzzer ]; then
   echo "libFuzzer: $(clang++ --version | head -n1)"
-  # shellcheck disable=SC2086
-  $CCACHE clang++ $CXXFLAGS_FUZZ -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
-    tests/fuzz/fuzz_controllers.cpp -o "$FUZZ_BUILD/fuzz_controllers"
   (cd "$FUZZ_BUILD" && ./fuzz_controllers -max_total_time="$FUZZ_SECONDS" -seed="$FUZZ_SEED" \
     -max_len=4096 -print_final_stats=1 corpus)
 else
   echo "libFuzzer not available: seeded stand-alone driver ($(c++ --version | head -n1))"
-  # shellcheck disable=SC2086
-  $CCACHE c++ $CXXFLAGS_FUZZ -Wno-array-bounds $SANITIZE tests/fuzz/fuzz_controllers.cpp tests/fuzz/standalone_main.cpp \
-    -o "$FUZZ_BUILD/fuzz_standalone"
   (cd "$FUZZ_BUILD" && ./fuzz_standalone -max_total_time="$FUZZ_SECONDS" -seed="$FUZZ_SEED")
 fi
 echo "sanitizers and fuzzing: no error"
