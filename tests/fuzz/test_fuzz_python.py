@@ -15,20 +15,30 @@ from pathlib import Path
 import pytest
 
 HERE = Path(__file__).resolve().parent
+SELFTEST_TARGETS = HERE / "selftest_targets.py"
+
+
+def run_fuzzer(targets: Path, args: list[str], timeout: float, **env: str):
+    """fuzz_python.py with ``args`` on the targets of ``targets`` (AUVTRACK_FUZZ_TARGETS) and the
+    extra environment ``env``, without the sanitizers' LD_PRELOAD; its completed process."""
+    full_env = dict(os.environ, AUVTRACK_FUZZ_TARGETS=str(targets), **env)
+    full_env.pop("LD_PRELOAD", None)
+    return subprocess.run(
+        [sys.executable, str(HERE / "fuzz_python.py"), *args],
+        env=full_env,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
 
 
 def test_fuzzer_reports_crashes_hangs_and_undocumented_exceptions_only(tmp_path):
     # Ten targets, each called exactly once (cases 0-9 go round the sorted list); a short
     # timeout so that the two long ones are interrupted after 1 s.
-    env = dict(os.environ, AUVTRACK_FUZZ_TARGETS=str(HERE / "selftest_targets.py"))
-    env.pop("LD_PRELOAD", None)
     out = tmp_path / "findings"
-    proc = subprocess.run(
-        [sys.executable, str(HERE / "fuzz_python.py"), "--cases", "10", "--seconds", "120"]
-        + ["--timeout", "1", "--grace", "2", "--out", str(out)],
-        env=env,
-        capture_output=True,
-        text=True,
+    proc = run_fuzzer(
+        SELFTEST_TARGETS,
+        ["--cases", "10", "--seconds", "120", "--timeout", "1", "--grace", "2", "--out", str(out)],
         timeout=300,
     )
     report = proc.stdout
@@ -54,14 +64,10 @@ def test_fuzzer_reports_crashes_hangs_and_undocumented_exceptions_only(tmp_path)
 
 
 def test_fail_on_severe_counts_crashes_and_hangs_but_not_exception_types(tmp_path):
-    env = dict(os.environ, AUVTRACK_FUZZ_TARGETS=str(HERE / "selftest_targets.py"))
-    env.pop("LD_PRELOAD", None)
-    proc = subprocess.run(
-        [sys.executable, str(HERE / "fuzz_python.py"), "--cases", "10", "--seconds", "120"]
-        + ["--timeout", "1", "--grace", "2", "--fail-on", "severe", "--out", str(tmp_path)],
-        env=env,
-        capture_output=True,
-        text=True,
+    proc = run_fuzzer(
+        SELFTEST_TARGETS,
+        ["--cases", "10", "--seconds", "120", "--timeout", "1", "--grace", "2"]
+        + ["--fail-on", "severe", "--out", str(tmp_path)],
         timeout=300,
     )
     report = proc.stdout
@@ -86,15 +92,12 @@ def test_a_case_that_replaces_a_device_is_a_severe_finding_and_the_device_is_mad
         f"    open({str(device) + '.tmp'!r}, 'w').close()\n"
         f"    os.replace({str(device) + '.tmp'!r}, {str(device)!r})\n"
     )
-    env = dict(os.environ, AUVTRACK_FUZZ_TARGETS=str(targets), AUVTRACK_FUZZ_DEVICES=str(device))
-    env.pop("LD_PRELOAD", None)
-    proc = subprocess.run(
-        [sys.executable, str(HERE / "fuzz_python.py"), "--cases", "1", "--seconds", "60"]
-        + ["--fail-on", "severe", "--out", str(tmp_path / "findings")],
-        env=env,
-        capture_output=True,
-        text=True,
+    proc = run_fuzzer(
+        targets,
+        ["--cases", "1", "--seconds", "60", "--fail-on", "severe"]
+        + ["--out", str(tmp_path / "findings")],
         timeout=120,
+        AUVTRACK_FUZZ_DEVICES=str(device),
     )
     report = proc.stdout
     assert proc.returncode == 1, report + proc.stderr
