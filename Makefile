@@ -99,8 +99,8 @@ test-python: install
 # newest numpy, or the one named: tools/test_pythons.sh. `make test` (CI) takes the two ends of
 # both ranges, Python 3.9 with its oldest numpy (1.23.0) and 3.13 with the newest (the main
 # Python, .venv's, runs the whole suite with the newest numpy in test-python): each other Python
-# costs a wheel built from scratch, about 3 minutes of CI's 45, and each other numpy a venv and
-# a suite, about 1.5 (CONTRIBUTING.md, "CI's time budget"). Every supported Python with both
+# costs a wheel built from scratch, a venv and a suite, about 2.6 minutes of CI's 45, and each
+# other numpy about half a minute more (CONTRIBUTING.md, "CI's time budget"). Every supported Python with both
 # numpy versions: make test-pythons PYTHONS="3.9 3.10 3.11 3.12 3.13".
 PYTHONS ?= 3.9:oldest 3.13:newest
 .PHONY: test-pythons
