@@ -42,6 +42,15 @@ struct ScenarioConditions {
     if (const char* e = wrench.check()) return e;
     return noise.check();
   }
+
+  /// Whether these conditions leave the closed loop as simulate() runs it: still water (no
+  /// current's mean, no random current), no disturbance wrench (constant, sinusoid or random)
+  /// and no sensor noise.
+  [[nodiscard]] bool undisturbed() const noexcept {
+    return (current.mean.array() == S(0)).all() && !(current.sigma.array() > S(0)).any() &&
+           (wrench.constant.array() == S(0)).all() && (wrench.amplitude.array() == S(0)).all() &&
+           !(wrench.sigma.array() > S(0)).any() && !noise.any();
+  }
 };
 
 /// One recorded instant of a scenario run.
@@ -96,6 +105,13 @@ struct ScenarioLoop {
   // constant), and the thruster lag's decay factors over dt/2 and dt (dt is fixed).
   bool wrench_varies = false;
   S decay_half = S(1), decay_full = S(1);
+  // Undisturbed conditions and pass-through thrusters (N = 6 only): the loop is simulate()'s
+  // plus the recording's and the peaks' bookkeeping. Each hook then takes its short branch,
+  // which gives the same numbers as the general one (B = I, f = u, d = 0, v_c = 0) without
+  // forming them: the actuators, the current and the disturbance are left untouched.
+  bool quiet = false;
+  bool noisy = false;                // conditions.noise.any()
+  bool measures_every_step = false;  // !noisy and control_every == 1: measured is the state
   State<S> measured, next;
   QuaternionState<S> plant_state;  // carried like simulate()
   Vector6<S> u_command = Vector6<S>::Zero();
@@ -106,10 +122,11 @@ struct ScenarioLoop {
   Forcing<S> forcing_mid = {}, forcing_end = {};
 
   [[nodiscard]] const State<S>& measure(const State<S>& state) {
-    if (!conditions.noise.any()) {
+    if (!noisy) {
       // The controller reads the state itself, not the copy kept for the recording: its loads
-      // then do not wait on the copy's stores.
-      measured = state;
+      // then do not wait on the copy's stores. When the controller runs at every step, what it
+      // measured is the recorded state itself, and no copy is kept.
+      if (!measures_every_step) measured = state;
       return state;
     }
     measured = conditions.noise.measure(state, gen);
@@ -117,27 +134,53 @@ struct ScenarioLoop {
   }
   void command(const Vector6<S>& u) noexcept {
     u_command = u;
+    if constexpr (N == 6) {
+      if (quiet) {  // allocated = saturated = u, never limited
+        f_command = u;
+        outcome.peak_command = larger(outcome.peak_command, u.cwiseAbs().maxCoeff());
+        return;
+      }
+    }
     const ThrusterCommand<S, N> c = actuators.command(u_command);
     f_command = c.allocated;
     limited = c.limited;
-    outcome.peak_command = std::fmax(outcome.peak_command, f_command.cwiseAbs().maxCoeff());
+    outcome.peak_command = larger(outcome.peak_command, f_command.cwiseAbs().maxCoeff());
   }
   void prepare(S) noexcept {
+    if (quiet) {
+      // The applied force is the last command: its peak so far is the commands' peak.
+      outcome.peak_thrust = outcome.peak_command;
+      return;
+    }
     plant.set_current(current.value());
-    outcome.peak_thrust = std::fmax(outcome.peak_thrust, actuators.force().cwiseAbs().maxCoeff());
+    outcome.peak_thrust = larger(outcome.peak_thrust, actuators.force().cwiseAbs().maxCoeff());
     wrench_random = random_wrench ? wrench_noise.value() : Vector6<S>::Zero();
   }
+  /// max(a, b) for the peaks, inline (std::fmax is a library call); b is finite, since a
+  /// controller's u is (controller.hpp's contract), so the result is std::fmax's.
+  [[nodiscard]] static S larger(S a, S b) noexcept { return b > a ? b : a; }
   [[nodiscard]] bool records_rotation_error() const noexcept {
     return detail::records_rotation_error(record_fn);
   }
   void record(std::int64_t index, S t, const State<S>& state, const Reference<S>& ref,
               const Vector6<S>&, S position_error, S rotation_error) {
-    const VectorN& f_applied = actuators.force();
-    const Vector6<S> u_applied = actuators.wrench(f_applied);
-    const Vector6<S> d = conditions.wrench.deterministic(t) + wrench_random;
-    const ScenarioSample<S, N> sample{
-        t,         state,   measured,        ref, u_command,      u_applied,     f_command,
-        f_applied, limited, plant.current(), d,   position_error, rotation_error};
+    const VectorN& f_applied = quiet ? f_command : actuators.force();
+    const Vector6<S> u_applied = quiet ? u_command : actuators.wrench(f_applied);
+    const Vector6<S> d =
+        quiet ? Vector6<S>::Zero() : Vector6<S>(conditions.wrench.deterministic(t) + wrench_random);
+    const ScenarioSample<S, N> sample{t,
+                                      state,
+                                      measures_every_step ? state : measured,
+                                      ref,
+                                      u_command,
+                                      u_applied,
+                                      f_command,
+                                      f_applied,
+                                      limited,
+                                      plant.current(),
+                                      d,
+                                      position_error,
+                                      rotation_error};
     record_fn(index, sample);
   }
   /// The forcing at t + s: tau = B f(s) from the thrusters' lag (its decay factor e over s
@@ -150,6 +193,10 @@ struct ScenarioLoop {
     return f;
   }
   [[nodiscard]] const State<S>& advance(S t, const Vector6<S>&) {
+    if (quiet) {
+      plant_state = rk4_step(plant.vehicle(), plant_state, u_command, dt);
+      return next_state();
+    }
     // RK4 evaluates the forcing at s = 0, dt/2, dt/2 and dt: it is formed once per distinct
     // time, and once per step when it is constant (thrusters without lag or at their target,
     // d(t) without sinusoids), with the same numbers as forming it at every stage.
@@ -164,13 +211,17 @@ struct ScenarioLoop {
     } else {
       plant_state = plant.step_held(plant_state, dt, f0);
     }
-    next.R = Eigen::Quaternion<S>(plant_state.q).toRotationMatrix();
-    next.p = plant_state.p;
-    next.V = plant_state.V;
     if (limited) outcome.saturated_time += dt;
     actuators.advance_by(decay_full);
     current.step(dt, gen);
     wrench_noise.step(dt, gen);
+    return next_state();
+  }
+  /// The State of plant_state (R rebuilt from its quaternion, as simulate() does).
+  [[nodiscard]] const State<S>& next_state() noexcept {
+    next.R = Eigen::Quaternion<S>(plant_state.q).toRotationMatrix();
+    next.p = plant_state.p;
+    next.V = plant_state.V;
     return next;
   }
 };
@@ -211,6 +262,9 @@ ScenarioOutcome<S> run_scenario(const Vehicle<S>& plant_vehicle, Controller& con
       (conditions.wrench.amplitude.array() != S(0)).any(),
       actuators.decay(S(0.5) * options.dt),
       actuators.decay(options.dt),
+      N == 6 && conditions.undisturbed() && actuators.pass_through(),
+      conditions.noise.any(),
+      !conditions.noise.any() && options.control_every == 1,
       initial,
       initial,
       QuaternionState<S>::from(initial)};

@@ -111,6 +111,11 @@ class Thrusters {
     const Matrix6<S> BBt = params_.B * params_.B.transpose();
     pinv_ = params_.B.transpose() * Eigen::LLT<Matrix6<S>>(BBt).solve(Matrix6<S>::Identity());
     if constexpr (N == 6) direct_ = params_.B == Matrix6<S>::Identity() && pinv_ == params_.B;
+    // Limits that no finite force reaches never change a command, whatever the saturation mode.
+    const bool unlimited = params_.saturation == Saturation::none ||
+                           ((params_.f_min.array() == -std::numeric_limits<S>::infinity()).all() &&
+                            (params_.f_max.array() == std::numeric_limits<S>::infinity()).all());
+    pass_through_ = direct_ && unlimited && params_.time_constant == S(0);
     reset();
   }
 
@@ -125,6 +130,11 @@ class Thrusters {
   /// commanded (limits per axis). allocate() and wrench() then return their argument, which for
   /// finite values is what the products with the identity give.
   [[nodiscard]] bool direct() const noexcept { return direct_; }
+
+  /// Whether the thrusters apply any finite command as it is, at once: direct(), no lag
+  /// (time_constant 0) and no limit that a finite force reaches (or Saturation::none). Then
+  /// command(u) gives allocated = saturated = force() = u and limited = false.
+  [[nodiscard]] bool pass_through() const noexcept { return pass_through_; }
 
   /// The minimum-norm forces with B f = u: f = B^+ u (exact when unsaturated, since rank B = 6).
   [[nodiscard]] VectorN allocate(const Vector6<S>& u) const noexcept {
@@ -234,7 +244,8 @@ class Thrusters {
   Parameters params_;
   Eigen::Matrix<S, N, 6> pinv_;
   VectorN force_, target_;
-  bool direct_ = false;  ///< B == B^+ == I (N == 6 only)
+  bool direct_ = false;        ///< B == B^+ == I (N == 6 only)
+  bool pass_through_ = false;  ///< see pass_through()
 };
 
 #if defined(__cpp_exceptions)
