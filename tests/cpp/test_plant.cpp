@@ -347,6 +347,114 @@ TEST(ScenarioLoop, WithoutDisturbancesItIsTheClosedLoopOfSimulate) {
   }
 }
 
+/// Every field of a scenario sample, copied (the sample holds references).
+struct RecordedSample {
+  double t;
+  Stated state, measured;
+  Reference<double> reference;
+  Vector6<double> u_command, u_applied, f_command, f_applied;
+  bool limited;
+  Vector3<double> current;
+  Vector6<double> disturbance;
+  double position_error, rotation_error;
+};
+
+std::vector<RecordedSample> undisturbed_run(const Thrusters<double, 6>& thrusters,
+                                            const ScenarioConditions<double>& conditions,
+                                            std::int64_t control_every,
+                                            ScenarioOutcome<double>& outcome) {
+  const Vehicled vehicle(odin_surrogate<double>());
+  const Helix<double> helix;
+  Stated x0;
+  x0.p << 5, 0, 0;
+  SimulationOptions<double> opt;
+  opt.duration = 3.0;
+  opt.dt = 1e-3;
+  opt.control_every = control_every;
+  opt.record_every = 2;
+  HierarchicalRise<double> controller;
+  std::mt19937_64 gen(1);
+  std::vector<RecordedSample> out;
+  outcome = run_scenario(vehicle, controller, helix, thrusters, conditions, x0, opt, gen,
+                         [&](std::int64_t, const ScenarioSample<double, 6>& s) {
+                           out.push_back({s.t, s.state, s.measured, s.reference, s.u_command,
+                                          s.u_applied, s.f_command, s.f_applied, s.limited,
+                                          s.current, s.disturbance, s.position_error,
+                                          s.rotation_error});
+                         });
+  return out;
+}
+
+TEST(ScenarioLoop, UndisturbedShortPathGivesTheGeneralPathsNumbers) {
+  // Undisturbed conditions with pass-through thrusters take the loop's short path (the
+  // actuators, the current and the disturbance untouched); finite limits that no command
+  // reaches make the thrusters not pass-through, so the same run takes the general path. Every
+  // recorded number and the outcome must be the same.
+  ThrusterParameters<double, 6> tp;
+  tp.B.setIdentity();
+  tp.saturation = Saturation::none;
+  const Thrusters<double, 6> through(tp);
+  tp.saturation = Saturation::scale;
+  tp.f_max.setConstant(1e9);
+  tp.f_min.setConstant(-1e9);
+  const Thrusters<double, 6> unreached(tp);
+  ASSERT_TRUE(through.pass_through());
+  ASSERT_FALSE(unreached.pass_through());
+  const ScenarioConditions<double> still;
+  ASSERT_TRUE(still.undisturbed());
+  for (const std::int64_t control_every : {1, 3}) {
+    ScenarioOutcome<double> short_outcome, general_outcome;
+    const auto a = undisturbed_run(through, still, control_every, short_outcome);
+    const auto b = undisturbed_run(unreached, still, control_every, general_outcome);
+    ASSERT_EQ(a.size(), b.size());
+    ASSERT_GT(a.size(), 900u);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a[i].t, b[i].t) << i;
+      ASSERT_EQ(a[i].state.R, b[i].state.R) << i;
+      ASSERT_EQ(a[i].state.p, b[i].state.p) << i;
+      ASSERT_EQ(a[i].state.V, b[i].state.V) << i;
+      ASSERT_EQ(a[i].measured.p, b[i].measured.p) << i;
+      ASSERT_EQ(a[i].measured.V, b[i].measured.V) << i;
+      ASSERT_EQ(a[i].measured.R, b[i].measured.R) << i;
+      ASSERT_EQ(a[i].reference.p, b[i].reference.p) << i;
+      ASSERT_EQ(a[i].u_command, b[i].u_command) << i;
+      ASSERT_EQ(a[i].u_applied, b[i].u_applied) << i;
+      ASSERT_EQ(a[i].f_command, b[i].f_command) << i;
+      ASSERT_EQ(a[i].f_applied, b[i].f_applied) << i;
+      ASSERT_EQ(a[i].limited, b[i].limited) << i;
+      ASSERT_EQ(a[i].current, b[i].current) << i;
+      ASSERT_EQ(a[i].disturbance, b[i].disturbance) << i;
+      ASSERT_EQ(a[i].position_error, b[i].position_error) << i;
+      ASSERT_EQ(a[i].rotation_error, b[i].rotation_error) << i;
+    }
+    // With control_every > 1 the recorded measurement is the last control step's state: the
+    // sample of step 104 holds the state measured at step 102 (sample 51).
+    if (control_every == 3) {
+      EXPECT_EQ(a[52].measured.V, a[51].state.V);
+      EXPECT_NE(a[52].measured.V, a[52].state.V);
+    }
+    EXPECT_EQ(short_outcome.samples, general_outcome.samples);
+    EXPECT_EQ(short_outcome.peak_command, general_outcome.peak_command);
+    EXPECT_EQ(short_outcome.peak_thrust, general_outcome.peak_thrust);
+    EXPECT_GT(short_outcome.peak_thrust, 10.0);  // the 5 m start asks for large forces
+    EXPECT_EQ(short_outcome.saturated_time, 0.0);
+    EXPECT_EQ(general_outcome.saturated_time, 0.0);
+  }
+  // A current of zero mean and spread is still water, and a zero disturbance none.
+  ScenarioConditions<double> other = still;
+  other.current.time_constant = 10;
+  other.wrench.frequency.setConstant(1.0);
+  EXPECT_TRUE(other.undisturbed());
+  other.wrench.amplitude[2] = 0.5;
+  EXPECT_FALSE(other.undisturbed());
+  other = still;
+  other.current.mean[0] = 0.1;
+  EXPECT_FALSE(other.undisturbed());
+  other = still;
+  other.noise.attitude = 1e-3;
+  EXPECT_FALSE(other.undisturbed());
+}
+
 TEST(ScenarioLoop, FloatScenarioRuns) {
   VehicleParameters<float> p;
   p.M.diagonal() << 189, 189, 189, 5.3f, 5.3f, 5.3f;

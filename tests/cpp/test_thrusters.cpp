@@ -223,6 +223,34 @@ TEST(Thrusters, DirectShortcutIsTheProductWithTheIdentity) {
   EXPECT_FALSE(permuted.direct());
 }
 
+TEST(Thrusters, PassThroughMeansEveryFiniteCommandIsAppliedAsItIs) {
+  ThrusterParameters<double, 6> p;
+  p.B.setIdentity();
+  p.saturation = Saturation::scale;  // infinite limits: no mode changes a finite command
+  test::Random<double> rng(23u);
+  Thrusters<double, 6> through(p);
+  EXPECT_TRUE(through.pass_through());
+  for (int i = 0; i < 20; ++i) {
+    const Vector6<double> u = rng.vector6(1e6);
+    const ThrusterCommand<double, 6> c = through.command(u);
+    EXPECT_EQ(c.allocated, u);
+    EXPECT_EQ(c.saturated, u);
+    EXPECT_FALSE(c.limited);
+    EXPECT_EQ(through.force(), u);
+  }
+  p.saturation = Saturation::clip;
+  EXPECT_TRUE((Thrusters<double, 6>(p).pass_through()));
+  p.f_max.setConstant(1e9);  // finite limits: a command may reach them
+  EXPECT_FALSE((Thrusters<double, 6>(p).pass_through()));
+  p.saturation = Saturation::none;  // ... unless they are ignored
+  EXPECT_TRUE((Thrusters<double, 6>(p).pass_through()));
+  p.time_constant = 0.05;  // a lag: the force follows the command
+  EXPECT_FALSE((Thrusters<double, 6>(p).pass_through()));
+  p.time_constant = 0;
+  p.B.col(0).swap(p.B.col(1));  // not direct
+  EXPECT_FALSE((Thrusters<double, 6>(p).pass_through()));
+}
+
 TEST(Thrusters, DecayFactorsGiveTheForcesOfForceAt) {
   // A loop with a fixed step forms exp(-s / T) once (decay) and reuses it: the same forces as
   // force_at and advance, bit for bit; steady() says when the forces cannot change.
