@@ -375,13 +375,13 @@ std::vector<RecordedSample> undisturbed_run(const Thrusters<double, 6>& thruster
   HierarchicalRise<double> controller;
   std::mt19937_64 gen(1);
   std::vector<RecordedSample> out;
-  outcome = run_scenario(vehicle, controller, helix, thrusters, conditions, x0, opt, gen,
-                         [&](std::int64_t, const ScenarioSample<double, 6>& s) {
-                           out.push_back({s.t, s.state, s.measured, s.reference, s.u_command,
-                                          s.u_applied, s.f_command, s.f_applied, s.limited,
-                                          s.current, s.disturbance, s.position_error,
-                                          s.rotation_error});
-                         });
+  outcome =
+      run_scenario(vehicle, controller, helix, thrusters, conditions, x0, opt, gen,
+                   [&](std::int64_t, const ScenarioSample<double, 6>& s) {
+                     out.push_back({s.t, s.state, s.measured, s.reference, s.u_command, s.u_applied,
+                                    s.f_command, s.f_applied, s.limited, s.current, s.disturbance,
+                                    s.position_error, s.rotation_error});
+                   });
   return out;
 }
 
