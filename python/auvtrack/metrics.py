@@ -184,6 +184,24 @@ def window_mask(t: npt.ArrayLike, window: Sequence[float] | None = None) -> np.n
     return mask
 
 
+def _windowed(
+    a: dict[str, npt.NDArray[np.float64]], window: Sequence[float] | None, *names: str
+) -> list[npt.NDArray[np.float64]]:
+    """The samples of ``a[name]`` for each name within ``window`` (:func:`window_mask`), as
+    C-contiguous arrays: the same arrays as indexing with the mask, without that copy when the
+    window is the whole run (an array that is C-contiguous already is returned as it is)."""
+    if window is None:
+        return [np.ascontiguousarray(a[n]) for n in names]
+    mask = window_mask(a["t"], window)
+    return [a[n][mask] for n in names]
+
+
+def _column_max(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """``x.max(axis=0)`` of an (n, k) array, along contiguous rows of its transpose: the same
+    numbers (a maximum does not depend on the order), several times faster for a narrow x."""
+    return np.ascontiguousarray(x.T).max(axis=1)
+
+
 def input_amplitudes(
     result: Any, window: Sequence[float] | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -224,9 +242,9 @@ def input_amplitudes(
     [1.0, 2.0, 0.0, 0.0, 0.0, 3.0]
     """
     a = _arrays(result, need_u=True)
-    mask = window_mask(a["t"], window)
-    absu = np.abs(a["u"][mask])
-    return absu.max(axis=0), absu.mean(axis=0)
+    (u,) = _windowed(a, window, "u")
+    absu = np.abs(u)
+    return _column_max(absu), absu.mean(axis=0)
 
 
 def rms_errors(result: Any, window: Sequence[float] | None = None) -> ErrorPair:
@@ -250,11 +268,8 @@ def rms_errors(result: Any, window: Sequence[float] | None = None) -> ErrorPair:
         If ``result`` is malformed or ``window`` is malformed or empty.
     """
     a = _arrays(result, need_errors=True)
-    mask = window_mask(a["t"], window)
-    return ErrorPair(
-        float(np.sqrt(np.mean(a["position_error"][mask] ** 2))),
-        float(np.sqrt(np.mean(a["rotation_error"][mask] ** 2))),
-    )
+    ep, er = _windowed(a, window, "position_error", "rotation_error")
+    return ErrorPair(float(np.sqrt(np.mean(ep**2))), float(np.sqrt(np.mean(er**2))))
 
 
 def max_errors(result: Any, window: Sequence[float] | None = None) -> ErrorPair:
@@ -278,10 +293,8 @@ def max_errors(result: Any, window: Sequence[float] | None = None) -> ErrorPair:
         If ``result`` is malformed or ``window`` is malformed or empty.
     """
     a = _arrays(result, need_errors=True)
-    mask = window_mask(a["t"], window)
-    return ErrorPair(
-        float(np.max(a["position_error"][mask])), float(np.max(a["rotation_error"][mask]))
-    )
+    ep, er = _windowed(a, window, "position_error", "rotation_error")
+    return ErrorPair(float(np.max(ep)), float(np.max(er)))
 
 
 def final_errors(result: Any, last: float = 1.0) -> ErrorPair:
@@ -398,9 +411,8 @@ def control_energy(result: Any, window: Sequence[float] | None = None) -> float:
         If ``result`` is malformed or ``window`` is malformed or empty.
     """
     a = _arrays(result, need_u=True)
-    mask = window_mask(a["t"], window)
-    t = a["t"][mask]
-    q = np.sum(a["u"][mask] ** 2, axis=1)
+    t, u = _windowed(a, window, "t", "u")
+    q = np.sum(u**2, axis=1)
     if t.size < 2:
         return 0.0
     return float(np.sum(0.5 * (q[1:] + q[:-1]) * np.diff(t)))

@@ -386,7 +386,7 @@ def sample(
     for i, child in enumerate(children):
         rng = np.random.default_rng(child)
         run_seed = int(child.generate_state(1, np.uint64)[0])
-        data = copy.deepcopy(base)
+        data = _copy_data(base)
         sampled: dict[str, float] = {}
         _sample_initial(dists["initial"], rng, data, sampled, R0, p0, V0)
         _sample_mismatch(dists["mismatch"], rng, data, sampled)
@@ -396,6 +396,21 @@ def sample(
             RunSpec(i, run_seed, data, sc.base_dir, sc.source, sampled, cfg["envelope_points"])
         )
     return specs
+
+
+def _copy_data(x: Any) -> Any:
+    """``copy.deepcopy`` of a scenario's data: its dicts, lists and tuples copied here (what
+    a parsed file holds, several times faster than deepcopy's general machinery), anything else
+    by ``copy.deepcopy``."""
+    if isinstance(x, dict):
+        return {k: _copy_data(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_copy_data(v) for v in x]
+    if isinstance(x, tuple):
+        return tuple(_copy_data(v) for v in x)
+    if isinstance(x, (str, int, float, bool)) or x is None:
+        return x
+    return copy.deepcopy(x)
 
 
 def _sample_initial(

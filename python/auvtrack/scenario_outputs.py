@@ -56,7 +56,7 @@ def summarize(result: ScenarioResult, sc: Scenario) -> dict[str, Any]:
     rms = metrics.rms_errors(checked)
     mx = metrics.max_errors(checked)
     max_u, mean_u = metrics.input_amplitudes(checked)
-    max_uc = np.abs(result.u_command).max(axis=0)
+    max_uc = metrics._column_max(np.abs(result.u_command))
     covered = float(result.t[-1] - result.t[0]) if result.t.size > 1 else 0.0
     ok = (not result.diverged) and final.position < s["position"] and final.rotation < s["rotation"]
     return {
