@@ -121,6 +121,9 @@ struct ScenarioLoop {
   // advance()'s forcing at dt/2 and dt when it varies within a step.
   Forcing<S> forcing_mid = {}, forcing_end = {};
 
+  /// Whether the controller reads the true state at every step (no noise, control_every 1):
+  /// then the loop skeleton passes the state itself and does not call measure().
+  [[nodiscard]] bool measures_state() const noexcept { return measures_every_step; }
   [[nodiscard]] const State<S>& measure(const State<S>& state) {
     if (!noisy) {
       // The controller reads the state itself, not the copy kept for the recording: its loads

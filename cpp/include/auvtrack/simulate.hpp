@@ -152,7 +152,11 @@ SimulationOutcome<S> closed_loop(Controller& controller, const Traj& trajectory,
       break;
     }
     if (until_control == 0) {
-      u = controller.step(t, loop.measure(state), ref, control_dt);
+      // A loop whose controller reads the true state says so (measures_state()): the controller
+      // is then called on `state` itself, whose finiteness checks (controller.hpp's contract)
+      // the compiler shares with diverged()'s above.
+      u = loop.measures_state() ? controller.step(t, state, ref, control_dt)
+                                : controller.step(t, loop.measure(state), ref, control_dt);
       if (controller.fault() != Fault::none) {
         outcome.diverged = true;
         outcome.diverged_at = t;
@@ -187,6 +191,7 @@ struct NominalLoop {
   QuaternionState<S> plant;
   State<S> next;
 
+  [[nodiscard]] static constexpr bool measures_state() noexcept { return true; }
   [[nodiscard]] const State<S>& measure(const State<S>& state) const noexcept { return state; }
   void command(const Vector6<S>&) const noexcept {}
   void prepare(S) const noexcept {}
