@@ -674,8 +674,11 @@ def summarize_rows(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     for key in _SUMMARY_KEYS:
         v = np.array([r.get(key, np.nan) for r in rows], dtype=float)
         finite = v[np.isfinite(v)]
+        # One call for every percentile: the same numbers as one call each, a fifth the cost.
         stats = (
-            {f"p{q}": float(np.percentile(finite, q)) for q in _PERCENTILES} if finite.size else {}
+            {f"p{q}": float(x) for q, x in zip(_PERCENTILES, np.percentile(finite, _PERCENTILES))}
+            if finite.size
+            else {}
         )
         if finite.size:
             stats["max"] = float(finite.max())
