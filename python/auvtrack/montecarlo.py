@@ -399,9 +399,10 @@ def sample(
 
 
 def _copy_data(x: Any) -> Any:
-    """``copy.deepcopy`` of a scenario's data: its dicts, lists and tuples copied here (what
-    a parsed file holds, several times faster than deepcopy's general machinery), anything else
-    by ``copy.deepcopy``."""
+    """A deep copy of a scenario's plain data: its dicts (as plain dicts), lists and tuples
+    copied here (what a parsed file holds; several times faster than ``copy.deepcopy``'s
+    general machinery), numbers, strings and None shared (immutable), anything else by
+    ``copy.deepcopy``."""
     if isinstance(x, dict):
         return {k: _copy_data(v) for k, v in x.items()}
     if isinstance(x, list):

@@ -107,7 +107,8 @@ namespace detail {
 ///  1. ref = trajectory.at(t); stop as diverged on a non-finite state, |V| > max_speed or
 ///     |p - p_d| > max_position_error;
 ///  2. when k is a multiple of control_every: u = controller.step(t, loop.measure(state), ref,
-///     control_every dt); stop on a fault; loop.command(u);
+///     control_every dt), or on `state` itself when loop.measures_state() (a loop whose
+///     controller reads the true state); stop on a fault; loop.command(u);
 ///  3. loop.prepare(t) (per-step bookkeeping before recording);
 ///  4. when k is a multiple of record_every: loop.record(index, t, state, ref, u,
 ///     position_error, rotation_error), the rotation error NaN when
