@@ -313,15 +313,27 @@ struct Trace {
   std::vector<Eigen::Matrix<double, 8, 1>> f;
 };
 
-TEST(ScenarioLoop, WithoutDisturbancesItIsTheClosedLoopOfSimulate) {
-  const Vehicled vehicle(odin_surrogate<double>());
-  const Helix<double> helix;
+/// The paper's start on the helix, 5 m off its axis, at rest.
+Stated helix_start() {
   Stated x0;
   x0.p << 5, 0, 0;
+  return x0;
+}
+
+/// 3 s at dt = 1 ms, the controller every control_every steps.
+SimulationOptions<double> three_seconds(std::int64_t control_every) {
   SimulationOptions<double> opt;
   opt.duration = 3.0;
   opt.dt = 1e-3;
-  opt.control_every = 2;
+  opt.control_every = control_every;
+  return opt;
+}
+
+TEST(ScenarioLoop, WithoutDisturbancesItIsTheClosedLoopOfSimulate) {
+  const Vehicled vehicle(odin_surrogate<double>());
+  const Helix<double> helix;
+  const Stated x0 = helix_start();
+  const SimulationOptions<double> opt = three_seconds(2);
   std::vector<Vector3<double>> pa, pb;
   std::vector<Vector6<double>> ua, ub;
   HierarchicalRise<double> c1, c2;
@@ -365,18 +377,13 @@ std::vector<RecordedSample> undisturbed_run(const Thrusters<double, 6>& thruster
                                             ScenarioOutcome<double>& outcome) {
   const Vehicled vehicle(odin_surrogate<double>());
   const Helix<double> helix;
-  Stated x0;
-  x0.p << 5, 0, 0;
-  SimulationOptions<double> opt;
-  opt.duration = 3.0;
-  opt.dt = 1e-3;
-  opt.control_every = control_every;
+  SimulationOptions<double> opt = three_seconds(control_every);
   opt.record_every = 2;
   HierarchicalRise<double> controller;
   std::mt19937_64 gen(1);
   std::vector<RecordedSample> out;
   outcome =
-      run_scenario(vehicle, controller, helix, thrusters, conditions, x0, opt, gen,
+      run_scenario(vehicle, controller, helix, thrusters, conditions, helix_start(), opt, gen,
                    [&](std::int64_t, const ScenarioSample<double, 6>& s) {
                      out.push_back({s.t, s.state, s.measured, s.reference, s.u_command, s.u_applied,
                                     s.f_command, s.f_applied, s.limited, s.current, s.disturbance,
