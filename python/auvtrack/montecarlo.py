@@ -368,6 +368,16 @@ def sample(
         For a bad ``[montecarlo]`` section (naming the key), or bad ``runs``/``seed``.
     """
     _checks.require(sc, scn.Scenario, func="sample", arg="sc", allowed="a Scenario")
+    return list(_sampler(sc, runs, seed)[3])
+
+
+def _sampler(
+    sc: scn.Scenario, runs: Optional[int], seed: Optional[int]
+) -> tuple[int, int, int, Iterator[RunSpec]]:
+    """:func:`sample`'s checks, done at once, and its runs, drawn one by one as the iterator is
+    advanced (so that :func:`run` starts the first runs while it draws the next ones): the
+    number of runs, the seed, the envelope points and the iterator of the RunSpecs. Raises what
+    :func:`sample` raises, before the first run is drawn."""
     cfg = _parse(sc.montecarlo or {}, sc.source)
     runs = cfg["runs"] if runs is None else runs
     seed = cfg["seed"] if seed is None else seed
@@ -376,10 +386,15 @@ def sample(
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
     check_study_memory(sc, int(runs), cfg["envelope_points"])
+    points = int(cfg["envelope_points"])
+    return int(runs), int(seed), points, _draw_runs(sc, cfg, int(runs), int(seed))
+
+
+def _draw_runs(sc: scn.Scenario, cfg: Mapping[str, Any], runs: int, seed: int) -> Iterator[RunSpec]:
+    """The RunSpecs of :func:`sample`, one at a time (cfg: ``_parse`` of ``[montecarlo]``)."""
     dists = cfg["distributions"]
     base = copy.deepcopy(sc.data)
-    children = np.random.SeedSequence(int(seed)).spawn(int(runs))
-    specs = []
+    children = np.random.SeedSequence(seed).spawn(runs)
     R0 = np.asarray(sc.initial.R)
     p0 = np.asarray(sc.initial.p)
     V0 = np.asarray(sc.initial.V)
@@ -392,10 +407,7 @@ def sample(
         _sample_mismatch(dists["mismatch"], rng, data, sampled)
         _sample_current(dists["current"], rng, data, sampled)
         _sample_noise(dists["noise"], rng, data, sampled)
-        specs.append(
-            RunSpec(i, run_seed, data, sc.base_dir, sc.source, sampled, cfg["envelope_points"])
-        )
-    return specs
+        yield RunSpec(i, run_seed, data, sc.base_dir, sc.source, sampled, cfg["envelope_points"])
 
 
 def _copy_data(x: Any) -> Any:
@@ -938,13 +950,15 @@ def run(
         or not 1 <= max_workers <= 4096
     ):
         raise ValueError(f"max_workers must be an integer >= 1 and <= 4096, got {max_workers!r}")
-    specs = sample(sc, runs=runs, seed=seed)
+    # The runs are drawn one by one as they are submitted: the first ones run while the next
+    # ones are drawn (the checks are done before any is).
+    count, cfg_seed, points, specs = _sampler(sc, runs, seed)
     workers = int(max_workers or os.cpu_count() or 2)
     if executor is None and client is None:
-        check_study_memory(sc, len(specs), specs[0].envelope_points, min(workers, len(specs)))
-    if len(specs) > 1 and not random_sources(sc):
+        check_study_memory(sc, count, points, min(workers, count))
+    if count > 1 and not random_sources(sc):
         warnings.warn(
-            f"{sc.source}: the {len(specs)} runs of this study are all the same: the scenario "
+            f"{sc.source}: the {count} runs of this study are all the same: the scenario "
             "has no [montecarlo.*] distribution that varies and no random process (sensor "
             "noise, current or disturbance sigma); add distributions (docs: Scenarios, "
             "Monte-Carlo studies) or run it once with `auvtrack simulate`",
@@ -953,7 +967,6 @@ def run(
         )
     if client is not None:
         executor = client.get_executor()
-    cfg_seed = _parse(sc.montecarlo or {}, sc.source)["seed"] if seed is None else seed
     own_threads = executor is None
     own = executor is None or client is not None
     pool = cf.ThreadPoolExecutor(max_workers=workers) if executor is None else executor
@@ -965,7 +978,7 @@ def run(
     if progress is True:
         from tqdm import tqdm
 
-        bar = tqdm(total=len(specs), desc=sc.name[:40], unit="run", leave=False)
+        bar = tqdm(total=count, desc=sc.name[:40], unit="run", leave=False)
     rows: list[dict[str, Any]] = []
     futures: dict[cf.Future, RunSpec] = {}
     interrupted = False
@@ -984,7 +997,7 @@ def run(
             if bar is not None:
                 bar.update(1)
             if callback is not None:
-                callback(len(rows), len(specs))
+                callback(len(rows), count)
     except KeyboardInterrupt:
         interrupted = True
         if token is not None:
@@ -1007,9 +1020,9 @@ def run(
             if fut.exception() is not None and not _is_failure(fut.exception()):
                 continue  # stopped by the cancellation: not a result
             rows.append(_row_of(fut, spec))
-        result = _assemble(sc, rows, specs[0].envelope_points, cfg_seed, len(specs), True)
+        result = _assemble(sc, rows, points, cfg_seed, count, True)
         raise StudyInterrupted(result)
-    return _assemble(sc, rows, specs[0].envelope_points, cfg_seed, len(specs), False)
+    return _assemble(sc, rows, points, cfg_seed, count, False)
 
 
 def _is_failure(error: Optional[BaseException]) -> bool:
