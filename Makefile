@@ -100,8 +100,8 @@ test-python: install
 # both ranges, Python 3.9 with its oldest numpy (1.23.0) and 3.13 with the newest (the main
 # Python, .venv's, runs the whole suite with the newest numpy in test-python): each other Python
 # costs a wheel built from scratch, a venv and a suite, about 2.6 minutes of CI's 45, and each
-# other numpy about half a minute more (CONTRIBUTING.md, "CI's time budget"). Every supported Python with both
-# numpy versions: make test-pythons PYTHONS="3.9 3.10 3.11 3.12 3.13".
+# other numpy about half a minute more (CONTRIBUTING.md, "CI's time budget"). Every supported
+# Python with both numpy versions: make test-pythons PYTHONS="3.9 3.10 3.11 3.12 3.13".
 PYTHONS ?= 3.9:oldest 3.13:newest
 .PHONY: test-pythons
 test-pythons:

@@ -122,14 +122,15 @@ struct ScenarioLoop {
   Forcing<S> forcing_mid = {}, forcing_end = {};
 
   /// Whether the controller reads the true state at every step (no noise, control_every 1):
-  /// then the loop skeleton passes the state itself and does not call measure().
+  /// then the loop skeleton passes the state itself and does not call measure(), and what the
+  /// controller measured is the recorded state itself (no copy is kept).
   [[nodiscard]] bool measures_state() const noexcept { return measures_every_step; }
   [[nodiscard]] const State<S>& measure(const State<S>& state) {
     if (!noisy) {
-      // The controller reads the state itself, not the copy kept for the recording: its loads
-      // then do not wait on the copy's stores. When the controller runs at every step, what it
-      // measured is the recorded state itself, and no copy is kept.
-      if (!measures_every_step) measured = state;
+      // The controller reads the state itself, not the copy kept for the recording (the
+      // measurement held until the next control step): its loads then do not wait on the
+      // copy's stores.
+      measured = state;
       return state;
     }
     measured = conditions.noise.measure(state, gen);
@@ -247,6 +248,7 @@ ScenarioOutcome<S> run_scenario(const Vehicle<S>& plant_vehicle, Controller& con
                                 const SimulationOptions<S>& options, Gen& gen, Recorder&& record,
                                 Stop&& stop = Stop{}) {
   ScenarioOutcome<S> outcome;
+  const bool noisy = conditions.noise.any();
   Thrusters<S, N> actuators = thrusters;
   actuators.reset();
   GaussMarkov<S, 6> wrench_noise = conditions.wrench.process();
@@ -266,8 +268,8 @@ ScenarioOutcome<S> run_scenario(const Vehicle<S>& plant_vehicle, Controller& con
       actuators.decay(S(0.5) * options.dt),
       actuators.decay(options.dt),
       N == 6 && conditions.undisturbed() && actuators.pass_through(),
-      conditions.noise.any(),
-      !conditions.noise.any() && options.control_every == 1,
+      noisy,
+      !noisy && options.control_every == 1,
       initial,
       initial,
       QuaternionState<S>::from(initial)};
