@@ -244,10 +244,15 @@ void run_lanes(Feedforward feedforward, const LaneRun* runs, int count, const La
 
   unsigned active = (1u << count) - 1u;
   Stage<L> stage;
+  // The largest |u_i| of each lane's applied commands (LaneRun::peak_input).
+  L peak = L(0.0);
   const auto finish = [&](unsigned lanes, bool diverged, double t, Fault fault, bool stopped) {
     stage.flush(runs, count, active);
+    alignas(64) double peaks[L::size];
+    peak.store_aligned(peaks);
     for (int i = 0; i < count; ++i) {
       if (((lanes & active) >> i & 1u) == 0) continue;
+      if (runs[i].peak_input != nullptr) *runs[i].peak_input = peaks[i];
       SimulationOutcome<double>& out = *runs[i].outcome;
       out.samples = stage.written;
       out.diverged = diverged;
@@ -294,6 +299,11 @@ void run_lanes(Feedforward feedforward, const LaneRun* runs, int count, const La
       const unsigned overflow = ~mask_bits(state_ok) & active;
       if (overflow != 0) finish(overflow, true, t, Fault::state_overflow, false);
       if (active == 0) break;
+      // The lanes still active applied u (a lane that faulted above finished without it), as
+      // the scenario loop's command(u) does after the same checks.
+      L largest = xsimd::abs(u[0]);
+      for (int j = 1; j < 6; ++j) largest = xsimd::max(largest, xsimd::abs(u[j]));
+      peak = xsimd::max(peak, largest);
       until_control = options.control_every;
     }
     --until_control;

@@ -82,6 +82,11 @@ struct LaneRun {
   const void* trajectory;         ///< passed to the ReferenceFn
   LaneRecord record;
   SimulationOutcome<double>* outcome;  ///< written when the run ends
+  /// When not null, set when the run ends to the largest |u_i| of the commands it applied: every
+  /// control step that passed the controller contract's checks, the last one included (0 when
+  /// it ended before its first). It is run_scenario()'s peak_command, and its peak_thrust, for
+  /// ideal actuators (B = I, no limits, no lag), which a study's lane runs need (montecarlo.py).
+  double* peak_input = nullptr;
 };
 
 /// The shared time grid and limits (SimulationOptions<double>, validated).

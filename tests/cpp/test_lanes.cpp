@@ -230,7 +230,8 @@ std::vector<Recorded> lane_runs(lanes::Path path, const std::vector<Vehicle<doub
                                 const std::vector<const T*>& trajectories,
                                 const std::vector<State<double>>& initials,
                                 const SimulationOptions<double>& options,
-                                unsigned keep = (1u << kSampleFieldCount) - 1u) {
+                                unsigned keep = (1u << kSampleFieldCount) - 1u,
+                                std::vector<double>* peaks = nullptr) {
   const int runs = int(initials.size());
   std::vector<Recorded> recs;
   recs.reserve(runs);
@@ -243,6 +244,10 @@ std::vector<Recorded> lane_runs(lanes::Path path, const std::vector<Vehicle<doub
     lane[i].trajectory = trajectories[i];
     lane[i].record = recs[i].record(keep);
     lane[i].outcome = &recs[i].outcome;
+  }
+  if (peaks != nullptr) {
+    peaks->assign(runs, -1.0);  // -1: a value the lanes did not write
+    for (int i = 0; i < runs; ++i) lane[i].peak_input = &(*peaks)[i];
   }
   const bool general = !(vehicles[0].diagonal() && vehicles[0].restoring_free());
   const lanes::Law law = std::is_same_v<C, HierarchicalRise<double>>
@@ -538,6 +543,70 @@ TEST(LaneGroups, ADivergingLaneDropsOutWithoutDisturbingTheOthers) {
     if (w >= 4) {
       EXPECT_EQ(mixed[2].outcome.fault, Fault::non_finite_output);
     }
+  }
+}
+
+/// The largest |u_i| of a run's first n samples (recorded every step, u held between control
+/// steps: the largest command the run applied).
+double largest_input(const Recorded& rec, std::int64_t n) {
+  double m = 0.0;
+  for (std::int64_t k = 0; k < 6 * n; ++k) m = std::max(m, std::abs(rec.u[k]));
+  return m;
+}
+
+TEST(LaneGroups, EachLaneReportsTheLargestInputItApplied) {
+  // Controller 1+ from perturbed starts, controlled every 3rd step and recorded every step, so
+  // that the recording holds every command: the lane's peak_input is the largest |u_i| of its
+  // own samples exactly (the lane's u) and of the scalar run's within Controller 1+'s tolerance
+  // (1e-9 N). A lane that diverges at t = 0 applied nothing (0); one that faults does not count
+  // the command of the faulted step; a null peak_input is not written.
+  test::Random<double> rng(3);
+  const Vehicle<double> vehicle(odin_surrogate<double>());
+  const Helix<double> helix;
+  SimulationOptions<double> options;
+  options.duration = 2.0;
+  options.control_every = 3;
+  HierarchicalAdaptiveGains<double> gains, huge;
+  huge.k1 = 1e300;  // u overflows at the first control step: Fault::non_finite_output
+  for (lanes::Path path : supported_lane_paths()) {
+    SCOPED_TRACE(lanes::path_name(path));
+    const int w = lanes::path_width(path);
+    std::vector<HierarchicalAdaptiveGains<double>> g(w, gains);
+    std::vector<State<double>> initials;
+    for (int i = 0; i < w; ++i) {
+      State<double> x;
+      x.R = rng.rotation(1.0);
+      x.p = Vector3<double>(5, 0, 0) + rng.vector3(1.0);
+      x.V = rng.vector6(0.2);
+      initials.push_back(x);
+    }
+    initials[0].V[0] = 2e3;  // above max_speed: diverged at t = 0, before any command
+    g[1] = huge;
+    std::vector<double> peaks;
+    const std::vector<Recorded> lane = lane_runs<HierarchicalAdaptive<double>, Helix<double>>(
+        path, std::vector<Vehicle<double>>(w, vehicle), g,
+        std::vector<const Helix<double>*>(w, &helix), initials, options,
+        (1u << kSampleFieldCount) - 1u, &peaks);
+    ASSERT_TRUE(lane[0].outcome.diverged);
+    EXPECT_EQ(peaks[0], 0.0);
+    ASSERT_EQ(lane[1].outcome.fault, Fault::non_finite_output);
+    EXPECT_EQ(peaks[1], 0.0);
+    for (int i = 2; i < w; ++i) {
+      SCOPED_TRACE(i);
+      const Recorded scalar = scalar_run<HierarchicalAdaptive<double>>(vehicle, g[i], helix,
+                                                                       initials[i], options);
+      ASSERT_FALSE(lane[i].outcome.diverged);
+      const std::int64_t n = lane[i].outcome.samples;
+      EXPECT_GT(peaks[i], 0.0);
+      EXPECT_EQ(peaks[i], largest_input(lane[i], n));
+      EXPECT_NEAR(peaks[i], largest_input(scalar, scalar.outcome.samples), 1e-9);
+    }
+    // Without a peak_input, nothing is written and the runs are the same.
+    const std::vector<Recorded> plain = lane_runs<HierarchicalAdaptive<double>, Helix<double>>(
+        path, std::vector<Vehicle<double>>(w, vehicle), g,
+        std::vector<const Helix<double>*>(w, &helix), initials, options);
+    for (int i = 0; i < w; ++i)
+      EXPECT_EQ(max_abs_diff(plain[i].u, lane[i].u, 6 * lane[i].outcome.samples), 0.0);
   }
 }
 
