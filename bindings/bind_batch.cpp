@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -143,7 +144,9 @@ bool lane_candidate(const BatchJob& job, lanes::Law law, LaneCandidate& out) {
 }
 
 /// The work items of a batch: lane groups (runs of one key, path_width(path) at a time; a
-/// remainder of fewer than half a group runs on the scalar path) and single runs.
+/// remainder of fewer than half a group runs on the scalar path, unless `all_in_lanes`) and
+/// single runs. With `all_in_lanes` every run must be a lane candidate (a ValueError names the
+/// first that is not), which a caller that needs the lanes' peak_input asks for.
 struct WorkPlan {
   struct Group {
     lanes::Law law;
@@ -158,8 +161,8 @@ struct WorkPlan {
 };
 
 WorkPlan plan_work(const std::vector<std::unique_ptr<BatchJob>>& jobs, lanes::Path path,
-                   const std::vector<SampleWriter>& writers,
-                   std::vector<SimulationOutcome<double>>& outcomes) {
+                   bool all_in_lanes, const std::vector<SampleWriter>& writers,
+                   std::vector<SimulationOutcome<double>>& outcomes, std::vector<double>& peaks) {
   WorkPlan plan;
   const std::size_t width = static_cast<std::size_t>(lanes::path_width(path));
   if (path == lanes::Path::scalar) {
@@ -173,11 +176,16 @@ WorkPlan plan_work(const std::vector<std::unique_ptr<BatchJob>>& jobs, lanes::Pa
     if (!lane_candidate<HierarchicalRise<double>>(*jobs[i], lanes::Law::hierarchical_rise, c) &&
         !lane_candidate<HierarchicalAdaptive<double>>(*jobs[i], lanes::Law::hierarchical_adaptive,
                                                       c)) {
+      if (all_in_lanes)
+        fail("run " + std::to_string(i) +
+             " cannot run in SIMD lanes (only Controller 1+ or 2+ of auvtrack.controllers on "
+             "a built-in trajectory can)");
       plan.single.push_back(i);
       continue;
     }
     c.run.record = writers[i];
     c.run.outcome = &outcomes[i];
+    c.run.peak_input = &peaks[i];
     bool placed = false;
     for (auto& key : keys) {
       const LaneCandidate& k = key.front().second;
@@ -193,7 +201,7 @@ WorkPlan plan_work(const std::vector<std::unique_ptr<BatchJob>>& jobs, lanes::Pa
   for (const auto& key : keys) {
     for (std::size_t first = 0; first < key.size(); first += width) {
       const std::size_t count = std::min(width, key.size() - first);
-      if (2 * count < width) {
+      if (2 * count < width && !all_in_lanes) {
         for (std::size_t j = first; j < key.size(); ++j) plan.single.push_back(key[j].first);
         break;
       }
@@ -274,7 +282,7 @@ py::dict run_batch(const py::list& vehicles, const py::list& controllers,
                    const py::list& trajectories, const py::list& initials, const Real& duration,
                    const Real& dt, const Integer& control_every, const Integer& record_every,
                    const Integer& threads, const py::object& cancel, const py::object& simd,
-                   const py::object& fields) {
+                   const py::object& fields, bool all_in_lanes) {
   const SimulationOptions<double> options = loop_options(duration, dt, control_every, record_every);
   // An int below 1 keeps the wording of the earlier check ("threads must be >= 1").
   if (PyLong_Check(threads.obj.ptr()) && !PyBool_Check(threads.obj.ptr()) &&
@@ -283,6 +291,8 @@ py::dict run_batch(const py::list& vehicles, const py::list& controllers,
   const std::int64_t thread_count = integer_arg(threads, "threads", 1, 4096);
   const std::shared_ptr<CancelToken> token = cancel_arg(cancel);
   const lanes::Path path = simd_arg(simd);
+  if (all_in_lanes && path == lanes::Path::scalar)
+    fail("all_in_lanes needs a SIMD path (simd='auto' or a path name), got 'scalar'");
   const FieldSet field_set = fields_arg(fields);
   const std::size_t runs = vehicles.size();
   if (runs == 0) fail("a batch needs at least one run");
@@ -303,8 +313,9 @@ py::dict run_batch(const py::list& vehicles, const py::list& controllers,
   for (std::size_t i = 0; i < runs; ++i)
     writers.push_back(rec.writer(static_cast<std::int64_t>(i)));
   std::vector<SimulationOutcome<double>> outcomes(runs);
+  std::vector<double> peaks(runs, std::numeric_limits<double>::quiet_NaN());
 
-  const WorkPlan plan = plan_work(jobs, path, writers, outcomes);
+  const WorkPlan plan = plan_work(jobs, path, all_in_lanes, writers, outcomes, peaks);
   const lanes::LaneOptions lane_options{options.steps(),      options.control_every,
                                         options.record_every, options.dt,
                                         options.max_speed,    options.max_position_error};
@@ -336,9 +347,11 @@ py::dict run_batch(const py::list& vehicles, const py::list& controllers,
   py::array_t<std::int64_t> n_samples(static_cast<py::ssize_t>(runs));
   py::array_t<bool> diverged(static_cast<py::ssize_t>(runs));
   py::array_t<double> diverged_at(static_cast<py::ssize_t>(runs));
+  py::array_t<double> peak_input(static_cast<py::ssize_t>(runs));
   py::list faults;
   for (std::size_t i = 0; i < runs; ++i) {
     n_samples.mutable_at(i) = outcomes[i].samples;
+    peak_input.mutable_at(i) = peaks[i];
     diverged.mutable_at(i) = outcomes[i].diverged;
     diverged_at.mutable_at(i) =
         outcomes[i].diverged ? outcomes[i].diverged_at : std::numeric_limits<double>::quiet_NaN();
@@ -348,6 +361,7 @@ py::dict run_batch(const py::list& vehicles, const py::list& controllers,
   d["diverged"] = diverged;
   d["diverged_at"] = diverged_at;
   d["fault"] = faults;
+  d["peak_input"] = peak_input;
   d["simd"] = plan.groups.empty() ? "scalar" : lanes::path_name(path);
   d["lane_runs"] = plan.lane_runs.size();
   return d;
@@ -363,6 +377,7 @@ void bind_batch(py::module_& m) {
   m.def("_simulate_batch", &run_batch, "vehicles"_a, "controllers"_a, "trajectories"_a,
         "initials"_a, "duration"_a, "dt"_a, "control_every"_a, "record_every"_a, "threads"_a,
         py::kw_only(), "cancel"_a = py::none(), "simd"_a = py::none(), "fields"_a = py::none(),
+        "all_in_lanes"_a = false,
         "Low-level batch of independent closed-loop runs on C++ threads (GIL released); use\n"
         "auvtrack.simulate_batch, which validates, broadcasts and wraps the result. The calling\n"
         "thread waits in 10 ms slices: Ctrl-C stops every run and raises KeyboardInterrupt,\n"
@@ -371,7 +386,27 @@ void bind_batch(py::module_& m) {
         "lanes when asked for: simd='auto' (the widest path the CPU supports) or a path name\n"
         "('sse2', 'avx2', 'avx512'; 'scalar': none); simd=None reads AUVTRACK_SIMD, 'scalar'\n"
         "when it is unset. fields: None (every quantity) or the names of those to record (t\n"
-        "always).");
+        "always). all_in_lanes: every run in lanes, a group of fewer runs than half the width\n"
+        "too (ValueError for a run that cannot be). The result's peak_input is each lane run's\n"
+        "largest |u_i| over its applied commands (NaN for a run on the scalar path).");
+  m.def(
+      "_lane_candidate",
+      [](const Vehicle<double>& vehicle, const py::handle& controller, const py::handle& trajectory,
+         const State<double>& initial) {
+        const std::unique_ptr<BatchJob> job = job_arg(controller, vehicle, trajectory, initial, 0);
+        LaneCandidate c{};
+        return lane_candidate<HierarchicalRise<double>>(*job, lanes::Law::hierarchical_rise, c) ||
+               lane_candidate<HierarchicalAdaptive<double>>(*job, lanes::Law::hierarchical_adaptive,
+                                                            c);
+      },
+      "vehicle"_a, "controller"_a, "trajectory"_a, "initial"_a,
+      "Whether _simulate_batch can put this run in SIMD lanes (Controller 1+ or 2+ of\n"
+      "auvtrack.controllers on a built-in trajectory).");
+  m.def(
+      "_resolve_simd", [](const py::object& simd) { return lanes::path_name(simd_arg(simd)); },
+      "simd"_a,
+      "The lane path _simulate_batch takes for simd (None: AUVTRACK_SIMD, 'scalar' when it is\n"
+      "unset; 'auto': the widest this CPU supports); ValueError as there.");
   m.def(
       "_simd_paths",
       []() {

@@ -216,6 +216,15 @@ void bind_scenario(py::module_& m) {
           },
           "vehicle"_a, "The plant: a new Vehicle with the scaled parameters.");
 
+  sm.def(
+      "_undisturbed",
+      [](const CP& current, const WP& wrench, const SN& noise) {
+        return ScenarioConditions<double>{current, wrench, noise}.undisturbed();
+      },
+      "current"_a, "wrench"_a, "noise"_a,
+      "Whether these conditions leave the closed loop as simulate() runs it: no current, no\n"
+      "disturbance wrench and no sensor noise (ScenarioConditions::undisturbed()).");
+
   // _run_scenario is defined for each controller by controller_binding.hpp.
 }
 

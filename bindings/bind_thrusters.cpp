@@ -110,6 +110,10 @@ void def_thrusters(py::module_& m, const char* name) {
                              [](const T& t) { return saturation_name(t.parameters().saturation); })
       .def_property_readonly(
           "time_constant", [](const T& t) { return t.parameters().time_constant; }, "s.")
+      .def_property_readonly(
+          "pass_through", [](const T& t) { return t.pass_through(); },
+          "Whether every finite command is applied as it is: B = I, no lag and no limit a finite\n"
+          "force reaches (the thrusters of a scenario without a [thrusters] section).")
       .def(
           "allocate",
           [](const T& t, const ArrayLike& u) { return t.allocate(vector_arg<6>(u, "u")); }, "u"_a,

@@ -28,6 +28,7 @@ MODULES = [
     ("auvtrack.scenario_result", "The recorded samples of a scenario run"),
     ("auvtrack.scenario_outputs", "A scenario run's metrics and output files"),
     ("auvtrack.montecarlo", "Monte-Carlo studies on threads, processes or a Dask cluster"),
+    ("auvtrack.montecarlo_lanes", "A Monte-Carlo study's runs in SIMD lanes (simd=)"),
     ("auvtrack.metrics", "Tracking and effort metrics"),
     ("auvtrack.plotting", "Figures of runs (PNG, PDF, SVG)"),
     ("auvtrack.scenario_plots", "Figures of scenario runs and Monte-Carlo studies"),

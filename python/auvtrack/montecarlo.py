@@ -36,7 +36,7 @@ from typing import Any, Callable, Optional, Union
 
 import numpy as np
 
-from . import _checks, _core, resources, safe_io, so3
+from . import _checks, _core, montecarlo_lanes, resources, safe_io, so3
 from . import scenario as scn
 from .scenario_schema import check_scenario_recording
 
@@ -606,28 +606,60 @@ def _template(sc: scn.Scenario) -> Optional[scn.Scenario]:
         return None
 
 
+def _build(spec: RunSpec, template: Optional[scn.Scenario]) -> scn.Scenario:
+    """The Scenario of a run: its mapping parsed, or with a ``template`` (:func:`_template` of
+    the study's scenario) only the sampled sections built again
+    (:func:`auvtrack.scenario._with_sampled_sections`), which gives the same Scenario as parsing
+    the whole mapping (vehicle file, thrusters, memory checks) for every run."""
+    if template is None:
+        return scn.from_mapping(spec.data, base_dir=spec.base_dir, source=spec.source)
+    return scn._with_sampled_sections(template, spec.data)
+
+
+def _failed_with_traces(spec: RunSpec, error: BaseException) -> dict[str, Any]:
+    """:func:`failed_row` with the NaN error traces of a run that recorded nothing."""
+    row = failed_row(spec, error)
+    for name in ("position", "rotation"):
+        row[f"_{name}_error"] = np.full(spec.envelope_points, np.nan)
+    return row
+
+
+def _is_cancellation(error: BaseException) -> bool:
+    """Whether ``error`` is the core's RunCancelled (a stopped run, not a failed one)."""
+    cancelled = getattr(_core, "RunCancelled", None)
+    return cancelled is not None and isinstance(error, cancelled)
+
+
 def _run_spec(
     spec: RunSpec, cancel: Optional[Any], template: Optional[scn.Scenario]
 ) -> dict[str, Any]:
-    """:func:`run_one` without the check of ``spec``; with a ``template`` (:func:`_template` of
-    the study's scenario) only the sampled sections of the run's mapping are built again
-    (:func:`auvtrack.scenario._with_sampled_sections`), which gives the same Scenario as
-    parsing the whole mapping (vehicle file, thrusters, memory checks) for every run."""
-    cancelled = getattr(_core, "RunCancelled", None)
+    """:func:`run_one` without the check of ``spec``, the run's Scenario built by
+    :func:`_build` (from ``template`` when given)."""
     try:
-        if template is None:
-            sc = scn.from_mapping(spec.data, base_dir=spec.base_dir, source=spec.source)
-        else:
-            sc = scn._with_sampled_sections(template, spec.data)
+        sc = _build(spec, template)
+    except Exception as e:  # noqa: BLE001 - a failed run is recorded, the study goes on
+        return _failed_with_traces(spec, e)
+    return _run_built(spec, sc, cancel)
+
+
+def _run_built(spec: RunSpec, sc: scn.Scenario, cancel: Optional[Any]) -> dict[str, Any]:
+    """The row of run ``spec`` of the Scenario ``sc`` built for it, run in the scenario loop."""
+    try:
         result = scn.run(sc, seed=spec.seed, cancel=cancel)
         summary = scn.summarize(result, sc)
     except Exception as e:  # noqa: BLE001 - a failed run is recorded, the study goes on
-        if cancelled is not None and isinstance(e, cancelled):
+        if _is_cancellation(e):
             raise
-        failed = failed_row(spec, e)
-        for name in ("position", "rotation"):
-            failed[f"_{name}_error"] = np.full(spec.envelope_points, np.nan)
-        return failed
+        return _failed_with_traces(spec, e)
+    return _row(spec, sc, result, summary)
+
+
+def _row(
+    spec: RunSpec, sc: scn.Scenario, result: Any, summary: Mapping[str, Any]
+) -> dict[str, Any]:
+    """The row of a run that went to its end or diverged: ``result`` (a ScenarioResult, or what
+    :mod:`auvtrack.montecarlo_lanes` records of a run in SIMD lanes) and its ``summary``
+    (:func:`auvtrack.scenario.summarize`)."""
     row: dict[str, Any] = {"index": spec.index, "seed": spec.seed}
     if result.diverged:
         at = result.diverged_at
@@ -892,6 +924,7 @@ def run(
     max_workers: Optional[int] = None,
     progress: Union[bool, Callable[[int, int], None]] = True,
     client: Any = None,
+    simd: Optional[str] = None,
 ) -> MonteCarloResult:
     """Samples and runs a study.
 
@@ -901,8 +934,8 @@ def run(
         With a ``[montecarlo]`` section (without one, every run is the nominal scenario with its
         own random seed).
     runs, seed : int, optional
-        Override ``[montecarlo] runs`` and ``seed``. The result depends only on these and the
-        file, not on the executor or the number of workers.
+        Override ``[montecarlo] runs`` and ``seed``. The result depends only on these, the
+        file and ``simd``, not on the executor or the number of workers.
     executor : concurrent.futures.Executor, optional
         Where the runs go (``submit(run_one, spec)``): e.g. a ``ProcessPoolExecutor`` or a
         Dask/Ray executor. Default: a ``ThreadPoolExecutor`` of ``max_workers`` threads (the C++
@@ -915,6 +948,17 @@ def run(
     client : distributed.Client, optional
         Run on this Dask cluster instead (``client.get_executor()``; see :func:`dask_client`);
         excludes ``executor``.
+    simd : str, optional
+        Step the runs that can go in SIMD lanes several at once, one per lane
+        (:mod:`auvtrack.montecarlo_lanes`): "auto" (the widest path of
+        :func:`auvtrack.batch.simd_paths`), "avx512", "avx2" or "sse2"; "scalar" runs every run in
+        the scenario loop. None (the default) reads ``AUVTRACK_SIMD`` as
+        :func:`auvtrack.simulate_batch` does, "scalar" when it is unset. A run can go in lanes
+        when nothing disturbs it (no current, disturbance or sensor noise), its thrusters pass
+        every command through (no ``[thrusters]`` section) and its controller is 1+ or 2+ on a
+        built-in trajectory; the other runs go through the scenario loop as without lanes. The
+        lanes' rows equal the scalar study's to rounding (1e-12 in Controller 1+'s state; the
+        same statistics for Controller 2+, whose Sgn(e) flips on rounding noise).
 
     Returns
     -------
@@ -927,8 +971,9 @@ def run(
     TypeError
         If ``sc`` is not a Scenario.
     ValueError
-        For a bad ``[montecarlo]`` section or argument, or a study that does not fit in the
-        memory this process may use (:func:`check_study_memory`), before any run starts.
+        For a bad ``[montecarlo]`` section or argument (also a ``simd`` path this machine does
+        not support), or a study that does not fit in the memory this process may use
+        (:func:`check_study_memory`), before any run starts.
     StudyInterrupted
         On Ctrl-C: the runs not started are cancelled; with the default executor and a core
         with cancellation tokens the runs in flight are stopped too (otherwise they are waited
@@ -950,6 +995,8 @@ def run(
         or not 1 <= max_workers <= 4096
     ):
         raise ValueError(f"max_workers must be an integer >= 1 and <= 4096, got {max_workers!r}")
+    path = _core._resolve_simd(simd)
+    width = montecarlo_lanes.lane_width(path)
     # The runs are drawn one by one as they are submitted: the first ones run while the next
     # ones are drawn (the checks are done before any is).
     count, cfg_seed, points, specs = _sampler(sc, runs, seed)
@@ -980,22 +1027,31 @@ def run(
 
         bar = tqdm(total=count, desc=sc.name[:40], unit="run", leave=False)
     rows: list[dict[str, Any]] = []
-    futures: dict[cf.Future, RunSpec] = {}
+    # Each future runs one spec, or with lanes a group of `width` specs.
+    futures: dict[cf.Future, list[RunSpec]] = {}
     interrupted = False
     try:
         # The default executor's threads share this process's objects: the scenario is parsed
-        # once for every run. Other executors get run_one(spec) (a process or a cluster parses
-        # the spec's plain data; the rows are the same).
+        # once for every run. Other executors get run_one(spec) or run_group(specs, path) (a
+        # process or a cluster parses the specs' plain data; the rows are the same).
         template = _template(sc) if own_threads else None
-        for spec in specs:
-            if token is not None:
-                futures[pool.submit(_run_spec, spec, token, template)] = spec
+        for group in _groups(specs, width):
+            fut: cf.Future[Any]
+            if width == 1:
+                if token is not None:
+                    fut = pool.submit(_run_spec, group[0], token, template)
+                else:
+                    fut = pool.submit(run_one, group[0])
+            elif token is not None:
+                fut = pool.submit(montecarlo_lanes._run_group, group, path, token, template)
             else:
-                futures[pool.submit(run_one, spec)] = spec
+                fut = pool.submit(montecarlo_lanes.run_group, group, path)
+            futures[fut] = group
         for fut in cf.as_completed(futures):
-            rows.append(_row_of(fut, futures[fut]))
+            done = _rows_of(fut, futures[fut])
+            rows.extend(done)
             if bar is not None:
-                bar.update(1)
+                bar.update(len(done))
             if callback is not None:
                 callback(len(rows), count)
     except KeyboardInterrupt:
@@ -1014,12 +1070,12 @@ def run(
     if interrupted:
         # Keep what finished, also the runs that completed while the pool shut down.
         seen = {r["index"] for r in rows}
-        for fut, spec in futures.items():
-            if spec.index in seen or not fut.done() or fut.cancelled():
+        for fut, group in futures.items():
+            if group[0].index in seen or not fut.done() or fut.cancelled():
                 continue
             if fut.exception() is not None and not _is_failure(fut.exception()):
                 continue  # stopped by the cancellation: not a result
-            rows.append(_row_of(fut, spec))
+            rows.extend(_rows_of(fut, group))
         result = _assemble(sc, rows, points, cfg_seed, count, True)
         raise StudyInterrupted(result)
     return _assemble(sc, rows, points, cfg_seed, count, False)
@@ -1027,27 +1083,34 @@ def run(
 
 def _is_failure(error: Optional[BaseException]) -> bool:
     """Whether a future's exception is a failed run (recorded) rather than a cancellation."""
-    if error is None:
-        return False
-    cancelled = getattr(_core, "RunCancelled", None)
-    if cancelled is not None and isinstance(error, cancelled):
+    if error is None or _is_cancellation(error):
         return False
     return not isinstance(error, (KeyboardInterrupt, cf.CancelledError))
 
 
-def _row_of(fut: cf.Future, spec: RunSpec) -> dict[str, Any]:
-    """The row of a finished future: its result, or a failed row for what the executor raised
-    (run_one records the run's own errors; this catches the executor's, e.g. a dead worker)."""
+def _groups(specs: Iterator[RunSpec], width: int) -> Iterator[list[RunSpec]]:
+    """The specs in groups of ``width`` (the last one shorter), drawn as they are needed."""
+    group: list[RunSpec] = []
+    for spec in specs:
+        group.append(spec)
+        if len(group) == width:
+            yield group
+            group = []
+    if group:
+        yield group
+
+
+def _rows_of(fut: cf.Future, group: list[RunSpec]) -> list[dict[str, Any]]:
+    """The rows of a finished future (a row, or a list of rows for a lane group), or failed
+    rows for what the executor raised (run_one and run_group record the runs' own errors; this
+    catches the executor's, e.g. a dead worker)."""
     error = fut.exception()
     if error is None:
-        done: dict[str, Any] = fut.result()
-        return done
+        done = fut.result()
+        return done if isinstance(done, list) else [done]
     if not _is_failure(error):
         raise error
-    row = failed_row(spec, error)
-    for name in ("position", "rotation"):
-        row[f"_{name}_error"] = np.full(spec.envelope_points, np.nan)
-    return row
+    return [_failed_with_traces(spec, error) for spec in group]
 
 
 @contextlib.contextmanager

@@ -14,14 +14,16 @@ import numpy as np
 from . import _checks, metrics, safe_io
 
 if TYPE_CHECKING:
+    from .montecarlo_lanes import LaneRunResult
     from .scenario import Scenario
     from .scenario_result import ScenarioResult
 
 __all__ = ["summarize", "write_outputs"]
 
 
-def summarize(result: ScenarioResult, sc: Scenario) -> dict[str, Any]:
-    """The metrics of a run (uses :mod:`auvtrack.metrics`).
+def summarize(result: Union[ScenarioResult, LaneRunResult], sc: Scenario) -> dict[str, Any]:
+    """The metrics of a run (uses :mod:`auvtrack.metrics`): a ScenarioResult, or the
+    :class:`auvtrack.montecarlo_lanes.LaneRunResult` of a study's run in SIMD lanes.
 
     Returns
     -------
@@ -83,7 +85,9 @@ def summarize(result: ScenarioResult, sc: Scenario) -> dict[str, Any]:
     }
 
 
-def _no_sample_summary(result: ScenarioResult, sc: Scenario) -> dict[str, Any]:
+def _no_sample_summary(
+    result: Union[ScenarioResult, LaneRunResult], sc: Scenario
+) -> dict[str, Any]:
     """:func:`summarize` of a run without a sample: nothing to average, every statistic NaN."""
     nan = float("nan")
     return {

@@ -593,8 +593,8 @@ TEST(LaneGroups, EachLaneReportsTheLargestInputItApplied) {
     EXPECT_EQ(peaks[1], 0.0);
     for (int i = 2; i < w; ++i) {
       SCOPED_TRACE(i);
-      const Recorded scalar = scalar_run<HierarchicalAdaptive<double>>(vehicle, g[i], helix,
-                                                                       initials[i], options);
+      const Recorded scalar =
+          scalar_run<HierarchicalAdaptive<double>>(vehicle, g[i], helix, initials[i], options);
       ASSERT_FALSE(lane[i].outcome.diverged);
       const std::int64_t n = lane[i].outcome.samples;
       EXPECT_GT(peaks[i], 0.0);

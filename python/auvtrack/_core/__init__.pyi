@@ -271,6 +271,16 @@ class VirtualVelocity:
     @property
     def k2(self) -> float:
         ...
+def _lane_candidate(vehicle: Vehicle, controller: typing.Any, trajectory: typing.Any, initial: State) -> bool:
+    """
+    Whether _simulate_batch can put this run in SIMD lanes (Controller 1+ or 2+ of
+    auvtrack.controllers on a built-in trajectory).
+    """
+def _resolve_simd(simd: typing.Any) -> str:
+    """
+    The lane path _simulate_batch takes for simd (None: AUVTRACK_SIMD, 'scalar' when it is
+    unset; 'auto': the widest this CPU supports); ValueError as there.
+    """
 def _simd_paths() -> tuple:
     """
     The SIMD paths of simulate_batch that this build and CPU support, widest first (the
@@ -339,7 +349,7 @@ def _simulate(vehicle: Vehicle, controller: controllers._UserController, traject
     stops it when cancelled and raises RunCancelled. Runs on a copy of the controller, written
     back at the end; the controller is refused to other callers (RuntimeError) meanwhile.
     """
-def _simulate_batch(vehicles: list, controllers: list, trajectories: list, initials: list, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, threads: typing.SupportsIndex, *, cancel: typing.Any = None, simd: typing.Any = None, fields: typing.Any = None) -> dict:
+def _simulate_batch(vehicles: list, controllers: list, trajectories: list, initials: list, duration: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, control_every: typing.SupportsIndex, record_every: typing.SupportsIndex, threads: typing.SupportsIndex, *, cancel: typing.Any = None, simd: typing.Any = None, fields: typing.Any = None, all_in_lanes: bool = False) -> dict:
     """
     Low-level batch of independent closed-loop runs on C++ threads (GIL released); use
     auvtrack.simulate_batch, which validates, broadcasts and wraps the result. The calling
@@ -349,7 +359,9 @@ def _simulate_batch(vehicles: list, controllers: list, trajectories: list, initi
     lanes when asked for: simd='auto' (the widest path the CPU supports) or a path name
     ('sse2', 'avx2', 'avx512'; 'scalar': none); simd=None reads AUVTRACK_SIMD, 'scalar'
     when it is unset. fields: None (every quantity) or the names of those to record (t
-    always).
+    always). all_in_lanes: every run in lanes, a group of fewer runs than half the width
+    too (ValueError for a run that cannot be). The result's peak_input is each lane run's
+    largest |u_i| over its applied commands (NaN for a run on the scalar path).
     """
 def rk4_step(vehicle: Vehicle, state: State, u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], dt: typing.SupportsFloat | typing.SupportsIndex, d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> State:
     """

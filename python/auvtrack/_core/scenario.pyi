@@ -207,3 +207,8 @@ def _run_scenario(vehicle: auvtrack._core.Vehicle, controller: auvtrack._core.co
     """
     Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the result.
     """
+def _undisturbed(current: Current, wrench: WrenchDisturbance, noise: SensorNoise) -> bool:
+    """
+    Whether these conditions leave the closed loop as simulate() runs it: no current, no
+    disturbance wrench and no sensor noise (ScenarioConditions::undisturbed()).
+    """

@@ -66,6 +66,12 @@ class Thrusters6:
         Lower limits, N.
         """
     @property
+    def pass_through(self) -> bool:
+        """
+        Whether every finite command is applied as it is: B = I, no lag and no limit a finite
+        force reaches (the thrusters of a scenario without a [thrusters] section).
+        """
+    @property
     def pseudo_inverse(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 6]"]:
         """
         B^+ (N, 6).
@@ -136,6 +142,12 @@ class Thrusters8:
     def f_min(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[8, 1]"]:
         """
         Lower limits, N.
+        """
+    @property
+    def pass_through(self) -> bool:
+        """
+        Whether every finite command is applied as it is: B = I, no lag and no limit a finite
+        force reaches (the thrusters of a scenario without a [thrusters] section).
         """
     @property
     def pseudo_inverse(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[8, 6]"]:
