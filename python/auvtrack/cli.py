@@ -8,8 +8,8 @@ Usage::
     auvtrack simulate SCENARIO.toml [--out DIR] [--force] [--seed N] [--format png|pdf|svg]
                       [--dpi N] [--no-plots] [--quiet]
     auvtrack montecarlo SCENARIO.toml [--runs N] [--seed N] [--out DIR] [--force] [--workers N]
-                        [--processes | --dask local|tcp://HOST:PORT] [--format F] [--dpi N]
-                        [--no-plots] [--quiet]
+                        [--processes | --dask local|tcp://HOST:PORT] [--simd PATH]
+                        [--format F] [--dpi N] [--no-plots] [--quiet]
     auvtrack pil [--controller 1+|2+] [--trajectory helix|pitch_loop] [--duration S]
                  [--period T] [--target qemu|host] [--out DIR] [--no-plots]
     auvtrack animate RESULT.npz [--out run.gif|run.mp4] [--fps N] [--speed X] [--dpi N]
@@ -194,6 +194,14 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="use a process pool instead of threads (the C++ loop releases the GIL, so "
         "threads are usually enough)",
+    )
+    mc.add_argument(
+        "--simd",
+        default=None,
+        metavar="PATH",
+        help="step the runs that can go in SIMD lanes several at once: auto, avx512, avx2, sse2, "
+        "or scalar for none (default: AUVTRACK_SIMD, else scalar); their rows equal the scalar "
+        "study's to rounding",
     )
     mc.add_argument("--no-plots", action="store_true", help="do not draw the figures")
     mc.add_argument(
@@ -411,7 +419,7 @@ def _montecarlo(args: argparse.Namespace) -> int:
     import os
     import warnings
 
-    from . import montecarlo, scenario
+    from . import _core, montecarlo, scenario
 
     if args.dask is not None and args.processes:
         print(
@@ -427,6 +435,7 @@ def _montecarlo(args: argparse.Namespace) -> int:
         local = args.dask is None and not args.processes  # runs in this process's threads
         workers = (args.workers or os.cpu_count() or 2) if local else 1
         montecarlo.check_study_memory(sc, runs, cfg["envelope_points"], min(workers, runs))
+        _core._resolve_simd(args.simd)  # an unknown or unsupported path, before --out
     except ValueError as exc:
         print(f"auvtrack montecarlo: error: {exc}", file=sys.stderr)
         return 2
@@ -457,6 +466,7 @@ def _montecarlo(args: argparse.Namespace) -> int:
                     client=client,
                     max_workers=args.workers,
                     progress=not args.quiet,
+                    simd=args.simd,
                 )
         except ValueError as exc:
             print(f"auvtrack montecarlo: error: {exc}", file=sys.stderr)

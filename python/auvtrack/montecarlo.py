@@ -754,9 +754,10 @@ class MonteCarloResult:
     position_error, rotation_error : ndarray (runs, P)
         Error traces (NaN after a divergence, and everywhere for a failed run).
     summary : dict
-        :func:`summarize_rows`, plus ``seed``, ``scenario``, ``runs_requested`` and
-        ``partial`` (true when the study was interrupted and ``rows`` holds only the runs that
-        had finished).
+        :func:`summarize_rows`, plus ``seed``, ``scenario``, ``runs_requested``, ``partial``
+        (true when the study was interrupted and ``rows`` holds only the runs that had
+        finished) and ``simd`` (the SIMD path of :func:`run`'s ``simd``, "scalar" without
+        lanes; the rows depend on it to rounding).
 
     Raises
     ------
@@ -862,7 +863,9 @@ class MonteCarloResult:
                 "",
             ]
         lines += [
-            f"{s['runs']} runs (seed {s.get('seed')}): success rate "
+            f"{s['runs']} runs (seed {s.get('seed')}"
+            + (f", SIMD lanes {s['simd']}" if s.get("simd", "scalar") != "scalar" else "")
+            + "): success rate "
             + (f"{100 * rate:.1f} %" if math.isfinite(rate) else "n/a")
             + f" ({s['successes']}), diverged {s['diverged']}, failed {s.get('failed', 0)}.",
             "",
@@ -898,6 +901,7 @@ def _assemble(
     seed: int,
     requested: int,
     partial: bool,
+    simd: str = "scalar",
 ) -> MonteCarloResult:
     """The result of the finished ``rows`` (sorted by run, traces stacked)."""
     rows.sort(key=lambda r: r["index"])
@@ -909,7 +913,11 @@ def _assemble(
         r.pop("_t", None)
     summary = summarize_rows(rows)
     summary.update(
-        seed=int(seed), scenario=sc.name, runs_requested=int(requested), partial=bool(partial)
+        seed=int(seed),
+        scenario=sc.name,
+        runs_requested=int(requested),
+        partial=bool(partial),
+        simd=simd,
     )
     return MonteCarloResult(
         name=sc.name, rows=rows, t=t, position_error=pos, rotation_error=rot, summary=summary
@@ -1076,9 +1084,9 @@ def run(
             if fut.exception() is not None and not _is_failure(fut.exception()):
                 continue  # stopped by the cancellation: not a result
             rows.extend(_rows_of(fut, group))
-        result = _assemble(sc, rows, points, cfg_seed, count, True)
+        result = _assemble(sc, rows, points, cfg_seed, count, True, path)
         raise StudyInterrupted(result)
-    return _assemble(sc, rows, points, cfg_seed, count, False)
+    return _assemble(sc, rows, points, cfg_seed, count, False, path)
 
 
 def _is_failure(error: Optional[BaseException]) -> bool:

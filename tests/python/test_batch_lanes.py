@@ -212,3 +212,60 @@ def test_simd_argument_is_checked():
     for path in {"sse2", "avx2", "avx512"} - set(simd_paths()):
         with pytest.raises(ValueError, match="not supported"):
             simulate_batch(odin, HierarchicalRise(), Helix(), duration=0.1, simd=path)
+
+
+def _raw_batch(controllers, simd, **kw):
+    """The low-level batch (what montecarlo_lanes calls) of len(controllers) runs on the helix."""
+    from auvtrack import _core
+    from auvtrack.controllers import native
+
+    runs = len(controllers)
+    start = State(p=[5.0, 0.0, 0.0])
+    return _core._simulate_batch(
+        [Vehicle.odin()] * runs,
+        [native(c) for c in controllers],
+        [Helix()] * runs,
+        [start] * runs,
+        2.0,
+        0.001,
+        2,
+        10,
+        1,
+        simd=simd,
+        **kw,
+    )
+
+
+@pytest.mark.skipif(
+    not set(LANE_PATHS) & {"avx2", "avx512"}, reason="no lane path of 4 or more lanes here"
+)
+def test_all_in_lanes_puts_a_short_group_in_lanes_and_reports_each_runs_peak_input():
+    path = LANE_PATHS[0]  # the widest: a single run is fewer than half its lanes
+    one = [HierarchicalAdaptive()]
+    alone = _raw_batch(one, path)
+    assert alone["simd"] == "scalar" and np.isnan(alone["peak_input"][0])  # the scalar path
+    lanes = _raw_batch(one, path, all_in_lanes=True)
+    assert lanes["simd"] == path and lanes["lane_runs"] == 1
+    n = int(lanes["samples"][0])
+    # u is held over the control period and recorded every 10th step: the recorded peak is a
+    # lower bound of the peak over every command.
+    assert lanes["peak_input"][0] >= np.max(np.abs(lanes["u"][0, :n])) > 0.0
+    # simulate recording every step holds every command: its peak, to Controller 1+'s rounding.
+    scalar = simulate(
+        Vehicle.odin(),
+        HierarchicalAdaptive(),
+        Helix(),
+        2.0,
+        dt=0.001,
+        control_period=0.002,
+        initial=State(p=[5.0, 0.0, 0.0]),
+    )
+    np.testing.assert_allclose(lanes["peak_input"][0], np.max(np.abs(scalar.u)), rtol=1e-12)
+
+
+@pytest.mark.skipif(not LANE_PATHS, reason="no SIMD lane path on this machine")
+def test_all_in_lanes_refuses_a_run_that_cannot_go_in_lanes_and_the_scalar_path():
+    with pytest.raises(ValueError, match=r"run 1 cannot run in SIMD lanes"):
+        _raw_batch([HierarchicalRise(), EulerRise()], LANE_PATHS[0], all_in_lanes=True)
+    with pytest.raises(ValueError, match="all_in_lanes needs a SIMD path"):
+        _raw_batch([HierarchicalRise()], "scalar", all_in_lanes=True)

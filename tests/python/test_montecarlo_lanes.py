@@ -265,3 +265,45 @@ def test_lane_candidates_are_what_the_lanes_can_run():
     assert sc.thrusters.pass_through
     assert not study("1+", thrusters={"use": "vehicle"}).thrusters.pass_through
     assert _core.scenario._undisturbed(sc.current, sc.disturbance, sc.noise)
+
+
+CLI_STUDY = """
+name = "lanes study (CLI)"
+[vehicle]
+builtin = "odin"
+[trajectory]
+type = "helix"
+[controller]
+type = "1+"
+[initial]
+position = [5.0, 0.0, 0.0]
+[simulation]
+duration = 2.0
+dt = 0.001
+record_every = 10
+[montecarlo]
+runs = 5
+seed = 2
+[montecarlo.initial]
+position_offset = { uniform = [-1.0, 1.0] }
+"""
+
+
+def test_cli_simd_is_checked_before_the_output_and_recorded_in_the_summary(tmp_path, capsys):
+    import json
+
+    from auvtrack import cli
+
+    path = tmp_path / "study.toml"
+    path.write_text(CLI_STUDY)
+    out = tmp_path / "bad"
+    assert cli.main(["montecarlo", str(path), "--out", str(out), "--simd", "avx9"]) == 2
+    assert "simd" in capsys.readouterr().err and not out.exists()
+    for simd, marked in (("scalar", False), ("auto", bool(LANE_PATHS))):
+        out = tmp_path / simd
+        args = ["montecarlo", str(path), "--out", str(out), "--no-plots", "--quiet"]
+        assert cli.main([*args, "--simd", simd]) == 0
+        summary = json.loads((out / "summary.json").read_text())
+        assert summary["simd"] == (simd_paths()[0] if simd == "auto" else "scalar")
+        assert summary["runs"] == 5
+        assert ("SIMD lanes" in (out / "summary.md").read_text()) == marked
