@@ -175,6 +175,12 @@ def check_agreement(vehicle, general, diagonal, par_g, par_d, jax_fn, p0, V0, st
         diffs["montecarlo study |e_p|(T)"] = float(
             np.max(np.abs(result.position_error[:, -1] - batch.position_error[:, -1]))
         )
+        in_lanes = study(False, len(p0), "auto")()
+        if any(r["status"] != "ok" for r in in_lanes.rows):
+            raise SystemExit(f"{vehicle.name}: a run of the study in SIMD lanes did not finish")
+        diffs[f"montecarlo study in lanes ({in_lanes.summary['simd']}) |e_p|(T)"] = float(
+            np.max(np.abs(in_lanes.position_error[:, -1] - batch.position_error[:, -1]))
+        )
     if jax_fn is not None:
         _, pj, Vj = jax_fn(p0, V0)
         diffs["jax p(T)"] = float(np.max(np.abs(np.asarray(pj) - batch.p[:, -1])))
@@ -237,10 +243,11 @@ def disturbances() -> dict:
     }
 
 
-def study(noisy: bool, runs: int):
-    """montecarlo.run of :func:`study_data`: 2 workers, no progress bar, no figures."""
+def study(noisy: bool, runs: int, simd: str = "scalar"):
+    """montecarlo.run of :func:`study_data`: 2 workers, no progress bar, no figures; with
+    ``simd="auto"`` the runs in SIMD lanes (montecarlo_lanes.py)."""
     sc = scn.from_mapping(study_data(noisy, runs))
-    return lambda: montecarlo.run(sc, max_workers=STUDY_WORKERS, progress=False)
+    return lambda: montecarlo.run(sc, max_workers=STUDY_WORKERS, progress=False, simd=simd)
 
 
 def bench_vehicle(vehicle, diagonal_ok: bool, rounds: int, runs: int) -> dict:
@@ -332,6 +339,10 @@ def bench_vehicle(vehicle, diagonal_ok: bool, rounds: int, runs: int) -> dict:
             f"montecarlo.run, {runs} runs, {STUDY_WORKERS} workers, random current + sensor "
             f"noise, record_every = {STUDY_RECORD_EVERY}, per run-step"
         ] = (study(True, runs), steps_batch)
+        cases[
+            f'montecarlo.run, simd="auto" ({lanes}), {runs} runs, {STUDY_WORKERS} workers, no '
+            f"random process, record_every = {STUDY_RECORD_EVERY}, per run-step"
+        ] = (study(False, runs, "auto"), steps_batch)
     times: dict[str, list[float]] = {name: [] for name in cases}
     load_start = load()
     load_rounds = []
@@ -470,7 +481,8 @@ def targets(result: dict) -> list[tuple[str, str, str]]:
                 _verdict(r >= 4.0, f"{4.0 / r:.2f}x"),
             )
         )
-    plain = _key(result, "montecarlo.run", "no random process")
+    plain = _key(result, "montecarlo.run,", "no random process", exclude="simd=")
+    plain_lanes = _key(result, 'montecarlo.run, simd="auto"')
     noisy_mc = _key(result, "montecarlo.run", "random current")
     if plain and scalar2:
         r = paired(result, scalar2, plain)
@@ -483,6 +495,19 @@ def targets(result: dict) -> list[tuple[str, str, str]]:
                 "batch on 2 threads)",
                 f"{100 * r:.0f} % ({mps:.2f} M steps/s; {100 * r_lanes:.0f} % of the SIMD "
                 f"lanes on 2 threads), {load_text}",
+                _verdict(r >= 0.8, f"{0.8 / r:.2f}x"),
+            )
+        )
+    if plain_lanes and lanes2:
+        r = paired(result, lanes2, plain_lanes)
+        r_scalar = paired(result, scalar2, plain_lanes) if scalar2 else float("nan")
+        mps = 1e3 / statistics.median(result["times"][plain_lanes])
+        out.append(
+            (
+                f"{v}: the study in SIMD lanes (simd=\"auto\") >= 80 % of the SIMD lanes' batch "
+                f"on 2 threads (the same {result['runs']} runs, {STUDY_WORKERS} workers)",
+                f"{100 * r:.0f} % ({mps:.2f} M steps/s; {r_scalar:.2f}x the scalar batch), "
+                + load_text,
                 _verdict(r >= 0.8, f"{0.8 / r:.2f}x"),
             )
         )

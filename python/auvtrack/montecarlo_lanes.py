@@ -15,8 +15,8 @@ the largest |u_i| of the applied commands (the lanes' ``peak_input``), which is 
 loop's ``peak_command`` and ``peak_thrust`` when B = I and nothing limits; ``saturated_time`` is
 0, since nothing saturates. Its row therefore equals the scalar study's to rounding: the
 lanes equal the scalar path to 1e-12 in the state for Controller 1+, and to the same
-statistics for Controller 2+, whose Sgn(e) flips on rounding noise (tests/cpp/test_lanes.cpp,
-tests/python/test_montecarlo_lanes.py). A lane's numbers do not depend on the other lanes of
+statistics for Controller 2+, whose Sgn(e) flips on rounding noise (the *SIMD lanes* section of
+the benchmarks' documentation gives the tolerances and the measured differences). A lane's numbers do not depend on the other lanes of
 its group, so the rows depend on the runs, the seed, the file and the SIMD path only.
 """
 

@@ -23,6 +23,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 from auvtrack import metrics, montecarlo, scenario
+from auvtrack.batch import simd_paths
 
 
 def _child_env() -> dict:
@@ -201,11 +202,11 @@ _CHILD = textwrap.dedent(
 )
 
 
-def _interrupt_child(tmp_path, text, runs, wait_for):
+def _interrupt_child(tmp_path, text, runs, wait_for, **env_extra):
     path = tmp_path / "study.toml"
     path.write_text(text)
     out = tmp_path / "out"
-    env = _child_env()
+    env = dict(_child_env(), **env_extra)
     with subprocess.Popen(
         [sys.executable, "-c", _CHILD, str(path), str(out), str(runs)],
         stdout=subprocess.PIPE,
@@ -249,6 +250,20 @@ def test_ctrl_c_stops_the_runs_in_flight(tmp_path):
     assert latency < 0.5
     assert rows == 0
     assert json.loads((out / "summary.json").read_text())["partial"] is True
+
+
+@pytest.mark.skipif(simd_paths()[0] == "scalar", reason="no SIMD lane path on this machine")
+def test_ctrl_c_stops_the_lane_groups_in_flight(tmp_path):
+    # The same, with the runs in SIMD lanes (no noise: they can go there): the lane batch polls
+    # the same token.
+    long = STUDY.replace("[noise]\nposition = 0.001\n", "").replace(
+        "duration = 0.5", "duration = 5000.0\nrecord_every = 10000"
+    )
+    latency, rows, out = _interrupt_child(tmp_path, long, 16, "started", AUVTRACK_SIMD="auto")
+    assert latency < 0.5
+    assert rows == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["partial"] is True and summary["simd"] == simd_paths()[0]
 
 
 def test_cli_montecarlo_ctrl_c_writes_a_partial_study(tmp_path):
