@@ -504,7 +504,7 @@ def targets(result: dict) -> list[tuple[str, str, str]]:
         mps = 1e3 / statistics.median(result["times"][plain_lanes])
         out.append(
             (
-                f"{v}: the study in SIMD lanes (simd=\"auto\") >= 80 % of the SIMD lanes' batch "
+                f'{v}: the study in SIMD lanes (simd="auto") >= 80 % of the SIMD lanes\' batch '
                 f"on 2 threads (the same {result['runs']} runs, {STUDY_WORKERS} workers)",
                 f"{100 * r:.0f} % ({mps:.2f} M steps/s; {r_scalar:.2f}x the scalar batch), "
                 + load_text,

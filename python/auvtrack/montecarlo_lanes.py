@@ -16,8 +16,9 @@ loop's ``peak_command`` and ``peak_thrust`` when B = I and nothing limits; ``sat
 0, since nothing saturates. Its row therefore equals the scalar study's to rounding: the
 lanes equal the scalar path to 1e-12 in the state for Controller 1+, and to the same
 statistics for Controller 2+, whose Sgn(e) flips on rounding noise (the *SIMD lanes* section of
-the benchmarks' documentation gives the tolerances and the measured differences). A lane's numbers do not depend on the other lanes of
-its group, so the rows depend on the runs, the seed, the file and the SIMD path only.
+the benchmarks' documentation gives the tolerances and the measured differences). A lane's
+numbers do not depend on the other lanes of its group, so the rows depend on the runs, the
+seed, the file and the SIMD path only.
 """
 
 from __future__ import annotations
