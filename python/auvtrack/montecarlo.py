@@ -8,7 +8,8 @@ executor), :func:`run_one` runs one of them (a module-level function of picklabl
 any ``concurrent.futures.Executor`` works: threads -- the C++ loop releases the GIL --,
 processes, or a Dask/Ray executor), and :func:`run` does both with a progress bar and returns a
 :class:`MonteCarloResult` that writes per-run metrics (CSV), a summary (JSON and Markdown) and
-figures.
+figures. ``run(sc, simd="auto")`` steps the undisturbed runs several at once in SIMD lanes
+(:mod:`auvtrack.montecarlo_lanes`).
 
 A study that outgrows one machine goes to a Dask cluster: ``run(sc, client=client)`` with a
 ``distributed.Client`` (``pip install auvtrack[dask]``), or :func:`dask_client` to start a
@@ -945,10 +946,12 @@ def run(
         Override ``[montecarlo] runs`` and ``seed``. The result depends only on these, the
         file and ``simd``, not on the executor or the number of workers.
     executor : concurrent.futures.Executor, optional
-        Where the runs go (``submit(run_one, spec)``): e.g. a ``ProcessPoolExecutor`` or a
-        Dask/Ray executor. Default: a ``ThreadPoolExecutor`` of ``max_workers`` threads (the C++
-        loop releases the GIL, so threads run in parallel), shut down at the end; its runs share
-        the scenario parsed once, the others parse each run's spec (the rows are the same).
+        Where the runs go (``submit(run_one, spec)``, or with lanes
+        ``submit(montecarlo_lanes.run_group, specs, path)`` for each group of a lane width of
+        runs): e.g. a ``ProcessPoolExecutor`` or a Dask/Ray executor. Default: a
+        ``ThreadPoolExecutor`` of ``max_workers`` threads (the C++ loop releases the GIL, so
+        threads run in parallel), shut down at the end; its runs share the scenario parsed
+        once, the others parse each run's spec (the rows are the same).
     max_workers : int, optional
         Threads of the default executor (default: the number of CPUs).
     progress : bool or callable
