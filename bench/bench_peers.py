@@ -175,7 +175,12 @@ def check_agreement(vehicle, general, diagonal, par_g, par_d, jax_fn, p0, V0, st
         diffs["montecarlo study |e_p|(T)"] = float(
             np.max(np.abs(result.position_error[:, -1] - batch.position_error[:, -1]))
         )
-        in_lanes = study(False, len(p0), "auto")()
+        in_lanes = montecarlo.run(
+            scn.from_mapping(study_data(False, len(p0))),
+            max_workers=STUDY_WORKERS,
+            progress=False,
+            simd="auto",
+        )
         if any(r["status"] != "ok" for r in in_lanes.rows):
             raise SystemExit(f"{vehicle.name}: a run of the study in SIMD lanes did not finish")
         diffs[f"montecarlo study in lanes ({in_lanes.summary['simd']}) |e_p|(T)"] = float(

@@ -133,7 +133,7 @@ def _run_group(
     """:func:`run_group` for a resolved ``path`` (the scenarios built from ``template`` when
     given, as :func:`auvtrack.montecarlo._build` builds them)."""
     rows: list[Optional[dict[str, Any]]] = [None] * len(specs)
-    lanes: list[tuple[int, scn.Scenario]] = []
+    lanes: list[tuple[int, mc.RunSpec, scn.Scenario]] = []  # (position in specs, spec, scenario)
     for j, spec in enumerate(specs):
         if path == "scalar":
             rows[j] = mc._run_spec(spec, cancel, template)
@@ -145,25 +145,23 @@ def _run_group(
             rows[j] = mc._failed_with_traces(spec, e)
             continue
         if lane:
-            lanes.append((j, sc))
+            lanes.append((j, spec, sc))
         else:
             rows[j] = mc._run_built(spec, sc, cancel)
     if lanes:
-        for (j, _), row in zip(
-            lanes, _lane_rows([specs[j] for j, _ in lanes], lanes, path, cancel)
-        ):
+        done = _lane_rows([(spec, sc) for _, spec, sc in lanes], path, cancel)
+        for (j, _, _), row in zip(lanes, done):
             rows[j] = row
     return [row for row in rows if row is not None]
 
 
 def _lane_rows(
-    specs: Sequence[mc.RunSpec],
-    lanes: Sequence[tuple[int, scn.Scenario]],
-    path: str,
-    cancel: Optional[Any],
+    runs: Sequence[tuple[mc.RunSpec, scn.Scenario]], path: str, cancel: Optional[Any]
 ) -> list[dict[str, Any]]:
-    """The rows of runs that can go in lanes, stepped in one lane batch on this thread."""
-    scenarios = [sc for _, sc in lanes]
+    """The rows of runs (each a spec and its scenario) that can go in lanes, stepped in one lane
+    batch on this thread (a study's runs share the [simulation] section: one time grid)."""
+    specs = [spec for spec, _ in runs]
+    scenarios = [sc for _, sc in runs]
     first = scenarios[0]
     try:
         raw = _core._simulate_batch(
@@ -208,7 +206,7 @@ def _lane_rows(
         )
         try:
             summary = scn.summarize(result, sc)
-        except Exception as e:  # noqa: BLE001
+        except Exception as e:  # noqa: BLE001 - as the scenario loop's runs
             rows.append(mc._failed_with_traces(spec, e))
             continue
         rows.append(mc._row(spec, sc, result, summary))
