@@ -33,7 +33,11 @@ have_libfuzzer() {
   rm -rf "$probe"
   return $ok
 }
-if ! have_libfuzzer && [ "${AUVTRACK_NO_INSTALL:-0}" != 1 ] && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+# FUZZER: what step 2 builds, decided here once (the probe compiles and links a program).
+FUZZER=standalone
+if have_libfuzzer; then
+  FUZZER=libfuzzer
+elif [ "${AUVTRACK_NO_INSTALL:-0}" != 1 ] && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
   echo "installing clang and its runtime (libFuzzer) from Debian"
   if DEBIAN_FRONTEND=noninteractive apt-get install -y -qq clang >/dev/null 2>&1 ||
      { DEBIAN_FRONTEND=noninteractive apt-get update -qq >/dev/null 2>&1 &&
@@ -44,6 +48,7 @@ if ! have_libfuzzer && [ "${AUVTRACK_NO_INSTALL:-0}" != 1 ] && [ "$(id -u)" = 0 
   else
     echo "clang could not be installed: falling back to the seeded driver"
   fi
+  if have_libfuzzer; then FUZZER=libfuzzer; fi
 fi
 
 # The tests are built with clang when it is there (it compiles these Eigen-heavy tests about a
@@ -95,7 +100,6 @@ echo "not built under ASan (they replace malloc): $(cat "$BUILD/tests/cpp/malloc
 FUZZ_BUILD=build/fuzz
 mkdir -p "$FUZZ_BUILD/corpus"
 CXXFLAGS_FUZZ="-std=c++17 -O1 -g1 -Wall -Wextra -Wpedantic -Werror -Icpp/include $EIGEN_INCLUDE"
-if have_libfuzzer; then FUZZER=libfuzzer; else FUZZER=standalone; fi
 build_fuzzer() {
   if [ "$FUZZER" = libfuzzer ]; then
     # shellcheck disable=SC2086
