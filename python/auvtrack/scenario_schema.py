@@ -531,9 +531,29 @@ def _simulation(t: Mapping, where: _Where) -> dict:
     )
 
 
-#: Bytes of one recorded sample of a scenario run, at most: 70 float64 of state, reference,
-#: wrenches, current and disturbance, and two forces for each of at most eight thrusters.
-SCENARIO_SAMPLE_BYTES = (70 + 2 * 8) * 8
+#: The float64 of one recorded sample of a scenario run besides its thruster forces, by array
+#: of :class:`auvtrack.scenario_result.ScenarioResult` (the test suite checks them against a
+#: run's arrays).
+_SCENARIO_SAMPLE_FLOATS = {
+    "t": 1,
+    "p": 3,
+    "R": 9,
+    "V": 6,
+    "measured_p": 3,
+    "measured_V": 6,
+    "p_d": 3,
+    "R_d": 9,
+    "u_command": 6,
+    "u_applied": 6,
+    "current": 3,
+    "disturbance": 6,
+    "position_error": 1,
+    "rotation_error": 1,
+}
+
+#: Bytes of one recorded sample of a scenario run, at most: the float64 above, two forces for
+#: each of at most eight thrusters (f_command, f_applied) and the one-byte ``limited`` flag.
+SCENARIO_SAMPLE_BYTES = 8 * (sum(_SCENARIO_SAMPLE_FLOATS.values()) + 2 * 8) + 1
 
 
 def check_scenario_recording(steps: int, record_every: int, runs: int, what: str) -> None:

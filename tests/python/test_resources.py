@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from auvtrack import Vehicle, montecarlo, resources, scenario, simulate, simulate_batch, thrusters
 from auvtrack.controllers import HierarchicalAdaptive
+from auvtrack.scenario_schema import SCENARIO_SAMPLE_BYTES
 from auvtrack.trajectories import Helix
 
 ODIN = Vehicle.odin()
@@ -145,10 +146,33 @@ def test_simulate_refuses_a_recording_beyond_the_limit(limit):
     assert len(r.t) == 501
 
 
+def test_a_scenario_sample_is_the_bytes_its_arrays_take_with_eight_thrusters():
+    # SCENARIO_SAMPLE_BYTES is counted by hand from the recorded arrays: a run of the BlueROV2
+    # Heavy (eight thrusters, the most a scenario has) records exactly that much per sample.
+    from auvtrack import data_files
+    from auvtrack.scenario_result import ScenarioResult
+    from auvtrack.scenario_schema import _SCENARIO_SAMPLE_FLOATS
+
+    sc = scenario.load(data_files.scenario_path("bluerov2-waypoints"))
+    assert sc.thrusters.count == 8
+    result = scenario.run(sc, record_every=1000)
+    n = len(result.t)
+    assert n > 1
+    arrays = {k: getattr(result, k) for k in ScenarioResult.ARRAYS}
+    assert sum(a.nbytes for a in arrays.values()) == n * SCENARIO_SAMPLE_BYTES
+    for k, width in _SCENARIO_SAMPLE_FLOATS.items():
+        assert arrays[k].dtype == np.float64 and arrays[k].size == n * width, k
+    assert set(ScenarioResult.ARRAYS) - set(_SCENARIO_SAMPLE_FLOATS) == {
+        "f_command",
+        "f_applied",
+        "limited",
+    }
+
+
 def test_simulate_with_thrusters_counts_what_the_scenario_loop_records(limit):
     # fields=("position_error",) keeps 2 float64 a sample, but with thrusters the scenario loop
-    # records all of its quantities (SCENARIO_SAMPLE_BYTES, 688 bytes): 100 s at 1 ms is
-    # 100 001 samples, 1.5 MiB of kept fields and 66 MiB recorded.
+    # records all of its quantities (SCENARIO_SAMPLE_BYTES, 633 bytes): 100 s at 1 ms is
+    # 100 001 samples, 1.5 MiB of kept fields and 60 MiB recorded.
     limit(50 * MiB)
     simulate(ODIN, HierarchicalAdaptive(), Helix(), 100.0, fields=("position_error",))
     with pytest.raises(ValueError, match=r"^duration: 1 run\(s\) of 100001 recorded samples"):
