@@ -8,8 +8,10 @@ the 25 s helix at 1 ms, perturbed starts, every 25th sample recorded, no random 
 times is the study's share of the batch's throughput (median and range). Then the Python of
 one run, timed on its own: ``scenario.summarize`` and the rebuilding of the run's sampled
 sections (``scenario._with_sampled_sections``), against the run's C++ loop (``scenario.run``).
+With ``--simd auto`` (or a path name) the study runs in SIMD lanes (``montecarlo.run(...,
+simd=...)``) against the batch in the same lanes: the same share, for the lane paths.
 
-Usage: python bench/bench_study.py [--runs 64] [--rounds 7]
+Usage: python bench/bench_study.py [--runs 64] [--rounds 7] [--simd scalar|auto|avx2|...]
 Prints figures only; asserts nothing about timings.
 """
 
@@ -40,14 +42,15 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=64)
     parser.add_argument("--rounds", type=int, default=7)
+    parser.add_argument("--simd", default="scalar", help="the study's and the batch's path")
     args = parser.parse_args()
 
     vehicle = Vehicle.odin()
     p0, V0 = bench_peers.starts(args.runs)
-    study = bench_peers.study(False, args.runs)
+    study = bench_peers.study(False, args.runs, args.simd)
 
     def batch():
-        return bench_peers.run_batch(vehicle, p0, V0, threads=2)
+        return bench_peers.run_batch(vehicle, p0, V0, threads=2, simd=args.simd)
 
     study()
     batch()  # warm: imports, first allocations
@@ -62,7 +65,7 @@ def main() -> int:
         t_study = time.perf_counter() - t
         ratios.append(t_batch / t_study)
     print(
-        f"study / batch throughput, {args.runs} runs, 2 workers / 2 threads, "
+        f"study / batch throughput (simd {args.simd!r}), {args.runs} runs, 2 workers / 2 threads, "
         f"{args.rounds} rounds (load {load_start:.2f}-{os.getloadavg()[0]:.2f}): "
         f"median {100 * statistics.median(ratios):.1f} % "
         f"(range {100 * min(ratios):.1f}-{100 * max(ratios):.1f} %)"
