@@ -1,7 +1,7 @@
 """The runs of a Monte-Carlo study in SIMD lanes (``montecarlo.run(sc, simd="auto")``).
 
 A run whose conditions leave the closed loop as :func:`auvtrack.simulate` runs it -- no current,
-no disturbance wrench, no sensor noise (``scenario._undisturbed``) and thrusters that apply
+no disturbance wrench, no sensor noise (``_core.scenario._undisturbed``) and thrusters that apply
 every finite command as it is (``Thrusters6.pass_through``: no ``[thrusters]`` section, or B = I
 without limits or lag) -- runs in the scenario loop's short path, which gives simulate's numbers
 sample by sample. Such a run of Controller 1+ or 2+ on a built-in trajectory can therefore be
@@ -42,9 +42,24 @@ __all__ = ["LaneRunResult", "in_lanes", "lane_width", "run_group"]
 _FIELDS = ["t", "u", "position_error", "rotation_error"]
 
 
+#: Runs per lane group of each SIMD path (cpp/lanes' path_width).
+_WIDTHS = {"scalar": 1, "sse2": 2, "avx2": 4, "avx512": 8}
+
+
 def lane_width(path: str) -> int:
-    """Runs per lane group of a SIMD path: 1 ("scalar"), 2 ("sse2"), 4 ("avx2"), 8 ("avx512")."""
-    return {"scalar": 1, "sse2": 2, "avx2": 4, "avx512": 8}[path]
+    """Runs per lane group of a SIMD path: 1 ("scalar"), 2 ("sse2"), 4 ("avx2"), 8 ("avx512").
+
+    Raises
+    ------
+    ValueError
+        For another name ("auto" included: resolve it first, e.g. ``simd_paths()[0]``).
+    """
+    try:
+        return _WIDTHS[path]
+    except (KeyError, TypeError):
+        raise ValueError(
+            f"unknown SIMD path {path!r}: one of {', '.join(map(repr, _WIDTHS))}"
+        ) from None
 
 
 @dataclass(frozen=True)

@@ -257,6 +257,18 @@ def test_run_group_returns_run_ones_rows_for_runs_outside_the_lanes():
         montecarlo_lanes.run_group([specs[0], {"index": 1}], "auto")
 
 
+def test_lane_width_names_the_paths():
+    assert [montecarlo_lanes.lane_width(p) for p in ("scalar", "sse2", "avx2", "avx512")] == [
+        1,
+        2,
+        4,
+        8,
+    ]
+    for bad in ("auto", "avx9", None):
+        with pytest.raises(ValueError, match="unknown SIMD path"):
+            montecarlo_lanes.lane_width(bad)
+
+
 def test_lane_candidates_are_what_the_lanes_can_run():
     sc = study("1+")
     assert montecarlo_lanes.in_lanes(sc)
