@@ -143,6 +143,12 @@ bool lane_candidate(const BatchJob& job, lanes::Law law, LaneCandidate& out) {
   return true;
 }
 
+/// lane_candidate() for the two laws that have lane kernels (Controller 2+, then 1+).
+bool any_lane_candidate(const BatchJob& job, LaneCandidate& out) {
+  return lane_candidate<HierarchicalRise<double>>(job, lanes::Law::hierarchical_rise, out) ||
+         lane_candidate<HierarchicalAdaptive<double>>(job, lanes::Law::hierarchical_adaptive, out);
+}
+
 /// The work items of a batch: lane groups (runs of one key, path_width(path) at a time; a
 /// remainder of fewer than half a group runs on the scalar path, unless `all_in_lanes`) and
 /// single runs. With `all_in_lanes` every run must be a lane candidate (a ValueError names the
@@ -173,9 +179,7 @@ WorkPlan plan_work(const std::vector<std::unique_ptr<BatchJob>>& jobs, lanes::Pa
   std::vector<std::vector<std::pair<std::size_t, LaneCandidate>>> keys;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     LaneCandidate c{};
-    if (!lane_candidate<HierarchicalRise<double>>(*jobs[i], lanes::Law::hierarchical_rise, c) &&
-        !lane_candidate<HierarchicalAdaptive<double>>(*jobs[i], lanes::Law::hierarchical_adaptive,
-                                                      c)) {
+    if (!any_lane_candidate(*jobs[i], c)) {
       if (all_in_lanes)
         fail("run " + std::to_string(i) +
              " cannot run in SIMD lanes (only Controller 1+ or 2+ of auvtrack.controllers on "
@@ -395,9 +399,7 @@ void bind_batch(py::module_& m) {
          const State<double>& initial) {
         const std::unique_ptr<BatchJob> job = job_arg(controller, vehicle, trajectory, initial, 0);
         LaneCandidate c{};
-        return lane_candidate<HierarchicalRise<double>>(*job, lanes::Law::hierarchical_rise, c) ||
-               lane_candidate<HierarchicalAdaptive<double>>(*job, lanes::Law::hierarchical_adaptive,
-                                                            c);
+        return any_lane_candidate(*job, c);
       },
       "vehicle"_a, "controller"_a, "trajectory"_a, "initial"_a,
       "Whether _simulate_batch can put this run in SIMD lanes (Controller 1+ or 2+ of\n"

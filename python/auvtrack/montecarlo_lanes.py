@@ -147,12 +147,11 @@ def _run_group(
 ) -> list[dict[str, Any]]:
     """:func:`run_group` for a resolved ``path`` (the scenarios built from ``template`` when
     given, as :func:`auvtrack.montecarlo._build` builds them)."""
+    if path == "scalar":
+        return [mc._run_spec(spec, cancel, template) for spec in specs]
     rows: list[Optional[dict[str, Any]]] = [None] * len(specs)
     lanes: list[tuple[int, mc.RunSpec, scn.Scenario]] = []  # (position in specs, spec, scenario)
     for j, spec in enumerate(specs):
-        if path == "scalar":
-            rows[j] = mc._run_spec(spec, cancel, template)
-            continue
         try:
             sc = mc._build(spec, template)
             lane = in_lanes(sc)
