@@ -73,7 +73,12 @@ class Plant {
     Vector6<S> nu_r = V;
     nu_r.template head<3>() -= vc_body;
     Vector6<S> a = vehicle_->template acceleration_as<Diagonal, Restoring>(R, nu_r, tau, d);
-    a.template head<3>() -= V.template tail<3>().cross(vc_body);
+    // a.head<3>() -= w x (R^T v_c), written out as Eigen's cross() computes it (the same
+    // numbers): in the Python extension's plant step GCC called cross() out of line.
+    const S w0 = V[3], w1 = V[4], w2 = V[5];
+    a[0] -= w1 * vc_body[2] - w2 * vc_body[1];
+    a[1] -= w2 * vc_body[0] - w0 * vc_body[2];
+    a[2] -= w0 * vc_body[1] - w1 * vc_body[0];
     return a;
   }
 

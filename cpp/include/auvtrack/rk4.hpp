@@ -49,10 +49,19 @@ template <typename S>
   const S wx = w * xs, wy = w * ys, wz = w * zs;
   const S xx = x * xs, xy = x * ys, xz = x * zs;
   const S yy = y * ys, yz = y * zs, zz = z * zs;
+  // Written coefficient by coefficient rather than with Eigen's comma initializer: in a large
+  // caller (the scenario loop's plant step in the Python extension) GCC stopped inlining the
+  // initializer's operator, and called it 9 times per stage (344 instructions per step).
   Matrix3<S> R;
-  R << S(1) - (yy + zz), xy - wz, xz + wy,  //
-      xy + wz, S(1) - (xx + zz), yz - wx,   //
-      xz - wy, yz + wx, S(1) - (xx + yy);
+  R(0, 0) = S(1) - (yy + zz);
+  R(0, 1) = xy - wz;
+  R(0, 2) = xz + wy;
+  R(1, 0) = xy + wz;
+  R(1, 1) = S(1) - (xx + zz);
+  R(1, 2) = yz - wx;
+  R(2, 0) = xz - wy;
+  R(2, 1) = yz + wx;
+  R(2, 2) = S(1) - (xx + yy);
   return R;
 }
 
@@ -102,9 +111,13 @@ EIGEN_ALWAYS_INLINE StateRate<S> state_rate(Acceleration& acceleration, S s, con
   return rate;
 }
 
+// advance() and combine() are always inlined: they are a few instructions each, and GCC calls
+// them out of line where the RK4 step has grown large (the plant step of plant.hpp with a
+// current, as instantiated in the Python extension: 146 instructions per step).
+
 /// y + h k, coefficient by coefficient.
 template <typename S, int N>
-[[nodiscard]] inline Eigen::Matrix<S, N, 1> advance(const Eigen::Matrix<S, N, 1>& y, S h,
+[[nodiscard]] EIGEN_ALWAYS_INLINE Eigen::Matrix<S, N, 1> advance(const Eigen::Matrix<S, N, 1>& y, S h,
                                                     const Eigen::Matrix<S, N, 1>& k) noexcept {
   Eigen::Matrix<S, N, 1> r;
   for (int i = 0; i < N; ++i) r[i] = y[i] + h * k[i];
@@ -113,7 +126,7 @@ template <typename S, int N>
 
 /// The RK4 combination y + w6 (k1 + 2 k2 + 2 k3 + k4), coefficient by coefficient.
 template <typename S, int N>
-[[nodiscard]] inline Eigen::Matrix<S, N, 1> combine(const Eigen::Matrix<S, N, 1>& y, S w6,
+[[nodiscard]] EIGEN_ALWAYS_INLINE Eigen::Matrix<S, N, 1> combine(const Eigen::Matrix<S, N, 1>& y, S w6,
                                                     const Eigen::Matrix<S, N, 1>& k1,
                                                     const Eigen::Matrix<S, N, 1>& k2,
                                                     const Eigen::Matrix<S, N, 1>& k3,
