@@ -254,7 +254,8 @@ py::dict run_scenario_loop(const Vehicle<double>& vehicle, C& controller,
                            const CurrentParameters<double>& current,
                            const WrenchDisturbanceParameters<double>& wrench,
                            const SensorNoise<double>& noise, const Integer& seed,
-                           const std::vector<std::string>& record, const py::object& cancel) {
+                           const std::vector<std::string>& record, const py::object& fields,
+                           const py::object& cancel) {
   const SimulationOptions<double> options = loop_options(duration, dt, control_every, record_every);
   ScenarioConditions<double> conditions{current, wrench, noise};
   check_or_raise(conditions.check());
@@ -264,7 +265,7 @@ py::dict run_scenario_loop(const Vehicle<double>& vehicle, C& controller,
   StopState stop_state;
   RunStop stop(stop_state, cancel_arg(cancel), /*check_signals=*/true);
   require_not_in_use(&controller, "scenario run");
-  ScenarioRecording<N> rec(options.samples());
+  ScenarioRecording<N> rec(options.samples(), scenario_fields_arg(fields));
   const ScenarioRecorder<N> recorder{rec.pointers()};
   const Extras<C> extras(record, options.samples(), used_internal_size(controller));
   const InUse in_use(&controller);
@@ -290,13 +291,7 @@ py::dict run_scenario_loop(const Vehicle<double>& vehicle, C& controller,
   rethrow_trajectory_error(traj);
   rethrow_controller_error(controller);
   stop_state.raise_if_stopped();
-  py::dict d("t"_a = rec.t, "p"_a = rec.p, "R"_a = rec.R, "V"_a = rec.V,
-             "measured_p"_a = rec.measured_p, "measured_V"_a = rec.measured_V, "p_d"_a = rec.p_d,
-             "R_d"_a = rec.R_d, "u_command"_a = rec.u_command, "u_applied"_a = rec.u_applied,
-             "f_command"_a = rec.f_command, "f_applied"_a = rec.f_applied,
-             "limited"_a = rec.limited, "current"_a = rec.current,
-             "disturbance"_a = rec.disturbance, "position_error"_a = rec.position_error,
-             "rotation_error"_a = rec.rotation_error);
+  py::dict d = rec.arrays();
   extras.store(d);
   store_outcome(d, out);
   d["saturated_time"] = out.saturated_time;
@@ -391,15 +386,17 @@ void def_closed_loops(py::module_& m, const py::type& type) {
            const Real& duration, const Real& dt, const Integer& control_every,
            const Integer& record_every, const CurrentParameters<double>& current,
            const WrenchDisturbanceParameters<double>& wrench, const SensorNoise<double>& noise,
-           const Integer& seed, const std::vector<std::string>& record, const py::object& cancel) {
+           const Integer& seed, const std::vector<std::string>& record, const py::object& fields,
+           const py::object& cancel) {
           C& c = controller_ref<C>(controller);
           return run_scenario_loop<C, N>(vehicle, c, trajectory, thrusters, initial, duration, dt,
                                          control_every, record_every, current, wrench, noise, seed,
-                                         record, cancel);
+                                         record, fields, cancel);
         },
         "vehicle"_a, "controller"_a, "trajectory"_a, "thrusters"_a, "initial"_a, "duration"_a,
         "dt"_a, "control_every"_a, "record_every"_a, "current"_a, "wrench"_a, "noise"_a, "seed"_a,
-        "record"_a = std::vector<std::string>(), py::kw_only(), "cancel"_a = py::none(),
+        "record"_a = std::vector<std::string>(), py::kw_only(), "fields"_a = py::none(),
+        "cancel"_a = py::none(),
         "Low-level scenario run; use auvtrack.scenario.run, which validates and wraps the "
         "result.");
   };

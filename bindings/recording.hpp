@@ -27,29 +27,43 @@ using SampleWriter = SampleArrays<double>;
 using FieldSet = unsigned;
 inline constexpr FieldSet kAllFields = (1u << kSampleFieldCount) - 1u;
 
-/// The fields= argument of the bindings: None for every quantity, or a list of their names (t
-/// is recorded whether it is named or not). Unknown names and non-strings raise ValueError.
-inline FieldSet fields_arg(const py::object& fields) {
-  if (fields.is_none()) return kAllFields;
+/// A fields= argument: None for every name of `names` (count of them), or a list of names from
+/// it (bit k for names[k]; bit 0, t, is always set). Unknown names and non-strings raise
+/// ValueError naming the allowed ones.
+inline unsigned field_set_arg(const py::object& fields, const char* const* names, int count) {
+  const unsigned all = (1u << count) - 1u;
+  if (fields.is_none()) return all;
   if (py::isinstance<py::str>(fields) || !py::isinstance<py::sequence>(fields))
     fail("fields must be None or a list of names, got " + type_name(fields));
-  FieldSet set = 1u;
+  unsigned set = 1u;
   for (const py::handle item : fields) {
     if (!py::isinstance<py::str>(item))
       fail("fields must hold names (str), got " + type_name(item));
     const std::string name = item.cast<std::string>();
     bool known = false;
-    for (int k = 0; k < kSampleFieldCount; ++k) {
-      if (name == kSampleFields<double>[k].name) {
+    for (int k = 0; k < count; ++k) {
+      if (name == names[k]) {
         set |= 1u << k;
         known = true;
       }
     }
-    if (!known)
-      fail("fields: unknown name '" + name.substr(0, 40) +
-           "' (allowed: t, p, R, V, u, p_d, R_d, position_error, rotation_error)");
+    if (!known) {
+      std::string allowed;
+      for (int k = 0; k < count; ++k) allowed += (k ? ", " : "") + std::string(names[k]);
+      fail("fields: unknown name '" + name.substr(0, 40) + "' (allowed: " + allowed + ")");
+    }
   }
   return set;
+}
+
+/// The fields= argument of simulate and simulate_batch: the quantities of kSampleFields.
+inline FieldSet fields_arg(const py::object& fields) {
+  static const std::array<const char*, kSampleFieldCount> names = [] {
+    std::array<const char*, kSampleFieldCount> n{};
+    for (int k = 0; k < kSampleFieldCount; ++k) n[k] = kSampleFields<double>[k].name;
+    return n;
+  }();
+  return field_set_arg(fields, names.data(), kSampleFieldCount);
 }
 
 /// The output arrays of `runs` runs of `samples` samples each, for the quantities in `fields`:

@@ -39,6 +39,7 @@ import numpy as np
 
 from . import _checks, _core, montecarlo_lanes, resources, safe_io, so3
 from . import scenario as scn
+from .scenario_outputs import _SUMMARY_FIELDS
 from .scenario_schema import check_scenario_recording
 
 __all__ = [
@@ -343,7 +344,11 @@ def check_study_memory(sc: scn.Scenario, runs: int, envelope_points: int, worker
     )
     steps = resources.step_count(sc.duration, sc.dt, f"{sc.source}: [simulation].duration")
     check_scenario_recording(
-        steps, sc.record_every, workers, f"{sc.source}: [simulation].duration ({workers} workers)"
+        steps,
+        sc.record_every,
+        workers,
+        f"{sc.source}: [simulation].duration ({workers} workers)",
+        fields=_RUN_FIELDS,
     )
 
 
@@ -646,13 +651,18 @@ def _run_spec(
 def _run_built(spec: RunSpec, sc: scn.Scenario, cancel: Optional[Any]) -> dict[str, Any]:
     """The row of run ``spec`` of the Scenario ``sc`` built for it, run in the scenario loop."""
     try:
-        result = scn.run(sc, seed=spec.seed, cancel=cancel)
+        result = scn.run(sc, seed=spec.seed, cancel=cancel, fields=_RUN_FIELDS)
         summary = scn.summarize(result, sc)
     except Exception as e:  # noqa: BLE001 - a failed run is recorded, the study goes on
         if _is_cancellation(e):
             raise
         return _failed_with_traces(spec, e)
     return _row(spec, sc, result, summary)
+
+
+#: What a study's run records in the scenario loop: what :func:`auvtrack.scenario.summarize`
+#: reads, which holds what the error traces read (a run's other arrays are not kept).
+_RUN_FIELDS = _SUMMARY_FIELDS
 
 
 def _row(

@@ -70,25 +70,31 @@ class NotRecorded:
     __lt__ = __le__ = __gt__ = __ge__ = __float__ = __int__ = _fail
 
 
-def fields_arg(fields: Optional[Any], name: str = "fields") -> tuple[str, ...]:
-    """The recorded names, in :data:`FIELDS` order, for a ``fields=`` argument (None: all).
+def fields_arg(
+    fields: Optional[Any], name: str = "fields", allowed: tuple[str, ...] = FIELDS
+) -> tuple[str, ...]:
+    """The recorded names, in the order of ``allowed`` (:data:`FIELDS` unless given, e.g. a
+    scenario run's :attr:`auvtrack.scenario.ScenarioResult.ARRAYS`), for a ``fields=`` argument
+    (None: all of them). ``t`` is always recorded.
 
     Raises
     ------
     ValueError
-        ``fields`` is neither None, a name nor an iterable of names of :data:`FIELDS`.
+        ``fields`` is neither None, a name nor an iterable of names of ``allowed``.
     """
     if fields is None:
-        return FIELDS
+        return allowed
     if isinstance(fields, str):
         fields = (fields,)
     if not isinstance(fields, Iterable):
-        raise ValueError(f"{name} must be None or names from {FIELDS}, got {type(fields).__name__}")
+        raise ValueError(
+            f"{name} must be None or names from {allowed}, got {type(fields).__name__}"
+        )
     asked = tuple(fields)
     for x in asked:
-        if not isinstance(x, str) or x not in FIELDS:
-            raise ValueError(f"{name} entries must be among {FIELDS}, got {x!r}")
-    return tuple(f for f in FIELDS if f == "t" or f in asked)
+        if not isinstance(x, str) or x not in allowed:
+            raise ValueError(f"{name} entries must be among {allowed}, got {x!r}")
+    return tuple(f for f in allowed if f == "t" or f in asked)
 
 
 def sample_bytes(fields: tuple[str, ...]) -> int:
@@ -96,6 +102,9 @@ def sample_bytes(fields: tuple[str, ...]) -> int:
     return 8 * sum(_WIDTHS[f] for f in fields)
 
 
-def placeholders(fields: tuple[str, ...]) -> dict[str, NotRecorded]:
-    """A :class:`NotRecorded` for each quantity of :data:`FIELDS` not in ``fields``."""
-    return {f: NotRecorded(f) for f in FIELDS if f not in fields}
+def placeholders(
+    fields: tuple[str, ...], allowed: tuple[str, ...] = FIELDS
+) -> dict[str, NotRecorded]:
+    """A :class:`NotRecorded` for each quantity of ``allowed`` (:data:`FIELDS` unless given)
+    not in ``fields``."""
+    return {f: NotRecorded(f) for f in allowed if f not in fields}

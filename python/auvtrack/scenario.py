@@ -38,6 +38,7 @@ from . import scenario_schema as _schema
 from . import thrusters as thr
 from . import trajectories as _trajectories
 from .controllers import AnyController as Controller
+from .recorded_fields import fields_arg, placeholders
 from .scenario_outputs import summarize, write_outputs
 from .scenario_result import ScenarioResult
 from .scenario_schema import (
@@ -343,6 +344,7 @@ def _run_raw(
     record: tuple[str, ...] = (),
     cancel: Optional[Any] = None,
     controller: Optional[Controller] = None,
+    fields: Optional[tuple[str, ...]] = None,
 ) -> dict:
     native = _controllers.native(sc.make_controller() if controller is None else controller)
     return _core.scenario._run_scenario(
@@ -360,6 +362,7 @@ def _run_raw(
         sc.noise if noise is None else noise,
         int(sc.seed if seed is None else seed),
         list(record),
+        fields=None if fields is None or fields == ScenarioResult.ARRAYS else list(fields),
         **cancel_kwargs(cancel),
     )
 
@@ -372,6 +375,7 @@ def run(
     record: Any = (),
     cancel: Optional[Any] = None,
     controller: Optional[Controller] = None,
+    fields: Optional[Any] = None,
 ) -> ScenarioResult:
     """Runs a scenario in C++ (the GIL is released) and returns the recorded samples.
 
@@ -392,14 +396,23 @@ def run(
     controller : Controller, optional
         Run this controller instead of a new one made from the file's ``[controller]`` (e.g. a
         comparison of controllers on the same condition). It is reset at the start of the run.
+    fields : str or sequence of str, optional
+        Record only these arrays of :attr:`ScenarioResult.ARRAYS` (``t`` always); None (the
+        default) records all of them. The loop then writes only those, which saves memory
+        when many samples are kept (633 bytes per sample of all of them with eight thrusters,
+        8 of ``t`` and 8 for each of ``position_error`` and ``rotation_error``); each array left
+        out is a :class:`auvtrack.recorded_fields.NotRecorded` in the result
+        (``result.fields`` lists the recorded ones). :func:`summarize` needs ``u_applied``,
+        ``u_command``, ``position_error`` and ``rotation_error``.
 
     Raises
     ------
     TypeError
         If ``sc`` is not a Scenario.
     ValueError
-        On an invalid seed, record_every or record; when an overriding ``record_every`` makes
-        the recording too large for the memory this process may use.
+        On an invalid seed, record_every, record or fields; when the recording (of
+        ``record_every`` and ``fields``) would be too large for the memory this process may
+        use.
     """
     if not isinstance(sc, Scenario):
         raise TypeError(
@@ -411,17 +424,17 @@ def run(
         or not 0 <= seed < 2**64
     ):
         raise ValueError(f"seed must be an integer >= 0 and < 2**64, got {seed!r}")
+    if record_every is not None and (
+        isinstance(record_every, (bool, np.bool_))
+        or not isinstance(record_every, (int, np.integer))
+        or not 1 <= record_every <= resources.MAX_STEPS
+    ):
+        raise ValueError(f"record_every must be an integer >= 1 and <= 2**53, got {record_every!r}")
+    recorded = fields_arg(fields, allowed=ScenarioResult.ARRAYS)
     if record_every is not None:
-        if (
-            isinstance(record_every, (bool, np.bool_))
-            or not isinstance(record_every, (int, np.integer))
-            or not 1 <= record_every <= resources.MAX_STEPS
-        ):
-            raise ValueError(
-                f"record_every must be an integer >= 1 and <= 2**53, got {record_every!r}"
-            )
+        # (The file's own record_every, with every array, was checked when it was loaded.)
         steps = resources.step_count(sc.duration, sc.dt, f"{sc.source}: [simulation].duration")
-        check_scenario_recording(steps, int(record_every), 1, "record_every")
+        check_scenario_recording(steps, int(record_every), 1, "record_every", fields=recorded)
     raw = _run_raw(
         sc,
         seed=seed,
@@ -429,10 +442,13 @@ def run(
         record=_record_arg(record),
         cancel=cancel,
         controller=controller,
+        fields=recorded,
     )
     n = raw["samples"]
+    arrays: dict[str, Any] = {k: raw[k][:n] for k in recorded}
+    arrays.update(placeholders(recorded, allowed=ScenarioResult.ARRAYS))
     return ScenarioResult(
-        **{k: raw[k][:n] for k in ScenarioResult.ARRAYS},
+        **arrays,
         diverged=bool(raw["diverged"]),
         diverged_at=raw["diverged_at"],
         fault=raw["fault"],
@@ -442,6 +458,7 @@ def run(
         dt=sc.dt,
         control_period=sc.control_period,
         **{k: raw[k][:n] for k in ("V_r", "V_r_dot", "internal") if k in raw},
+        fields=recorded,
     )
 
 

@@ -21,6 +21,10 @@ if TYPE_CHECKING:
 __all__ = ["summarize", "write_outputs"]
 
 
+#: The arrays of a ScenarioResult that :func:`summarize` reads (t, and ``u`` is ``u_applied``).
+_SUMMARY_FIELDS = ("t", "u_command", "u_applied", "position_error", "rotation_error")
+
+
 def summarize(result: Union[ScenarioResult, LaneRunResult], sc: Scenario) -> dict[str, Any]:
     """The metrics of a run (uses :mod:`auvtrack.metrics`): a ScenarioResult, or the
     :class:`auvtrack.montecarlo_lanes.LaneRunResult` of a study's run in SIMD lanes.
@@ -46,10 +50,20 @@ def summarize(result: Union[ScenarioResult, LaneRunResult], sc: Scenario) -> dic
     TypeError
         If ``result`` is not a ScenarioResult or ``sc`` not a Scenario (naming the argument).
     ValueError
-        For arrays of ``result`` the metrics refuse (:mod:`auvtrack.metrics`).
+        For arrays of ``result`` the metrics refuse (:mod:`auvtrack.metrics`), or when the
+        run's ``fields=`` left out an array it reads (t, u_command, u_applied and both
+        errors).
     """
     _checks.require_result(result, func="summarize")
     _checks.require_scenario(sc, func="summarize", attrs=("success",))
+    recorded = getattr(result, "fields", None)  # a ScenarioResult's (run(..., fields=...))
+    if recorded is not None:
+        missing = [k for k in _SUMMARY_FIELDS if k not in recorded]
+        if missing:
+            raise ValueError(
+                f"summarize needs {', '.join(_SUMMARY_FIELDS)}; this run's fields= left out "
+                f"{', '.join(missing)}"
+            )
     s = sc.success
     if result.t.size == 0:
         return _no_sample_summary(result, sc)

@@ -13,6 +13,29 @@ from . import safe_io
 __all__ = ["ScenarioResult"]
 
 
+#: The recorded arrays of a scenario run, in the order of the core's kScenarioFields
+#: (bindings/scenario_recording.hpp).
+_ARRAYS = (
+    "t",
+    "p",
+    "R",
+    "V",
+    "measured_p",
+    "measured_V",
+    "p_d",
+    "R_d",
+    "u_command",
+    "u_applied",
+    "f_command",
+    "f_applied",
+    "limited",
+    "current",
+    "disturbance",
+    "position_error",
+    "rotation_error",
+)
+
+
 @dataclass(frozen=True)
 class ScenarioResult:
     """Recorded samples of a scenario run (sample k at ``t[k]``); arrays are numpy float64.
@@ -49,6 +72,11 @@ class ScenarioResult:
     peak_thrust, peak_command : float
         Largest applied thruster force, and largest allocated one before the limits, N.
     dt, control_period : float
+    fields : tuple of str
+        The arrays of :attr:`ARRAYS` that were recorded (all of them unless
+        ``auvtrack.scenario.run(..., fields=...)`` asked for fewer); each of the others is a
+        :class:`auvtrack.recorded_fields.NotRecorded`, whose use raises ``AttributeError``
+        naming it. ``u`` follows ``u_applied``.
     """
 
     t: np.ndarray
@@ -83,26 +111,10 @@ class ScenarioResult:
     V_r: Optional[np.ndarray] = field(repr=False, default=None)
     V_r_dot: Optional[np.ndarray] = field(repr=False, default=None)
     internal: Optional[np.ndarray] = field(repr=False, default=None)
+    fields: tuple = _ARRAYS
 
-    ARRAYS = (
-        "t",
-        "p",
-        "R",
-        "V",
-        "measured_p",
-        "measured_V",
-        "p_d",
-        "R_d",
-        "u_command",
-        "u_applied",
-        "f_command",
-        "f_applied",
-        "limited",
-        "current",
-        "disturbance",
-        "position_error",
-        "rotation_error",
-    )
+    #: Every array a scenario run can record (``fields=`` of :func:`auvtrack.scenario.run`).
+    ARRAYS = _ARRAYS
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "u", self.u_applied)
@@ -115,20 +127,31 @@ class ScenarioResult:
             at = end if self.diverged_at is None else self.diverged_at
             outcome = f"diverged at t = {at:.3f} s"
         elif n:
-            outcome = (
-                f"final errors {float(self.position_error[-1]):.3g} m, "
-                f"{float(self.rotation_error[-1]):.3g} rad"
-            )
+            errors = [
+                f"{float(getattr(self, name)[-1]):.3g} {unit}"
+                for name, unit in (("position_error", "m"), ("rotation_error", "rad"))
+                if name in self.fields
+            ]
+            outcome = f"final errors {', '.join(errors)}" if errors else "completed"
         else:
             outcome = "no samples"
+        thrusters = next(
+            (
+                f"{getattr(self, k).shape[-1]} thrusters, "
+                for k in ("f_applied", "f_command")
+                if k in self.fields
+            ),
+            "",
+        )
+        recorded = "" if self.fields == self.ARRAYS else f", fields {', '.join(self.fields)}"
         return (
-            f"ScenarioResult({n} samples over {end:.4g} s, {self.f_applied.shape[-1]} "
-            f"thrusters, saturated {self.saturated_time:.3g} s, peak thrust "
-            f"{self.peak_thrust:.4g} N; {outcome})"
+            f"ScenarioResult({n} samples over {end:.4g} s, {thrusters}saturated "
+            f"{self.saturated_time:.3g} s, peak thrust {self.peak_thrust:.4g} N{recorded}; "
+            f"{outcome})"
         )
 
     def save_npz(self, path: Union[str, os.PathLike]) -> str:
-        """Writes every array and scalar to a compressed ``.npz`` file, atomically
+        """Writes every recorded array and the scalars to a compressed ``.npz`` file, atomically
         (:func:`auvtrack.safe_io.savez`); returns the path.
 
         Raises
@@ -147,7 +170,7 @@ class ScenarioResult:
             dt=self.dt,
             control_period=self.control_period,
         )
-        arrays: dict[str, Any] = {k: getattr(self, k) for k in self.ARRAYS}
+        arrays: dict[str, Any] = {k: getattr(self, k) for k in self.fields}
         arrays.update({k: np.asarray(v) for k, v in scalars.items()})
         # Written to a temporary file and renamed: a failed write leaves a previous file intact.
         return safe_io.savez(path, **arrays)

@@ -12,7 +12,7 @@ import csv
 import importlib
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any, Optional, Union
 
@@ -551,21 +551,42 @@ _SCENARIO_SAMPLE_FLOATS = {
     "rotation_error": 1,
 }
 
-#: Bytes of one recorded sample of a scenario run, at most: the float64 above, two forces for
-#: each of at most eight thrusters (f_command, f_applied) and the one-byte ``limited`` flag.
-SCENARIO_SAMPLE_BYTES = 8 * (sum(_SCENARIO_SAMPLE_FLOATS.values()) + 2 * 8) + 1
+
+def scenario_sample_bytes(fields: Optional[Iterable[str]] = None) -> int:
+    """Bytes of one recorded sample of a scenario run, at most, of the arrays ``fields`` (None:
+    all of them): the float64 of :data:`_SCENARIO_SAMPLE_FLOATS`, eight for each thruster force
+    array of at most eight thrusters (f_command, f_applied) and one for the ``limited`` flag."""
+    names = set(_SCENARIO_SAMPLE_FLOATS) | {"f_command", "f_applied", "limited"}
+    chosen = names if fields is None else set(fields)
+    return (
+        8 * sum(n for k, n in _SCENARIO_SAMPLE_FLOATS.items() if k in chosen)
+        + 8 * 8 * len(chosen & {"f_command", "f_applied"})
+        + ("limited" in chosen)
+    )
 
 
-def check_scenario_recording(steps: int, record_every: int, runs: int, what: str) -> None:
-    """Refuses ``runs`` scenario runs whose recorded samples would not fit in the memory this
-    process may use (:func:`auvtrack.resources.check_memory`); ``what`` names file and key."""
+#: Bytes of one recorded sample of a scenario run with every array, at most.
+SCENARIO_SAMPLE_BYTES = scenario_sample_bytes()
+
+
+def check_scenario_recording(
+    steps: int,
+    record_every: int,
+    runs: int,
+    what: str,
+    fields: Optional[Iterable[str]] = None,
+) -> None:
+    """Refuses ``runs`` scenario runs whose recorded samples (of the arrays ``fields``, None:
+    all) would not fit in the memory this process may use
+    (:func:`auvtrack.resources.check_memory`); ``what`` names file and key."""
     samples = steps // record_every + 1
-    if float(runs) * samples * SCENARIO_SAMPLE_BYTES <= resources.SMALL_ALLOCATION:
+    per_sample = scenario_sample_bytes(fields)
+    if float(runs) * samples * per_sample <= resources.SMALL_ALLOCATION:
         return  # accepted by check_memory without reading the limits (nor the hint's)
     limit = resources.usable_memory()
-    need = math.ceil(float(runs) * steps * SCENARIO_SAMPLE_BYTES / limit.bytes) if limit else 1
+    need = math.ceil(float(runs) * steps * per_sample / limit.bytes) if limit else 1
     resources.check_memory(
-        float(runs) * samples * SCENARIO_SAMPLE_BYTES,
+        float(runs) * samples * per_sample,
         f"{what}: {runs} run(s) of {samples} recorded samples",
         f"raise [simulation] record_every (>= {max(need, 1)}) or shorten the run",
     )

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from auvtrack import Vehicle, montecarlo, resources, scenario, simulate, simulate_batch, thrusters
 from auvtrack.controllers import HierarchicalAdaptive
-from auvtrack.scenario_schema import SCENARIO_SAMPLE_BYTES
+from auvtrack.scenario_schema import SCENARIO_SAMPLE_BYTES, scenario_sample_bytes
 from auvtrack.trajectories import Helix
 
 ODIN = Vehicle.odin()
@@ -242,11 +242,15 @@ def test_montecarlo_runs_beyond_the_memory_are_refused_before_sampling(limit):
 
 
 def test_montecarlo_concurrent_recordings_count_the_workers(limit):
-    limit(30 * MiB)
-    data = _mapping(duration=30.0)  # 30 001 samples of 688 bytes: 20 MiB a run
+    # Loading the file checks one run recording every array: 30 001 samples of 633 bytes,
+    # 18.1 MiB. A study's run records only the 15 float64 per sample that its row reads
+    # (montecarlo._RUN_FIELDS): 3.4 MiB a run, 27.5 MiB for 8 at once.
+    assert scenario_sample_bytes(montecarlo._RUN_FIELDS) == 15 * 8
+    limit(24 * MiB)
+    data = _mapping(duration=30.0)
     sc = scenario.from_mapping(data, source="study.toml")
-    with pytest.raises(ValueError, match=r"\(4 workers\)"):
-        montecarlo.run(sc, runs=4, max_workers=4, progress=False)
+    with pytest.raises(ValueError, match=r"\(8 workers\)"):
+        montecarlo.run(sc, runs=8, max_workers=8, progress=False)
 
 
 def test_envelope_points_written_as_a_float_is_refused():

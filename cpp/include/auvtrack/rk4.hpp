@@ -117,8 +117,8 @@ EIGEN_ALWAYS_INLINE StateRate<S> state_rate(Acceleration& acceleration, S s, con
 
 /// y + h k, coefficient by coefficient.
 template <typename S, int N>
-[[nodiscard]] EIGEN_ALWAYS_INLINE Eigen::Matrix<S, N, 1> advance(const Eigen::Matrix<S, N, 1>& y, S h,
-                                                    const Eigen::Matrix<S, N, 1>& k) noexcept {
+[[nodiscard]] EIGEN_ALWAYS_INLINE Eigen::Matrix<S, N, 1> advance(
+    const Eigen::Matrix<S, N, 1>& y, S h, const Eigen::Matrix<S, N, 1>& k) noexcept {
   Eigen::Matrix<S, N, 1> r;
   for (int i = 0; i < N; ++i) r[i] = y[i] + h * k[i];
   return r;
@@ -126,11 +126,10 @@ template <typename S, int N>
 
 /// The RK4 combination y + w6 (k1 + 2 k2 + 2 k3 + k4), coefficient by coefficient.
 template <typename S, int N>
-[[nodiscard]] EIGEN_ALWAYS_INLINE Eigen::Matrix<S, N, 1> combine(const Eigen::Matrix<S, N, 1>& y, S w6,
-                                                    const Eigen::Matrix<S, N, 1>& k1,
-                                                    const Eigen::Matrix<S, N, 1>& k2,
-                                                    const Eigen::Matrix<S, N, 1>& k3,
-                                                    const Eigen::Matrix<S, N, 1>& k4) noexcept {
+[[nodiscard]] EIGEN_ALWAYS_INLINE Eigen::Matrix<S, N, 1> combine(
+    const Eigen::Matrix<S, N, 1>& y, S w6, const Eigen::Matrix<S, N, 1>& k1,
+    const Eigen::Matrix<S, N, 1>& k2, const Eigen::Matrix<S, N, 1>& k3,
+    const Eigen::Matrix<S, N, 1>& k4) noexcept {
   Eigen::Matrix<S, N, 1> r;
   for (int i = 0; i < N; ++i) r[i] = y[i] + w6 * (((k1[i] + S(2) * k2[i]) + S(2) * k3[i]) + k4[i]);
   return r;
