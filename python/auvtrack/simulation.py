@@ -14,7 +14,8 @@ from . import controllers as _controllers
 from . import trajectories as _trajectories
 from .controllers import AnyController
 from .recorded_fields import FIELDS, fields_arg, placeholders, sample_bytes
-from .scenario_schema import SCENARIO_SAMPLE_BYTES
+from .scenario_result import ScenarioResult
+from .scenario_schema import scenario_sample_bytes
 from .trajectories import Trajectory
 
 __all__ = ["SimulationResult", "paper_initial_state", "simulate"]
@@ -118,6 +119,14 @@ class SimulationResult:
             f"SimulationResult({n} samples over {end:.4g} s, dt = {self.dt:g} s, "
             f"control period {self.control_period:g} s{recorded}; {outcome})"
         )
+
+
+def _scenario_fields(recorded: tuple[str, ...]) -> tuple[str, ...]:
+    """The arrays of the scenario loop that a run with thrusters records for the quantities
+    ``recorded`` (its ``u`` is the loop's ``u_applied``), with the commanded wrench and the
+    thruster forces that such a result always holds."""
+    asked = {"u_applied" if f == "u" else f for f in recorded} | {"u_command", "f_applied"}
+    return tuple(f for f in ScenarioResult.ARRAYS if f in asked)
 
 
 #: What ``record=`` accepts.
@@ -275,8 +284,9 @@ def simulate(
         The quantities to record, among t, p, R, V, u, p_d, R_d, position_error and
         rotation_error (None, the default: all of them; t is always recorded). The others are
         neither written nor kept (the rotation error's atan2 is skipped too), and are
-        :class:`auvtrack.recorded_fields.NotRecorded` in the result. With ``thrusters`` every
-        quantity is computed and the result keeps those asked for.
+        :class:`auvtrack.recorded_fields.NotRecorded` in the result. With ``thrusters`` the
+        scenario loop behind the run records those asked for and the commanded wrench and
+        thruster forces (``u_command``, ``f_applied``), which the result always holds.
     cancel : auvtrack.CancelToken, optional
         A token another thread may ``cancel()`` to stop the run (the C++ loop polls it); the run
         then raises ``auvtrack._core.RunCancelled``. Ctrl-C stops a run without one.
@@ -321,9 +331,12 @@ def simulate(
     ):
         raise ValueError(f"record_every must be an integer >= 1 and <= 2**53, got {record_every!r}")
     recorded = fields_arg(fields)
-    # With thrusters the scenario loop records every one of its quantities, whatever fields=
-    # keeps: count what it records.
-    per_sample = sample_bytes(recorded) if thrusters is None else SCENARIO_SAMPLE_BYTES
+    # With thrusters the scenario loop records the asked quantities (u is its u_applied) and
+    # the command and thruster forces that the result always holds.
+    scenario_fields = _scenario_fields(recorded)
+    per_sample = (
+        sample_bytes(recorded) if thrusters is None else scenario_sample_bytes(scenario_fields)
+    )
     check_recording(steps, int(record_every), 1, "duration", per_sample)
     if not isinstance(vehicle, _core.Vehicle):
         raise ValueError(f"vehicle must be an auvtrack.Vehicle, got {type(vehicle).__name__}")
@@ -366,9 +379,11 @@ def simulate(
             _core.scenario.SensorNoise(),
             0,
             list(recordings),
+            fields=list(scenario_fields),
             **extra_kw,
         )
-        raw["u"] = raw["u_applied"]
+        if "u_applied" in raw:
+            raw["u"] = raw["u_applied"]
     n = raw["samples"]
     arrays: dict[str, Any] = {k: raw[k][:n] for k in recorded}
     arrays.update(placeholders(recorded))

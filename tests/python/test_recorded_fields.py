@@ -134,6 +134,12 @@ def test_with_thrusters_the_asked_fields_are_kept():
     np.testing.assert_array_equal(part.u, full.u)
     np.testing.assert_array_equal(part.position_error, full.position_error)
     assert isinstance(part.p, NotRecorded) and part.u_command is not None
+    # without u: the scenario loop records no applied wrench, but the command and the forces
+    only_p = run(fields=("p",), thrusters=direct(limit=40.0))
+    assert only_p.fields == ("t", "p") and isinstance(only_p.u, NotRecorded)
+    np.testing.assert_array_equal(only_p.p, full.p)
+    np.testing.assert_array_equal(only_p.u_command, full.u_command)
+    np.testing.assert_array_equal(only_p.f_applied, full.f_applied)
 
 
 def test_a_diverging_run_keeps_its_fields_up_to_the_divergence():

@@ -170,10 +170,12 @@ def test_a_scenario_sample_is_the_bytes_its_arrays_take_with_eight_thrusters():
 
 
 def test_simulate_with_thrusters_counts_what_the_scenario_loop_records(limit):
-    # fields=("position_error",) keeps 2 float64 a sample, but with thrusters the scenario loop
-    # records all of its quantities (SCENARIO_SAMPLE_BYTES, 633 bytes): 100 s at 1 ms is
-    # 100 001 samples, 1.5 MiB of kept fields and 60 MiB recorded.
-    limit(50 * MiB)
+    # fields=("position_error",) keeps 2 float64 a sample; with thrusters the scenario loop
+    # also records the commanded wrench and the thruster forces that the result holds (6 and
+    # up to 8 float64): 100 s at 1 ms is 100 001 samples, 1.5 MiB of kept fields and 12.2 MiB
+    # recorded with thrusters.
+    assert scenario_sample_bytes(("t", "position_error", "u_command", "f_applied")) == 128
+    limit(8 * MiB)
     simulate(ODIN, HierarchicalAdaptive(), Helix(), 100.0, fields=("position_error",))
     with pytest.raises(ValueError, match=r"^duration: 1 run\(s\) of 100001 recorded samples"):
         simulate(
