@@ -11,6 +11,7 @@
 
 #include "auvtrack/scenario_loop.hpp"
 #include "convert.hpp"
+#include "scenario_recording.hpp"
 
 namespace auvtrack::bindings {
 
@@ -224,6 +225,12 @@ void bind_scenario(py::module_& m) {
       "current"_a, "wrench"_a, "noise"_a,
       "Whether these conditions leave the closed loop as simulate() runs it: no current, no\n"
       "disturbance wrench and no sensor noise (ScenarioConditions::undisturbed()).");
+
+  // The arrays a scenario run records, in order (private: the public name is
+  // auvtrack.scenario.ScenarioResult.ARRAYS).
+  py::list arrays;
+  for (const char* name : kScenarioFields) arrays.append(name);
+  sm.attr("_ARRAYS") = py::tuple(arrays);
 
   // _run_scenario is defined for each controller by controller_binding.hpp.
 }

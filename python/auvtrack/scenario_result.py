@@ -8,32 +8,14 @@ from typing import Any, Optional, Union
 
 import numpy as np
 
-from . import safe_io
+from . import _core, safe_io
 
 __all__ = ["ScenarioResult"]
 
 
-#: The recorded arrays of a scenario run, in the order of the core's kScenarioFields
-#: (bindings/scenario_recording.hpp).
-_ARRAYS = (
-    "t",
-    "p",
-    "R",
-    "V",
-    "measured_p",
-    "measured_V",
-    "p_d",
-    "R_d",
-    "u_command",
-    "u_applied",
-    "f_command",
-    "f_applied",
-    "limited",
-    "current",
-    "disturbance",
-    "position_error",
-    "rotation_error",
-)
+#: The recorded arrays of a scenario run, in the core's order (kScenarioFields,
+#: bindings/scenario_recording.hpp).
+_ARRAYS: tuple[str, ...] = tuple(_core.scenario._ARRAYS)
 
 
 @dataclass(frozen=True)

@@ -212,3 +212,4 @@ def _undisturbed(current: Current, wrench: WrenchDisturbance, noise: SensorNoise
     Whether these conditions leave the closed loop as simulate() runs it: no current, no
     disturbance wrench and no sensor noise (ScenarioConditions::undisturbed()).
     """
+_ARRAYS: tuple = ('t', 'p', 'R', 'V', 'measured_p', 'measured_V', 'p_d', 'R_d', 'u_command', 'u_applied', 'f_command', 'f_applied', 'limited', 'current', 'disturbance', 'position_error', 'rotation_error')
