@@ -331,12 +331,13 @@ def simulate(
     ):
         raise ValueError(f"record_every must be an integer >= 1 and <= 2**53, got {record_every!r}")
     recorded = fields_arg(fields)
-    # With thrusters the scenario loop records the asked quantities (u is its u_applied) and
-    # the command and thruster forces that the result always holds.
-    scenario_fields = _scenario_fields(recorded)
-    per_sample = (
-        sample_bytes(recorded) if thrusters is None else scenario_sample_bytes(scenario_fields)
-    )
+    if thrusters is None:
+        per_sample = sample_bytes(recorded)
+    else:
+        # The scenario loop records the asked quantities (u is its u_applied) and the command
+        # and thruster forces that the result always holds.
+        scenario_fields = _scenario_fields(recorded)
+        per_sample = scenario_sample_bytes(scenario_fields)
     check_recording(steps, int(record_every), 1, "duration", per_sample)
     if not isinstance(vehicle, _core.Vehicle):
         raise ValueError(f"vehicle must be an auvtrack.Vehicle, got {type(vehicle).__name__}")
