@@ -90,7 +90,17 @@ class LaneRunResult:
 
 def in_lanes(sc: scn.Scenario) -> bool:
     """Whether a run of ``sc`` can be stepped in SIMD lanes: undisturbed conditions, thrusters
-    that pass every command through, and Controller 1+ or 2+ on a built-in trajectory."""
+    that pass every command through, and Controller 1+ or 2+ on a built-in trajectory.
+
+    Raises
+    ------
+    TypeError
+        If ``sc`` is not a Scenario.
+    """
+    if not isinstance(sc, scn.Scenario):
+        raise TypeError(
+            f"in_lanes: sc must be a Scenario (auvtrack.scenario.load), got {type(sc).__name__}"
+        )
     thrusters = sc.thrusters
     return bool(
         thrusters.count == 6

@@ -130,10 +130,22 @@ def direct(limit: Optional[float] = None, saturation: str = "scale") -> Thruster
     limit : float or array_like (6,), optional
         Per-axis bound on |u_i| (N, N m); none if omitted.
     saturation : {"scale", "clip", "none"}
+
+    Raises
+    ------
+    ValueError
+        If ``limit`` is not a real number or an array of six (complex, bool, strings; naming
+        the argument), or the limits or ``saturation`` are invalid.
     """
     if limit is None:
         return Thrusters6(np.eye(6), -np.inf, np.inf, "none", 0.0)
-    lim = np.broadcast_to(np.asarray(limit, dtype=float), (6,)).copy()
+    lim_in = _checks.real_array(limit, "limit")
+    try:
+        lim = np.broadcast_to(lim_in, (6,)).copy()
+    except ValueError:
+        raise ValueError(
+            f"limit must be a number or an array of 6 per-axis bounds, got shape {lim_in.shape}"
+        ) from None
     return Thrusters6(np.eye(6), -lim, lim, saturation, 0.0)
 
 

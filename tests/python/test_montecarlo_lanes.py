@@ -279,6 +279,12 @@ def test_lane_candidates_are_what_the_lanes_can_run():
     assert _core.scenario._undisturbed(sc.current, sc.disturbance, sc.noise)
 
 
+@pytest.mark.parametrize("bad", [np.zeros((2, 3)), None, "helix.toml"])
+def test_lane_candidate_of_something_else_than_a_scenario_is_a_type_error(bad):
+    with pytest.raises(TypeError, match="in_lanes: sc must be a Scenario"):
+        montecarlo_lanes.in_lanes(bad)
+
+
 CLI_STUDY = """
 name = "lanes study (CLI)"
 [vehicle]

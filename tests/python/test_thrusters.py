@@ -95,6 +95,25 @@ def test_direct_thrusters_pass_the_wrench_through():
     np.testing.assert_allclose(fs, [10.0, 0, 0, 0, 0, 0.25])
 
 
+@pytest.mark.parametrize(
+    "limit, fragment",
+    [
+        (np.array([1 + 1j, 2, 3, 4, 5, 6]), "limit must hold real numbers"),  # no ComplexWarning
+        ([True] * 6, "limit must hold real numbers"),
+        ("10", "limit must hold real numbers"),
+        ([1.0, 2.0, 3.0], "limit must be a number or an array of 6"),
+        ([[1.0]], "limit must be a number or an array of 6"),
+    ],
+)
+def test_direct_refuses_limits_that_are_not_six_real_bounds(limit, fragment):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a cast that warns is not a refusal
+        with pytest.raises(ValueError, match=fragment):
+            thr.direct(limit=limit)
+
+
 def test_thrusters_pickle():
     t = thr.make_thrusters(
         thr.allocation_from_geometry(*odin_like()),
