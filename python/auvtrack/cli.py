@@ -39,6 +39,8 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Optional
 
+from . import _interrupt
+
 __all__ = ["main", "build_parser"]
 
 
@@ -585,13 +587,27 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     Returns
     -------
     int
-        Exit code: 0 on success, 1 if the command failed, 2 for invalid usage.
+        Exit code: 0 on success, 1 if the command failed, 2 for invalid usage, 130 when Ctrl-C
+        interrupted it (also when the command's KeyboardInterrupt was lost and it ran on:
+        :mod:`auvtrack._interrupt`).
     """
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, --version and usage errors
         return int(exc.code) if isinstance(exc.code, int) else (0 if exc.code is None else 2)
+    with _interrupt.latched():
+        try:
+            code = _run_command(args, parser)
+        except KeyboardInterrupt:  # one that a command does not report itself
+            return _interrupted(args.command or "")
+        if _interrupt.tripped() and code != 130:
+            return _interrupted(args.command or "")
+        return code
+
+
+def _run_command(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    """The command ``args`` names (parsed by ``parser``); its exit code."""
     if args.command is None:
         parser.print_help(sys.stderr)
         return 2

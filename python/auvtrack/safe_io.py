@@ -36,7 +36,7 @@ from typing import IO, Any, Union
 
 import numpy as np
 
-from . import resources
+from . import _interrupt, resources
 
 __all__ = [
     "atomic_path",
@@ -159,12 +159,16 @@ def atomic_path(path: PathLike) -> Iterator[str]:
         created (FileNotFoundError for a missing directory, PermissionError, an over-long name)
         or the rename fails (IsADirectoryError when ``path`` is a directory); the block's own
         exception propagates unchanged.
+    KeyboardInterrupt
+        Within a command of ``auvtrack`` that Ctrl-C interrupted (:mod:`auvtrack._interrupt`):
+        no file is started, and the finished temporary file is removed, not put in place.
 
     A symbolic link is followed (the file it names is replaced; the link stays). An existing
     target that is neither a regular file nor a directory (a device, a named pipe) receives a
     copy of the finished temporary file, which then lives in the system's temporary directory
     (the device's own directory, ``/dev``, need not be writable).
     """
+    _interrupt.checkpoint()  # a command interrupted by Ctrl-C starts no further file
     target = Path(os.fspath(path))
     copied_into = _is_device_or_pipe(target)
     if not copied_into and target.is_symlink():  # replace the file the link names, not the link
@@ -175,6 +179,7 @@ def atomic_path(path: PathLike) -> Iterator[str]:
     os.close(fd)
     try:
         yield tmp
+        _interrupt.checkpoint()  # nor puts one in place (the temporary file is removed)
         if copied_into:
             with open(tmp, "rb") as source, open(target, "wb") as sink:
                 shutil.copyfileobj(source, sink)

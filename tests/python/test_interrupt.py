@@ -317,3 +317,82 @@ def test_ctrl_c_on_cli_compare_exits_130_and_writes_nothing(tmp_path):
     assert "auvtrack compare: interrupted" in err
     assert elapsed < 5.0, elapsed
     assert not out.exists() or not any(out.iterdir())
+
+
+def _lost_ctrl_c():
+    """Ctrl-C whose KeyboardInterrupt some code drops (as one in about 30 was lost during the
+    sanitized build's figures: auvtrack._interrupt)."""
+    try:
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(1.0)  # the handler runs here
+    except KeyboardInterrupt:
+        pass
+    else:  # pragma: no cover
+        raise AssertionError("SIGINT raised no KeyboardInterrupt")
+
+
+@pytest.mark.skipif(os.name != "posix", reason="SIGINT to this process")
+def test_a_lost_keyboard_interrupt_stops_the_next_file_and_leaves_it_unwritten(tmp_path):
+    from auvtrack import _interrupt, safe_io
+
+    target = tmp_path / "report.md"
+    with _interrupt.latched():
+        safe_io.write_text(target, "before")  # not interrupted: written
+        _lost_ctrl_c()
+        assert _interrupt.tripped()
+        with pytest.raises(KeyboardInterrupt):
+            safe_io.write_text(target, "after")
+        # also a file whose writing had begun
+        with pytest.raises(KeyboardInterrupt), safe_io.atomic_writer(tmp_path / "b.csv") as f:
+            _lost_ctrl_c()
+            f.write("x")
+    assert target.read_text() == "before"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["report.md"]  # no temporary file
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # restored
+
+
+@pytest.mark.skipif(os.name != "posix", reason="SIGINT to this process")
+def test_the_command_line_reports_a_command_that_ran_on_after_a_lost_ctrl_c(monkeypatch, capsys):
+    from auvtrack import cli
+
+    def command(args, parser):
+        _lost_ctrl_c()
+        return 0  # ran to its end
+
+    monkeypatch.setattr(cli, "_run_command", command)
+    assert cli.main(["scenarios", "list"]) == 130
+    assert "auvtrack scenarios: interrupted" in capsys.readouterr().err
+
+    def uncaught(args, parser):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "_run_command", uncaught)
+    assert cli.main(["scenarios", "list"]) == 130  # reported, not raised
+
+
+def test_outside_the_command_line_the_latch_changes_nothing(tmp_path):
+    from auvtrack import _interrupt, safe_io
+
+    before = signal.getsignal(signal.SIGINT)
+    _interrupt.checkpoint()  # never raises outside latched()
+    safe_io.write_text(tmp_path / "a.txt", "a")
+    # A program's own handler is left as it is, and so is a latched() off the main thread.
+    own = signal.signal(signal.SIGINT, lambda *a: None)
+    try:
+        with _interrupt.latched():
+            assert signal.getsignal(signal.SIGINT) is not _interrupt._handler
+    finally:
+        signal.signal(signal.SIGINT, own)
+    seen = []
+    worker = threading.Thread(target=lambda: seen.append(_latched_handler()))
+    worker.start()
+    worker.join()
+    assert seen == [before]
+    assert signal.getsignal(signal.SIGINT) is before
+
+
+def _latched_handler():
+    from auvtrack import _interrupt
+
+    with _interrupt.latched():
+        return signal.getsignal(signal.SIGINT)
