@@ -12,7 +12,9 @@ also sets a flag (a latch) before it raises, and :func:`checkpoint` raises Keybo
 again if the latch is set. Every file the package writes passes two checkpoints (at the start
 and before the file is put in place, :func:`auvtrack.safe_io.atomic_writer`), so an interrupted
 command stops at its next file and puts no further file in place; ``auvtrack`` reports a command
-that ran to its end after a Ctrl-C as interrupted (exit 130).
+that ran to its end after a Ctrl-C as interrupted (exit 130). A command that answers a Ctrl-C by
+writing what it finished (``auvtrack montecarlo``'s partial study) clears the latch first
+(:func:`handled`).
 
 Outside :func:`latched` (a program that imports auvtrack), nothing changes: SIGINT keeps the
 handler its program gave it and :func:`checkpoint` never raises.
@@ -66,6 +68,13 @@ def latched() -> Iterator[None]:
 def tripped() -> bool:
     """Whether Ctrl-C was pressed within the current (or the last) :func:`latched` block."""
     return _tripped
+
+
+def handled() -> None:
+    """Clears the latch: the command caught this Ctrl-C's KeyboardInterrupt and goes on to write
+    what it finished (``auvtrack montecarlo``'s partial study); a further Ctrl-C sets it again."""
+    global _tripped
+    _tripped = False
 
 
 def checkpoint() -> None:

@@ -476,6 +476,7 @@ def _montecarlo(args: argparse.Namespace) -> int:
         except montecarlo.StudyInterrupted as exc:
             study, partial = exc.result, True
             caught = []
+            _interrupt.handled()  # this Ctrl-C is answered: the finished runs are written below
         except KeyboardInterrupt:  # before the study started (e.g. starting the cluster)
             return _interrupted("montecarlo")
         for w in caught:

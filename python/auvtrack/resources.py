@@ -22,6 +22,7 @@ the run: memory taken by other processes while it runs is not accounted for.
 
 from __future__ import annotations
 
+import numbers
 import os
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -236,9 +237,17 @@ def check_memory(nbytes: float, what: str, hint: str = "") -> None:
 
     Raises
     ------
+    TypeError
+        If ``nbytes`` is not a real number (an int or float, numpy's included; not a bool or an
+        array).
     ValueError
-        ``what ... would need X GiB, but this process may use only Y GiB (source) of memory``.
+        ``what ... would need X GiB, but this process may use only Y GiB (source) of memory``;
+        or ``nbytes`` is NaN or negative.
     """
+    if isinstance(nbytes, bool) or not isinstance(nbytes, numbers.Real):
+        raise TypeError(f"check_memory: nbytes must be a number, got {type(nbytes).__name__}")
+    if not nbytes >= 0:  # NaN too
+        raise ValueError(f"check_memory: nbytes must be a number of bytes >= 0, got {nbytes!r}")
     if nbytes <= SMALL_ALLOCATION:
         return
     limit = usable_memory()

@@ -346,6 +346,13 @@ def test_a_lost_keyboard_interrupt_stops_the_next_file_and_leaves_it_unwritten(t
         with pytest.raises(KeyboardInterrupt), safe_io.atomic_writer(tmp_path / "b.csv") as f:
             _lost_ctrl_c()
             f.write("x")
+        # A command that answers the Ctrl-C by writing what it finished clears the latch first.
+        _interrupt.handled()
+        safe_io.write_text(tmp_path / "partial.json", "{}")
+        _lost_ctrl_c()  # and a further Ctrl-C sets it again
+        with pytest.raises(KeyboardInterrupt):
+            safe_io.write_text(tmp_path / "more.json", "{}")
+    (tmp_path / "partial.json").unlink()
     assert target.read_text() == "before"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report.md"]  # no temporary file
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # restored

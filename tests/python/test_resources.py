@@ -285,3 +285,28 @@ def test_small_allocations_do_not_read_the_limits(monkeypatch):
     with pytest.raises(ValueError, match="tiny"):
         resources.check_memory(resources.SMALL_ALLOCATION + 1, "one byte more")
     assert reads
+
+
+@pytest.mark.parametrize(
+    "nbytes, error",
+    [
+        # An array was compared element by element: a broadcast view of 10**12 zeros made a
+        # 931 GiB bool array and a MemoryError (found by the Python fuzzer).
+        (np.broadcast_to(0.0, (10**12,)), TypeError),
+        (np.zeros(3), TypeError),
+        (True, TypeError),
+        (np.bool_(False), TypeError),
+        ("8", TypeError),
+        (None, TypeError),
+        (float("nan"), ValueError),
+        (-1, ValueError),
+    ],
+)
+def test_check_memory_refuses_what_is_not_a_number_of_bytes(nbytes, error):
+    with pytest.raises(error, match="check_memory: nbytes must be a number"):
+        resources.check_memory(nbytes, "anything")
+
+
+def test_check_memory_accepts_numpy_numbers():
+    resources.check_memory(np.int64(5), "a numpy int")
+    resources.check_memory(np.float32(3.0), "a numpy float")
