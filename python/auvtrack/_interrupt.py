@@ -5,7 +5,7 @@ runs. Now and then that is inside code that drops the exception: under the sanit
 ``tools/run_sanitizers_python.sh``, about one Ctrl-C in 30 during ``auvtrack reproduce``'s
 figures vanished without a trace (no "Exception ignored" message; the handler was still
 Python's own), and the command went on for seconds and exited 0. Where it is lost was not found
-(docs/robustness.md, section 6).
+(the robustness guide's "A lost Ctrl-C").
 
 :func:`latched` makes the command line robust to it: while a command runs, SIGINT's handler
 also sets a flag (a latch) before it raises, and :func:`checkpoint` raises KeyboardInterrupt
