@@ -10,7 +10,8 @@ Python's own), and the command went on for seconds and exited 0. Where it is los
 :func:`latched` makes the command line robust to it: while a command runs, SIGINT's handler
 also sets a flag (a latch) before it raises, and :func:`checkpoint` raises KeyboardInterrupt
 again if the latch is set. Every file the package writes passes two checkpoints (at the start
-and before the file is put in place, :func:`auvtrack.safe_io.atomic_writer`), so an interrupted
+and before the file is put in place, in :func:`auvtrack.safe_io.atomic_path`, which
+:func:`~auvtrack.safe_io.atomic_writer` and the figure writers use), so an interrupted
 command stops at its next file and puts no further file in place; ``auvtrack`` reports a command
 that ran to its end after a Ctrl-C as interrupted (exit 130). A command that answers a Ctrl-C by
 writing what it finished (``auvtrack montecarlo``'s partial study) clears the latch first
@@ -56,8 +57,8 @@ def latched() -> Iterator[None]:
         yield
         return
     _tripped = False
-    previous = signal.signal(signal.SIGINT, _handler)
     _active = True
+    previous = signal.signal(signal.SIGINT, _handler)
     try:
         yield
     finally:
