@@ -2,7 +2,7 @@
 
 Python raises KeyboardInterrupt wherever its main thread happens to be when SIGINT's handler
 runs. Now and then that is inside code that drops the exception: under the sanitized build of
-``tools/run_sanitizers_python.sh``, about one Ctrl-C in 30 during ``auvtrack reproduce``'s
+``tools/run_sanitizers_python.sh``, 2 Ctrl-Cs of 110 sent during ``auvtrack reproduce``'s
 figures vanished without a trace (no "Exception ignored" message; the handler was still
 Python's own), and the command went on for seconds and exited 0. Where it is lost was not found
 (the robustness guide's "A lost Ctrl-C").
