@@ -97,10 +97,9 @@ def in_lanes(sc: scn.Scenario) -> bool:
     TypeError
         If ``sc`` is not a Scenario.
     """
-    if not isinstance(sc, scn.Scenario):
-        raise TypeError(
-            f"in_lanes: sc must be a Scenario (auvtrack.scenario.load), got {type(sc).__name__}"
-        )
+    _checks.require(
+        sc, scn.Scenario, func="in_lanes", arg="sc", allowed="a Scenario (auvtrack.scenario.load)"
+    )
     thrusters = sc.thrusters
     return bool(
         thrusters.count == 6

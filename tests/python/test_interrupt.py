@@ -320,7 +320,7 @@ def test_ctrl_c_on_cli_compare_exits_130_and_writes_nothing(tmp_path):
 
 
 def _lost_ctrl_c():
-    """Ctrl-C whose KeyboardInterrupt some code drops (as one in about 30 was lost during the
+    """Ctrl-C whose KeyboardInterrupt some code drops (as 2 of 110 were lost during the
     sanitized build's figures: auvtrack._interrupt)."""
     try:
         os.kill(os.getpid(), signal.SIGINT)
